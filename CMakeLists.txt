@@ -1,0 +1,106 @@
+cmake_minimum_required(VERSION 3.16)
+project(active_pose_estimation CXX)
+
+# Layers (DESIGN.md): core (Eigen + std + yaml-cpp) <- sim, perception <- nodes, tools.
+# Nothing below the nodes layer includes a ROS header or links ${catkin_LIBRARIES}.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+set(APE_ROS_DEPS
+  roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_generation
+  tf2 tf2_ros tf2_eigen image_transport cv_bridge pcl_ros pcl_conversions urdf kdl_parser)
+
+find_package(catkin REQUIRED COMPONENTS ${APE_ROS_DEPS})
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(benchmark QUIET)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ape_core ape_search
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs
+  DEPENDS EIGEN3 YAML_CPP)
+
+# ---------------------------------------------------------------- core (ROS-free)
+add_library(ape_core
+  src/core/grid.cpp
+  src/core/shape.cpp
+  src/core/object_library.cpp
+  src/core/scene.cpp
+  src/core/camera.cpp
+  src/core/yaml_util.cpp)
+target_include_directories(ape_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(ape_core PUBLIC yaml-cpp)
+
+add_library(ape_search
+  src/search/search_options.cpp
+  src/search/pose_space.cpp
+  src/search/search_model.cpp
+  src/search/grid_world.cpp
+  src/search/search_episode.cpp)
+target_include_directories(ape_search PUBLIC include)
+target_link_libraries(ape_search PUBLIC ape_core)
+
+# ---------------------------------------------------------------- simulator (ROS-free)
+# cmake/sim.cmake defines ape_sim (Bullet, KDL, urdf) and appends to APE_BENCH_SOURCES,
+# APE_BENCH_LIBRARIES and APE_INSTALL_TARGETS.
+set(APE_BENCH_SOURCES src/tools/bench_main.cpp src/tools/bench_search.cpp)
+set(APE_BENCH_LIBRARIES ape_search)
+set(APE_INSTALL_TARGETS ape_core ape_search)
+if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim.cmake)
+  include(cmake/sim.cmake)
+endif()
+
+# ---------------------------------------------------------------- tools
+add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp)
+target_link_libraries(ape_experiment ape_search CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(ape_experiment PRIVATE
+  APE_DEFAULT_OBJECTS="${PROJECT_SOURCE_DIR}/config/objects.yaml")
+list(APPEND APE_INSTALL_TARGETS ape_experiment)
+
+if(benchmark_FOUND)
+  add_executable(ape_bench ${APE_BENCH_SOURCES})
+  target_link_libraries(ape_bench ${APE_BENCH_LIBRARIES} benchmark::benchmark)
+  list(APPEND APE_INSTALL_TARGETS ape_bench)
+else()
+  message(WARNING "Google Benchmark not found: ape_bench is not built (apt-get install libbenchmark-dev)")
+endif()
+
+# ---------------------------------------------------------------- tests (gtest, no roscore)
+if(CATKIN_ENABLE_TESTING)
+  add_definitions(-DAPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catkin_add_gtest(test_core
+    test/test_shape.cpp
+    test/test_scene.cpp
+    test/test_camera.cpp
+    test/test_config_files.cpp)
+  target_link_libraries(test_core ape_search gtest_main)
+  catkin_add_gtest(test_search
+    test/test_search_model.cpp
+    test/test_planner.cpp)
+  target_link_libraries(test_search ape_search gtest_main)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim_tests.cmake)
+    include(cmake/sim_tests.cmake)
+  endif()
+endif()
+
+# ---------------------------------------------------------------- install
+install(TARGETS ${APE_INSTALL_TARGETS}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/active_pose_estimation/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+foreach(dir config launch rviz urdf)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir})
+    install(DIRECTORY ${dir} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  endif()
+endforeach()

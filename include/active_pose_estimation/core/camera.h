@@ -1,0 +1,62 @@
+// The camera model: which cells and voxels a camera sees, from its pose and intrinsics.
+//
+// Frames: the camera pose is the optical frame (REP 103: z along the viewing direction,
+// x right, y down) expressed in the table frame. A pixel (u, v) covers continuous image
+// coordinates [u, u+1) x [v, v+1); a point (X, Y, Z) in the optical frame with Z > 0 lands at
+// (cx + fx X / Z, cy + fy Y / Z). The camera sees a cell when the centre of its top face lands
+// inside the image, and a voxel when the centre of its top face does and no occupied voxel
+// lies on the ray in between (occlusion).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "active_pose_estimation/core/grid.h"
+
+namespace ape {
+
+struct Intrinsics {
+  int width = 64;    // pixels
+  int height = 64;   // pixels
+  double fx = 128.0; // pixels
+  double fy = 128.0;
+  double cx = 32.0;
+  double cy = 32.0;
+
+  // Square pixels, principal point in the middle, horizontal field of view fov_x_rad.
+  static Intrinsics fromFieldOfView(int width, int height, double fov_x_rad);
+  // Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+struct CameraSpec {
+  Intrinsics intrinsics;
+  double height_m = 0.20;  // optical centre above the table top
+};
+
+// The reference camera of SPEC §1: 64 x 64 px, a 5 x 5 cell footprint at 0.20 m.
+CameraSpec referenceCamera(const GridSpec& grid);
+
+// The pose of a camera above the centre of `cell` at `height_m`, looking straight down, with
+// optical x = table +x and optical y = table -y.
+Eigen::Isometry3d cameraPoseOverCell(const GridSpec& grid, Cell2 cell, double height_m);
+
+// Projects a table-frame point; false when it is behind the camera or outside the image.
+bool projectToImage(const Eigen::Isometry3d& camera_pose, const Intrinsics& K,
+                    const Eigen::Vector3d& p_table, Eigen::Vector2d* uv = nullptr);
+
+// The table cells whose centre (z = 0) the camera sees, by linear index, ascending.
+std::vector<int> visibleCells(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
+                              const Intrinsics& K);
+
+// The voxels whose top-face centre lands in the image, ascending, ignoring occlusion.
+std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
+                              const Intrinsics& K);
+
+// The voxels of `in_view` that are not occluded by an occupied voxel (occupied[index] true)
+// between them and the camera. An occupied voxel is itself visible when its own ray is free.
+std::vector<int> unoccludedVoxels(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
+                                  const std::vector<int>& in_view,
+                                  const std::vector<bool>& occupied);
+
+}  // namespace ape

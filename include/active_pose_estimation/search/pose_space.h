@@ -1,0 +1,34 @@
+// The pose hypotheses of one object on a grid: every orientation of an allowed placement at
+// every anchor where the object fits and rests on no obstacle, with the masks the search
+// model needs (the footprint seen from above).
+#pragma once
+
+#include <vector>
+
+#include "active_pose_estimation/core/bit_mask.h"
+#include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/core/scene.h"
+
+namespace ape {
+
+struct PoseHypothesis {
+  PlacedObject pose;
+  CellMask footprint;  // 2D cells under the object
+};
+
+class PoseSpace {
+ public:
+  PoseSpace() = default;
+  // Throws std::invalid_argument when the grid is larger than a CellMask or nothing fits.
+  PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec& grid,
+            const std::vector<Cell2>& blocked_cells);
+
+  int size() const { return static_cast<int>(poses_.size()); }
+  const PoseHypothesis& operator[](int i) const { return poses_[i]; }
+  const std::vector<PoseHypothesis>& poses() const { return poses_; }
+
+ private:
+  std::vector<PoseHypothesis> poses_;
+};
+
+}  // namespace ape

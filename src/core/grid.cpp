@@ -1,0 +1,66 @@
+#include "active_pose_estimation/core/grid.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace ape {
+
+const char* toString(CellValue v) {
+  switch (v) {
+    case CellValue::kEmpty: return "empty";
+    case CellValue::kCandidate: return "candidate";
+    case CellValue::kObject: return "object";
+    case CellValue::kOtherObject: return "other_object";
+    case CellValue::kBlocked: return "blocked";
+  }
+  return "?";
+}
+
+CellValue cellValueFromString(const std::string& s) {
+  for (int i = 0; i < kNumCellValues; ++i) {
+    const auto v = static_cast<CellValue>(i);
+    if (s == toString(v)) return v;
+  }
+  throw std::invalid_argument("unknown cell value '" + s +
+                              "' (empty, candidate, object, other_object, blocked)");
+}
+
+void GridSpec::validate() const {
+  auto fail = [](const std::string& f, const std::string& why) {
+    throw std::invalid_argument("grid." + f + ": " + why);
+  };
+  if (width < 1) fail("width", "must be >= 1");
+  if (height < 1) fail("height", "must be >= 1");
+  if (levels < 1) fail("levels", "must be >= 1");
+  if (!(cell_size_m > 0.0)) fail("cell_size_m", "must be > 0");
+}
+
+Grid2D::Grid2D(int width, int height, CellValue fill)
+    : width_(width), height_(height), cells_(static_cast<size_t>(width) * height, fill) {}
+
+int Grid2D::count(CellValue v) const {
+  return static_cast<int>(std::count(cells_.begin(), cells_.end(), v));
+}
+
+Grid3D::Grid3D(int width, int height, int levels, CellValue fill)
+    : width_(width),
+      height_(height),
+      levels_(levels),
+      cells_(static_cast<size_t>(width) * height * levels, fill) {}
+
+int Grid3D::count(CellValue v) const {
+  return static_cast<int>(std::count(cells_.begin(), cells_.end(), v));
+}
+
+Grid2D Grid3D::level(int z) const {
+  Grid2D g(width_, height_);
+  for (int i = 0; i < width_ * height_; ++i) g[i] = cells_[i + width_ * height_ * z];
+  return g;
+}
+
+void Grid3D::setLevel(int z, const Grid2D& g) {
+  for (int i = 0; i < width_ * height_; ++i) cells_[i + width_ * height_ * z] = g[i];
+}
+
+}  // namespace ape

@@ -1,0 +1,266 @@
+#include "active_pose_estimation/core/scene.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "active_pose_estimation/core/yaml_util.h"
+
+namespace ape {
+
+std::vector<Cell3> PlacedObject::voxels(const ObjectLibrary& lib) const {
+  const Orientation& o = lib.get(object).orientation(orientation);
+  std::vector<Cell3> out;
+  out.reserve(o.cells.size());
+  for (const Cell3& c : o.cells) out.push_back(Cell3{c.x + anchor.x, c.y + anchor.y, c.z});
+  return out;
+}
+
+std::vector<Cell2> PlacedObject::footprint(const ObjectLibrary& lib) const {
+  std::vector<Cell2> out;
+  for (const Cell3& v : voxels(lib)) {
+    const Cell2 c{v.x, v.y};
+    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Cell2& a, const Cell2& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  return out;
+}
+
+namespace {
+
+void checkPlaced(const PlacedObject& p, const ObjectLibrary& lib, const GridSpec& grid,
+                 const std::string& field, std::vector<int>* owner, int id) {
+  if (!lib.contains(p.object)) {
+    throw std::invalid_argument(field + ".object: unknown object '" + p.object + "'");
+  }
+  if (p.orientation < 0 || p.orientation >= Shape::kNumOrientations)
+    throw std::invalid_argument(field + ".yaw: orientation index out of range");
+  for (const Cell3& v : p.voxels(lib)) {
+    if (!grid.contains(v))
+      throw std::invalid_argument(field + ": the object leaves the grid at cell (" +
+                                  std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
+                                  std::to_string(v.z) + ")");
+  }
+  for (const Cell2& c : p.footprint(lib)) {
+    int& o = (*owner)[grid.index(c)];
+    if (o >= 0)
+      throw std::invalid_argument(field + ": overlaps another object at cell (" +
+                                  std::to_string(c.x) + ", " + std::to_string(c.y) + ")");
+    o = id;
+  }
+}
+
+}  // namespace
+
+void Scene::validate(const ObjectLibrary& lib) const {
+  grid.validate();
+  std::vector<int> owner(grid.numCells(), -1);
+  checkPlaced(target, lib, grid, "target", &owner, 0);
+  for (size_t i = 0; i < distractors.size(); ++i)
+    checkPlaced(distractors[i], lib, grid, "distractors[" + std::to_string(i) + "]", &owner,
+                static_cast<int>(i) + 1);
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const std::string f = "obstacles[" + std::to_string(i) + "]";
+    if (!grid.contains(obstacles[i])) throw std::invalid_argument(f + ": off the grid");
+    if (owner[grid.index(obstacles[i])] >= 0)
+      throw std::invalid_argument(f + ": under an object");
+  }
+  if (!grid.contains(agent_start)) throw std::invalid_argument("agent_start: off the grid");
+}
+
+Grid3D Scene::groundTruth3D(const ObjectLibrary& lib) const {
+  Grid3D g(grid.width, grid.height, grid.levels, CellValue::kEmpty);
+  for (const Cell3& v : target.voxels(lib)) g.at(v) = CellValue::kObject;
+  for (const auto& d : distractors)
+    for (const Cell3& v : d.voxels(lib)) g.at(v) = CellValue::kOtherObject;
+  for (const Cell2& c : obstacles)
+    for (int z = 0; z < grid.levels; ++z) g.at(Cell3{c.x, c.y, z}) = CellValue::kBlocked;
+  return g;
+}
+
+Grid2D Scene::groundTruth2D(const ObjectLibrary& lib) const {
+  const Grid3D g3 = groundTruth3D(lib);
+  Grid2D g(grid.width, grid.height, CellValue::kEmpty);
+  for (int y = 0; y < grid.height; ++y)
+    for (int x = 0; x < grid.width; ++x)
+      for (int z = 0; z < grid.levels; ++z) {
+        const CellValue v = g3.at(Cell3{x, y, z});
+        if (v != CellValue::kEmpty) g.at(Cell2{x, y}) = v;
+      }
+  return g;
+}
+
+bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
+                     const std::vector<bool>& occupied, Rng& rng, PlacedObject* out) {
+  std::vector<PlacedObject> options;
+  for (int o : Shape::orientationIndices(placement)) {
+    const Orientation& ori = shape.orientation(o);
+    if (ori.extent.z > grid.levels) continue;
+    for (int y = 0; y + ori.extent.y <= grid.height; ++y)
+      for (int x = 0; x + ori.extent.x <= grid.width; ++x) {
+        bool free = true;
+        for (const Cell3& c : ori.cells)
+          if (occupied[grid.index(Cell2{x + c.x, y + c.y})]) {
+            free = false;
+            break;
+          }
+        if (free) options.push_back(PlacedObject{shape.name(), o, Cell2{x, y}});
+      }
+  }
+  if (options.empty()) return false;
+  *out = options[rng.uniformInt(static_cast<uint32_t>(options.size()))];
+  return true;
+}
+
+namespace {
+
+void markOccupied(const PlacedObject& p, const ObjectLibrary& lib, const GridSpec& grid,
+                  std::vector<bool>* occ) {
+  for (const Cell2& c : p.footprint(lib)) (*occ)[grid.index(c)] = true;
+}
+
+Cell2 readCell(const YAML::Node& n, const std::string& field, const std::string& origin) {
+  if (!n.IsSequence() || n.size() != 2) throw ConfigError(origin, field, "expected [x, y]");
+  try {
+    return Cell2{n[0].as<int>(), n[1].as<int>()};
+  } catch (const YAML::Exception&) {
+    throw ConfigError(origin, field, "expected two integers");
+  }
+}
+
+// Reads a placed object; `random` draws are deferred to the caller via *is_random.
+PlacedObject readPlaced(const YAML::Node& n, const ObjectLibrary& lib, const std::string& field,
+                        const std::string& origin, bool* is_random, PlacementSet* placement) {
+  checkKeys(n, {"object", "placement", "x", "y", "yaw_deg", "random"}, field, origin);
+  PlacedObject p;
+  readField(n, "object", field, origin, &p.object);
+  if (p.object.empty()) throw ConfigError(origin, field + ".object", "missing");
+  if (!lib.contains(p.object))
+    throw ConfigError(origin, field + ".object", "unknown object '" + p.object + "'");
+  bool random = false;
+  readField(n, "random", field, origin, &random);
+  *is_random = random;
+  std::string placement_name = random ? "any" : "flat";
+  readField(n, "placement", field, origin, &placement_name);
+  try {
+    *placement = placementSetFromString(placement_name);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(origin, field + ".placement", e.what());
+  }
+  if (random) return p;
+  if (*placement == PlacementSet::kAny)
+    throw ConfigError(origin, field + ".placement", "'any' needs random: true");
+  int yaw_deg = 0;
+  readField(n, "yaw_deg", field, origin, &yaw_deg);
+  if (yaw_deg % 90 != 0 || yaw_deg < 0 || yaw_deg >= 360)
+    throw ConfigError(origin, field + ".yaw_deg", "must be 0, 90, 180 or 270");
+  if (!n["x"] || !n["y"]) throw ConfigError(origin, field, "needs x and y (or random: true)");
+  readField(n, "x", field, origin, &p.anchor.x);
+  readField(n, "y", field, origin, &p.anchor.y);
+  p.orientation = (*placement == PlacementSet::kFlat ? 0 : 4) + yaw_deg / 90;
+  return p;
+}
+
+}  // namespace
+
+Scene loadSceneString(const std::string& yaml, const ObjectLibrary& lib,
+                      const std::string& origin) {
+  const YAML::Node root = parseYamlString(yaml, origin);
+  checkKeys(root, {"grid", "seed", "target", "distractors", "obstacles", "agent_start"}, "",
+            origin);
+  Scene s;
+  if (root["grid"]) {
+    const YAML::Node g = root["grid"];
+    checkKeys(g, {"width", "height", "levels", "cell_size_m"}, "grid", origin);
+    readField(g, "width", "grid", origin, &s.grid.width);
+    readField(g, "height", "grid", origin, &s.grid.height);
+    readField(g, "levels", "grid", origin, &s.grid.levels);
+    readField(g, "cell_size_m", "grid", origin, &s.grid.cell_size_m);
+    try {
+      s.grid.validate();
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(origin, "grid", e.what());
+    }
+  }
+  readField(root, "seed", "", origin, &s.seed);
+  Rng rng(s.seed);
+  std::vector<bool> occupied(s.grid.numCells(), false);
+  if (root["obstacles"]) {
+    const YAML::Node o = root["obstacles"];
+    if (!o.IsSequence()) throw ConfigError(origin, "obstacles", "expected a list of [x, y]");
+    for (size_t i = 0; i < o.size(); ++i) {
+      const std::string f = "obstacles[" + std::to_string(i) + "]";
+      const Cell2 c = readCell(o[i], f, origin);
+      if (!s.grid.contains(c)) throw ConfigError(origin, f, "off the grid");
+      s.obstacles.push_back(c);
+      occupied[s.grid.index(c)] = true;
+    }
+  }
+  if (root["agent_start"]) s.agent_start = readCell(root["agent_start"], "agent_start", origin);
+
+  auto place = [&](const YAML::Node& n, const std::string& field) {
+    bool random = false;
+    PlacementSet placement = PlacementSet::kFlat;
+    PlacedObject p = readPlaced(n, lib, field, origin, &random, &placement);
+    if (random && !randomPlacement(lib.get(p.object), placement, s.grid, occupied, rng, &p))
+      throw ConfigError(origin, field, "no free pose on the grid for '" + p.object + "'");
+    if (!random) {
+      for (const Cell3& v : p.voxels(lib))
+        if (!s.grid.contains(v)) throw ConfigError(origin, field, "the object leaves the grid");
+    }
+    markOccupied(p, lib, s.grid, &occupied);
+    return p;
+  };
+  if (!root["target"]) throw ConfigError(origin, "target", "missing");
+  s.target = place(root["target"], "target");
+  if (root["distractors"]) {
+    const YAML::Node d = root["distractors"];
+    if (!d.IsSequence()) throw ConfigError(origin, "distractors", "expected a list");
+    for (size_t i = 0; i < d.size(); ++i)
+      s.distractors.push_back(place(d[i], "distractors[" + std::to_string(i) + "]"));
+  }
+  try {
+    s.validate(lib);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(origin, "scene", e.what());
+  }
+  return s;
+}
+
+Scene loadSceneFile(const std::string& path, const ObjectLibrary& lib) {
+  const YAML::Node root = parseYamlFile(path);  // for the file error
+  return loadSceneString(YAML::Dump(root), lib, path);
+}
+
+Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_t seed) {
+  Scene s;
+  s.grid = spec.grid;
+  s.seed = seed;
+  s.agent_start = spec.agent_start;
+  Rng rng(seed);
+  std::vector<bool> occupied(s.grid.numCells(), false);
+  for (int i = 0; i < spec.num_obstacles; ++i) {
+    for (int tries = 0; tries < 100; ++tries) {
+      const Cell2 c{static_cast<int>(rng.uniformInt(s.grid.width)),
+                    static_cast<int>(rng.uniformInt(s.grid.height))};
+      if (occupied[s.grid.index(c)] || c == s.agent_start) continue;
+      occupied[s.grid.index(c)] = true;
+      s.obstacles.push_back(c);
+      break;
+    }
+  }
+  if (!randomPlacement(lib.get(spec.object), spec.placement, s.grid, occupied, rng, &s.target))
+    throw std::runtime_error("random scene: no free pose for '" + spec.object + "'");
+  markOccupied(s.target, lib, s.grid, &occupied);
+  for (const std::string& name : spec.distractor_objects) {
+    PlacedObject d;
+    if (!randomPlacement(lib.get(name), PlacementSet::kAny, s.grid, occupied, rng, &d))
+      throw std::runtime_error("random scene: no free pose for distractor '" + name + "'");
+    markOccupied(d, lib, s.grid, &occupied);
+    s.distractors.push_back(d);
+  }
+  s.validate(lib);
+  return s;
+}
+
+}  // namespace ape

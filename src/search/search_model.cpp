@@ -1,0 +1,285 @@
+#include "active_pose_estimation/search/search_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "active_pose_estimation/core/camera.h"
+
+namespace ape {
+
+const char* actionName(int action) {
+  switch (action) {
+    case kNorth: return "NORTH";
+    case kEast: return "EAST";
+    case kSouth: return "SOUTH";
+    case kWest: return "WEST";
+  }
+  return "NONE";
+}
+
+int actionFromName(const std::string& name) {
+  for (int a = 0; a < kNumMoves; ++a)
+    if (name == actionName(a)) return a;
+  return -1;
+}
+
+Cell2 moveCell(Cell2 c, int action) {
+  switch (action) {
+    case kNorth: return {c.x, c.y + 1};
+    case kEast: return {c.x + 1, c.y};
+    case kSouth: return {c.x, c.y - 1};
+    case kWest: return {c.x - 1, c.y};
+  }
+  return c;
+}
+
+SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, Cell2 agent_start,
+                         const std::vector<Cell2>& known_blocked)
+    : options_(options), poses_(poses), num_cells_(options.grid.numCells()) {
+  options_.validate();
+  if (!poses_ || poses_->size() == 0) throw std::invalid_argument("search model: no pose space");
+  if (!options_.grid.contains(agent_start))
+    throw std::invalid_argument("search model: agent_start is off the grid");
+  const GridSpec& g = options_.grid;
+  neighbour_.assign(num_cells_ * 4, -1);
+  footprint_.resize(num_cells_);
+  footprint_cells_.resize(num_cells_);
+  for (int i = 0; i < num_cells_; ++i) {
+    const Cell2 c = g.cell2(i);
+    for (int a = 0; a < 4; ++a) {
+      const Cell2 n = moveCell(c, a);
+      if (g.contains(n)) neighbour_[i * 4 + a] = g.index(n);
+    }
+    const auto pose = cameraPoseOverCell(g, c, options_.camera.height_m);
+    footprint_cells_[i] = visibleCells(g, pose, options_.camera.intrinsics);
+    for (int v : footprint_cells_[i]) footprint_[i].set(v);
+  }
+  const double e = options_.error.cell_flip_probability;
+  const double e_other = e / (options_.error.num_classes - 1);
+  const double tiny = 1e-300;  // e = 0: an exact model; mismatches are impossible (-inf)
+  log_miss_ = std::log(std::max(e, tiny)) - std::log(1.0 - e);
+  log_false_ = std::log(std::max(e_other, tiny)) - std::log(1.0 - e_other);
+  log_binary_ = std::log(std::max(e, tiny)) - std::log(1.0 - e);
+  if (e == 0.0) log_miss_ = log_false_ = log_binary_ = -std::numeric_limits<double>::infinity();
+
+  map_ = Grid2D(g.width, g.height, CellValue::kCandidate);
+  agent_ = g.index(agent_start);
+  for (const Cell2& b : known_blocked) {
+    if (!g.contains(b)) continue;
+    map_.at(b) = CellValue::kBlocked;
+    blocked_.set(g.index(b));
+  }
+  known_ = blocked_;
+  known_nonobject_ = blocked_;
+}
+
+pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng&) const {
+  const int nb = neighbour_[s.agent * 4 + action];
+  const CellMask& fp = footprint_[nb];
+  const CellMask& obj = (*poses_)[s.hypothesis].footprint;
+  int n_new = 0, n_disc = 0;
+  next->hypothesis = s.hypothesis;
+  next->agent = nb;
+  for (int k = 0; k < CellMask::kWords; ++k) {
+    const uint64_t fresh = fp.words[k] & ~known_.words[k] & ~s.seen.words[k];
+    n_new += __builtin_popcountll(fresh);
+    n_disc += __builtin_popcountll(fresh & obj.words[k]);
+    next->seen.words[k] = s.seen.words[k] | fp.words[k];
+  }
+  const SearchRewards& R = options_.rewards;
+  pomcp::StepResult r;
+  r.reward = R.action + R.exploration * n_new + R.discovery * n_disc;
+  if (n_new == 0) r.reward += R.reobserve;
+  if (options_.observation == ObservationKind::kGrid) {
+    uint64_t miss = 0;
+    for (int k = 0; k < CellMask::kWords; ++k)
+      miss |= obj.words[k] & ~(next->seen.words[k] | known_object_.words[k]);
+    r.terminal = miss == 0;
+    r.observation_key = (obj & fp).hash();
+  } else {
+    r.terminal = obj.subsetOf(fp);
+    r.observation_key = obj.intersects(fp) ? 1 : 2;
+  }
+  if (r.terminal) r.reward += R.terminal;
+  return r;
+}
+
+int SearchModel::rolloutAction(const State& s, Rng& rng) const {
+  if (options_.preferred_rollout && rng.bernoulli(0.5)) {
+    // Head for an object cell of the hypothesis that is not yet observed as object.
+    const CellMask& obj = (*poses_)[s.hypothesis].footprint;
+    const CellMask todo = andNot(obj, s.seen | known_object_);
+    int target = -1;
+    todo.forEach([&](int i) {
+      if (target < 0) target = i;
+    });
+    if (target >= 0) {
+      const Cell2 a = options_.grid.cell2(s.agent), t = options_.grid.cell2(target);
+      const int dx = t.x - a.x, dy = t.y - a.y;
+      int act = -1;
+      if (std::abs(dx) >= std::abs(dy) && dx != 0) act = dx > 0 ? kEast : kWest;
+      else if (dy != 0) act = dy > 0 ? kNorth : kSouth;
+      if (act >= 0 && isLegal(s, act)) return act;
+    }
+  }
+  int legal[4], n = 0;
+  for (int a = 0; a < 4; ++a)
+    if (neighbour_[s.agent * 4 + a] >= 0) legal[n++] = a;
+  if (n == 0) return -1;
+  return legal[rng.uniformInt(n)];
+}
+
+namespace {
+// The observed cells and those reported as the target, as masks.
+void observationMasks(const SearchObservation& o, CellMask* seen, CellMask* object) {
+  for (size_t i = 0; i < o.cells.size(); ++i) {
+    seen->set(o.cells[i]);
+    if (o.values[i] == CellValue::kObject) object->set(o.cells[i]);
+  }
+}
+}  // namespace
+
+double SearchModel::mismatchLogRatio(int missed_object, int false_object) const {
+  double lr = 0.0;
+  if (missed_object) lr += missed_object * log_miss_;
+  if (false_object) lr += false_object * log_false_;
+  return lr;
+}
+
+double SearchModel::observationLogLikelihood(const State& s, int action, const Observation& o) const {
+  int agent = s.agent;
+  if (action >= 0 && neighbour_[agent * 4 + action] >= 0) agent = neighbour_[agent * 4 + action];
+  const CellMask& obj = (*poses_)[s.hypothesis].footprint;
+  if (o.kind == ObservationKind::kBinary) {
+    return obj.intersects(footprint_[agent]) == o.target_seen ? 0.0 : log_binary_;
+  }
+  CellMask seen, object;
+  observationMasks(o, &seen, &object);
+  const CellMask predicted = obj & seen;
+  return mismatchLogRatio(andNot(predicted, object).count(), andNot(object, predicted).count());
+}
+
+uint64_t SearchModel::observationKey(const Observation& o) const {
+  if (o.kind == ObservationKind::kBinary) return o.target_seen ? 1 : 2;
+  CellMask seen, object;
+  observationMasks(o, &seen, &object);
+  return object.hash();
+}
+
+void SearchModel::commit(int action, const Observation& o) {
+  if (o.cells.size() != o.values.size())
+    throw std::invalid_argument("search observation: cells and values differ in length");
+  if (action >= 0 && neighbour_[agent_ * 4 + action] >= 0) agent_ = neighbour_[agent_ * 4 + action];
+  const CellMask& fp = footprint_[agent_];
+  if (o.kind == ObservationKind::kBinary) {
+    views_.push_back(View{fp, o.target_seen});
+    known_ |= fp;
+    if (!o.target_seen) {
+      fp.forEach([&](int i) {
+        if (!blocked_.test(i)) {
+          map_[i] = CellValue::kEmpty;
+          known_nonobject_.set(i);
+        }
+      });
+    }
+    return;
+  }
+  for (size_t i = 0; i < o.cells.size(); ++i) {
+    const int c = o.cells[i];
+    if (c < 0 || c >= num_cells_)
+      throw std::invalid_argument("search observation: cell index " + std::to_string(c) +
+                                  " is off the grid");
+    if (blocked_.test(c)) continue;  // obstacles are known
+    CellValue v = o.values[i];
+    if (v == CellValue::kCandidate) continue;  // "not decided" leaves the cell as it was
+    map_[c] = v;
+    known_.set(c);
+    if (v == CellValue::kObject) {
+      known_object_.set(c);
+      known_nonobject_.reset(c);
+    } else {
+      known_object_.reset(c);
+      known_nonobject_.set(c);
+    }
+  }
+}
+
+SearchModel::State SearchModel::rebase(const State& s) const {
+  State r;
+  r.hypothesis = s.hypothesis;
+  r.agent = agent_;
+  return r;
+}
+
+std::vector<double> SearchModel::hypothesisLogLikelihoods() const {
+  std::vector<double> ll(poses_->size(), 0.0);
+  for (int h = 0; h < poses_->size(); ++h) {
+    const CellMask& obj = (*poses_)[h].footprint;
+    if (options_.observation == ObservationKind::kBinary) {
+      int wrong = 0;
+      for (const View& v : views_) wrong += obj.intersects(v.footprint) != v.target_seen;
+      ll[h] = wrong ? wrong * log_binary_ : 0.0;
+    } else {
+      ll[h] = mismatchLogRatio((obj & known_nonobject_).count(), andNot(known_object_, obj).count());
+    }
+  }
+  return ll;
+}
+
+void SearchModel::sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const {
+  if (n <= 0) return;
+  const std::vector<double> ll = hypothesisLogLikelihoods();
+  double best = -std::numeric_limits<double>::infinity();
+  for (double x : ll) best = std::max(best, x);
+  std::vector<double> cdf(ll.size());
+  double acc = 0.0;
+  for (size_t i = 0; i < ll.size(); ++i) {
+    // Relative to the best hypothesis, so some hypothesis always has weight 1.
+    acc += std::isfinite(best) ? std::exp(ll[i] - best) : 1.0;
+    cdf[i] = acc;
+  }
+  for (int k = 0; k < n; ++k) {
+    const double u = rng.uniform01() * acc;
+    const size_t i = std::min<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin(),
+                                      cdf.size() - 1);
+    State s;
+    s.hypothesis = static_cast<int32_t>(i);
+    s.agent = agent_;
+    out->push_back(s);
+  }
+}
+
+SearchModel::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) const {
+  BeliefSummary out;
+  std::unordered_map<uint64_t, std::pair<double, int>> by_footprint;
+  for (size_t i = 0; i < belief.particles.size(); ++i) {
+    const int h = belief.particles[i].hypothesis;
+    auto& e = by_footprint[(*poses_)[h].footprint.hash()];
+    e.first += belief.weights[i];
+    e.second = h;
+  }
+  out.distinct_footprints = static_cast<int>(by_footprint.size());
+  for (const auto& kv : by_footprint) {
+    const double p = kv.second.first;
+    if (p > 0) out.entropy_bits -= p * std::log2(p);
+    if (p > out.top_share) {
+      out.top_share = p;
+      out.top_hypothesis = kv.second.second;
+    }
+  }
+  if (out.top_hypothesis < 0) return out;
+  out.top_footprint = (*poses_)[out.top_hypothesis].footprint;
+  if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
+  if (options_.observation == ObservationKind::kGrid) {
+    out.terminal = out.top_footprint.subsetOf(known_object_);
+  } else {
+    out.terminal = !views_.empty() && views_.back().target_seen &&
+                   out.top_footprint.subsetOf(views_.back().footprint);
+  }
+  return out;
+}
+
+}  // namespace ape

@@ -1,0 +1,104 @@
+// ape_experiment: headless episodes of the hierarchy (SPEC §6). No ROS master needed.
+//
+//   ape_experiment --objects config/objects.yaml --episodes 100 --observation binary
+//
+// One CSV row per episode (--csv), progress on stderr, and the JSON summary as the last line
+// of stdout.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "experiment.h"
+
+namespace {
+
+std::string cellsToString(const std::vector<ape::Cell2>& cells) {
+  std::string s;
+  for (const auto& c : cells)
+    s += (s.empty() ? "" : " ") + std::string("(") + std::to_string(c.x) + "," +
+         std::to_string(c.y) + ")";
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Headless episodes of hierarchical active pose estimation (Hellwig et al.)"};
+  ape::ExperimentConfig cfg;
+  std::string config_file, objects_file = APE_DEFAULT_OBJECTS, csv_file, observation = "grid",
+              placement = "flat", shard = "0/1";
+  int n_sim = -1, particles = -1;
+  double time_budget_ms = -1;
+  app.add_option("--world", cfg.world, "grid | bullet")->capture_default_str();
+  app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
+  app.add_option("--observation", observation, "grid | binary")->capture_default_str();
+  app.add_option("--objects", objects_file, "object library YAML")->capture_default_str();
+  app.add_option("--object", cfg.objects, "object name (repeatable; default: every object)");
+  app.add_option("--placement", placement, "flat | upright | any")->capture_default_str();
+  app.add_option("--scene", cfg.scene_file, "scene YAML instead of random scenes");
+  app.add_option("--distractors", cfg.distractors, "random distractor objects per scene")
+      ->capture_default_str();
+  app.add_option("--n-sim", n_sim, "simulations per planning step (default: config)");
+  app.add_option("--particles", particles, "particles K (default: config)");
+  app.add_option("--time-budget-ms", time_budget_ms, "plan for this long instead of N_sim");
+  app.add_option("--episodes", cfg.episodes, "episodes per object")->capture_default_str();
+  app.add_option("--seed", cfg.seed, "master seed; episodes derive theirs from it")
+      ->capture_default_str();
+  app.add_option("--shard", shard, "i/n: run the i-th of n disjoint parts")->capture_default_str();
+  app.add_option("--csv", csv_file, "write one row per episode here");
+  app.add_option("--config", config_file, "search options YAML (config/search.yaml)");
+  app.add_flag("--verbose,-v", cfg.verbose, "print every step of every episode");
+  CLI11_PARSE(app, argc, argv);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);
+    cfg.search = config_file.empty() ? ape::SearchOptions{}
+                                     : ape::loadSearchOptionsFile(config_file);
+    if (config_file.empty()) cfg.search.camera = ape::referenceCamera(cfg.search.grid);
+    cfg.search.observation = ape::observationKindFromString(observation);
+    cfg.search.placement = ape::placementSetFromString(placement);
+    if (n_sim > 0) cfg.search.planner.num_simulations = n_sim;
+    if (particles > 0) cfg.search.planner.num_particles = particles;
+    if (time_budget_ms > 0) cfg.search.planner.time_budget_ms = time_budget_ms;
+    if (std::sscanf(shard.c_str(), "%d/%d", &cfg.shard_index, &cfg.shard_count) != 2)
+      throw std::invalid_argument("--shard: expected i/n, got '" + shard + "'");
+
+    std::ofstream csv;
+    if (!csv_file.empty()) {
+      csv.open(csv_file);
+      if (!csv) throw std::runtime_error("--csv: cannot write '" + csv_file + "'");
+      ape::writeCsvHeader(csv);
+    }
+    auto on_step = [&](const ape::EpisodeRecord& r, const ape::SearchStepRecord& s) {
+      if (!cfg.verbose) return;
+      std::fprintf(stderr,
+                   "[%s #%d] step %3d %-5s agent (%2d,%2d)  particles kept %3d (+%d fresh%s)  "
+                   "footprints %3d  top %.2f  entropy %.2f bit  plan %.2f ms\n",
+                   r.object.c_str(), r.index, s.step, ape::actionName(s.action), s.agent.x,
+                   s.agent.y, s.consistent, s.reinvigorated, s.rebuilt ? ", rebuilt" : "",
+                   s.distinct_footprints, s.top_share, s.entropy_bits, s.planning_ms);
+    };
+    auto on_episode = [&](const ape::EpisodeRecord& r) {
+      if (csv) ape::writeCsvRow(csv, cfg, r);
+      std::fprintf(stderr, "episode %d %s: %s in %d steps%s\n", r.index, r.object.c_str(),
+                   r.search.success ? "found" : (r.search.terminal ? "WRONG" : "not found"),
+                   r.search.steps, r.search.error.empty() ? "" : (" (" + r.search.error + ")").c_str());
+      if (cfg.verbose) {
+        std::fprintf(stderr, "  estimate: %s\n  truth:    %s\n",
+                     cellsToString(r.search.estimate).c_str(),
+                     cellsToString(r.search.truth).c_str());
+      }
+    };
+    const auto records = ape::runExperiment(cfg, lib, on_episode, on_step);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << ape::summaryJson(cfg, records, wall) << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "ape_experiment: " << e.what() << std::endl;
+    return 2;
+  }
+  return 0;
+}

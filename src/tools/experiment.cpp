@@ -1,0 +1,175 @@
+#include "experiment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "active_pose_estimation/core/rng.h"
+
+namespace ape {
+
+void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
+  if (cfg.world != "grid")
+    throw std::invalid_argument("--world: '" + cfg.world +
+                                "' is not available yet (the Bullet world comes with the "
+                                "simulator); use 'grid'");
+  if (cfg.phase != "search")
+    throw std::invalid_argument("--phase: '" + cfg.phase +
+                                "' is not available yet (pose estimation is not built); use "
+                                "'search'");
+  for (const auto& o : cfg.objects) lib.get(o);
+  if (cfg.episodes < 1) throw std::invalid_argument("--episodes: must be >= 1");
+  if (cfg.distractors < 0) throw std::invalid_argument("--distractors: must be >= 0");
+  if (cfg.shard_count < 1 || cfg.shard_index < 0 || cfg.shard_index >= cfg.shard_count)
+    throw std::invalid_argument("--shard: expected i/n with 0 <= i < n");
+  cfg.search.validate();
+}
+
+std::vector<EpisodeRecord> runExperiment(
+    const ExperimentConfig& cfg, const ObjectLibrary& lib,
+    const std::function<void(const EpisodeRecord&)>& on_episode,
+    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step) {
+  validate(cfg, lib);
+  std::vector<std::string> objects = cfg.objects.empty() ? lib.names() : cfg.objects;
+  Scene fixed;
+  if (!cfg.scene_file.empty()) {
+    fixed = loadSceneFile(cfg.scene_file, lib);
+    objects = {fixed.target.object};
+  }
+  std::vector<EpisodeRecord> out;
+  int index = 0;
+  for (const std::string& object : objects) {
+    for (int e = 0; e < cfg.episodes; ++e, ++index) {
+      if (index % cfg.shard_count != cfg.shard_index) continue;
+      EpisodeRecord r;
+      r.index = index;
+      r.object = object;
+      r.seed = Rng::derive(cfg.seed, static_cast<uint64_t>(index));
+      if (!cfg.scene_file.empty()) {
+        r.scene = fixed;
+      } else {
+        RandomSceneSpec spec;
+        spec.grid = cfg.search.grid;
+        spec.object = object;
+        spec.placement = cfg.search.placement;
+        Rng pick(Rng::derive(r.seed, 3));
+        const auto names = lib.names();
+        for (int d = 0; d < cfg.distractors; ++d)
+          spec.distractor_objects.push_back(names[pick.uniformInt(names.size())]);
+        r.scene = randomScene(spec, lib, Rng::derive(r.seed, 0));
+      }
+      const auto start = std::chrono::steady_clock::now();
+      GridWorld world(r.scene, lib, cfg.search, Rng::derive(r.seed, 2));
+      std::function<void(const SearchStepRecord&)> step_cb;
+      if (on_step) step_cb = [&](const SearchStepRecord& s) { on_step(r, s); };
+      r.search = runSearchEpisode(cfg.search, lib, r.scene, &world, Rng::derive(r.seed, 1), step_cb);
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (on_episode) on_episode(r);
+      out.push_back(std::move(r));
+    }
+  }
+  return out;
+}
+
+namespace {
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(pos);
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / v.size();
+}
+}  // namespace
+
+Figures summarise(const std::vector<const EpisodeRecord*>& records) {
+  Figures f;
+  f.episodes = static_cast<int>(records.size());
+  if (records.empty()) return f;
+  std::vector<double> plan_ms;
+  int successes = 0;
+  double steps = 0;
+  for (const auto* r : records) {
+    successes += r->search.success;
+    steps += r->search.steps;
+    f.wall_s += r->wall_s;
+    plan_ms.insert(plan_ms.end(), r->search.planning_ms.begin(), r->search.planning_ms.end());
+  }
+  f.success_rate = static_cast<double>(successes) / records.size();
+  f.mean_steps = steps / records.size();
+  f.mean_planning_ms = mean(plan_ms);
+  f.p95_planning_ms = percentile(plan_ms, 0.95);
+  return f;
+}
+
+void writeCsvHeader(std::ostream& out) {
+  out << "episode,object,seed,placement,orientation,anchor_x,anchor_y,world,phase,observation,"
+         "n_sim,particles,steps,terminal,success,estimate_x,estimate_y,estimate_orientation,"
+         "mean_planning_ms,p95_planning_ms,wall_s,error\n";
+}
+
+void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
+  std::vector<const EpisodeRecord*> one{&r};
+  const Figures f = summarise(one);
+  const auto& t = r.scene.target;
+  const bool flat = t.orientation < 4;
+  out << r.index << ',' << r.object << ',' << r.seed << ',' << (flat ? "flat" : "upright") << ','
+      << t.orientation << ',' << t.anchor.x << ',' << t.anchor.y << ',' << cfg.world << ','
+      << cfg.phase << ',' << toString(cfg.search.observation) << ','
+      << cfg.search.planner.num_simulations << ',' << cfg.search.planner.num_particles << ','
+      << r.search.steps << ',' << r.search.terminal << ',' << r.search.success << ','
+      << r.search.estimated_pose.anchor.x << ',' << r.search.estimated_pose.anchor.y << ','
+      << r.search.estimated_pose.orientation << ',' << f.mean_planning_ms << ','
+      << f.p95_planning_ms << ',' << r.wall_s << ',' << '"' << r.search.error << '"' << '\n';
+}
+
+std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
+                        double wall_s) {
+  auto figures = [](const Figures& f) {
+    nlohmann::json j;
+    j["episodes"] = f.episodes;
+    j["success_rate"] = f.success_rate;
+    j["mean_steps"] = f.mean_steps;
+    j["pose_success_rate"] = nullptr;  // the pose phase is not built yet
+    j["mean_planning_ms"] = f.mean_planning_ms;
+    j["p95_planning_ms"] = f.p95_planning_ms;
+    return j;
+  };
+  std::vector<const EpisodeRecord*> all;
+  std::map<std::string, std::vector<const EpisodeRecord*>> per;
+  std::vector<std::string> order;
+  for (const auto& r : records) {
+    all.push_back(&r);
+    if (!per.count(r.object)) order.push_back(r.object);
+    per[r.object].push_back(&r);
+  }
+  nlohmann::json j = figures(summarise(all));
+  j["wall_s"] = wall_s;
+  nlohmann::json po = nlohmann::json::object();
+  for (const auto& name : order) {
+    nlohmann::json f = figures(summarise(per[name]));
+    double w = 0;
+    for (const auto* r : per[name]) w += r->wall_s;
+    f["wall_s"] = w;
+    po[name] = f;
+  }
+  j["per_object"] = po;
+  j["world"] = cfg.world;
+  j["phase"] = cfg.phase;
+  j["observation"] = toString(cfg.search.observation);
+  j["n_sim"] = cfg.search.planner.num_simulations;
+  j["particles"] = cfg.search.planner.num_particles;
+  j["seed"] = cfg.seed;
+  j["shard"] = std::to_string(cfg.shard_index) + "/" + std::to_string(cfg.shard_count);
+  return j.dump();
+}
+
+}  // namespace ape

@@ -1,0 +1,64 @@
+// The headless experiment of SPEC §6: episodes over objects and seeds, CSV rows, JSON summary.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/search/search_episode.h"
+
+namespace ape {
+
+struct ExperimentConfig {
+  std::string world = "grid";     // grid | bullet
+  std::string phase = "search";   // search | search+pose
+  std::vector<std::string> objects;  // in turn; empty = every object of the library
+  std::string scene_file;         // instead of random scenes
+  int distractors = 0;
+  int episodes = 100;             // per object
+  uint64_t seed = 1;
+  int shard_index = 0;
+  int shard_count = 1;
+  bool verbose = false;           // print every step
+  SearchOptions search;
+};
+
+struct EpisodeRecord {
+  int index = 0;  // in the unsharded episode list
+  std::string object;
+  uint64_t seed = 0;
+  Scene scene;
+  SearchResult search;
+  double wall_s = 0.0;
+};
+
+struct Figures {
+  int episodes = 0;
+  double success_rate = 0.0;
+  double mean_steps = 0.0;
+  double mean_planning_ms = 0.0;
+  double p95_planning_ms = 0.0;
+  double wall_s = 0.0;
+};
+
+// Throws std::invalid_argument on a bad configuration.
+void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib);
+
+// Runs this shard's episodes in order; calls on_episode after each.
+std::vector<EpisodeRecord> runExperiment(
+    const ExperimentConfig& cfg, const ObjectLibrary& lib,
+    const std::function<void(const EpisodeRecord&)>& on_episode,
+    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step = {});
+
+Figures summarise(const std::vector<const EpisodeRecord*>& records);
+
+void writeCsvHeader(std::ostream& out);
+void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r);
+// The one-line JSON summary (SPEC §6).
+std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
+                        double wall_s);
+
+}  // namespace ape

@@ -1,0 +1,107 @@
+// The planner on whole episodes: it finds each shipped letter, its belief concentrates on the
+// truth, and the same seed gives the same episode.
+#include <gtest/gtest.h>
+
+#include "active_pose_estimation/search/search_episode.h"
+
+namespace ape {
+namespace {
+
+const std::string kConfig = std::string(APE_SOURCE_DIR) + "/config";
+
+struct Trace {
+  std::vector<int> actions;
+  std::vector<double> top_share;
+  int reused = 0;
+};
+
+SearchResult run(const SearchOptions& o, const ObjectLibrary& lib, const Scene& scene,
+                 uint64_t seed, Trace* trace = nullptr) {
+  GridWorld world(scene, lib, o, seed + 100);
+  return runSearchEpisode(o, lib, scene, &world, seed, [&](const SearchStepRecord& r) {
+    if (!trace) return;
+    trace->actions.push_back(r.action);
+    trace->top_share.push_back(r.top_share);
+  });
+}
+
+TEST(Planner, FindsEveryShippedLetterInAFixedScene) {
+  const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  for (const auto& name : lib.names()) {
+    // The same fixed pose for every letter: anchor (11, 9), a quarter turn, out of the first view.
+    Scene scene;
+    scene.target = PlacedObject{name, 1, Cell2{11, 9}};
+    ASSERT_NO_THROW(scene.validate(lib)) << name;
+    Trace t;
+    const SearchResult r = run(o, lib, scene, 5, &t);
+    EXPECT_TRUE(r.terminal) << name << " not found in " << r.steps << " steps";
+    EXPECT_TRUE(r.success) << name;
+    EXPECT_EQ(r.estimate, r.truth) << name;
+    // The belief concentrated: at the end one footprint (the true one) holds >= 90 %.
+    ASSERT_FALSE(t.top_share.empty());
+    EXPECT_GE(t.top_share.back(), 0.9) << name;
+    EXPECT_LT(t.top_share.front(), 0.2) << name << ": the first view should leave the pose open";
+    EXPECT_LE(r.steps, o.max_steps);
+  }
+}
+
+TEST(Planner, FindsTheTargetAmongDistractorsAndObstacles) {
+  const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  const Scene scene = loadSceneFile(kConfig + "/scenes/distractors.yaml", lib);
+  const SearchResult r = run(o, lib, scene, 3);
+  EXPECT_TRUE(r.success) << "steps " << r.steps;
+}
+
+TEST(Planner, BinaryObservationsAlsoFindTheObject) {
+  const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  o.observation = ObservationKind::kBinary;
+  Scene scene;
+  scene.target = PlacedObject{"L", 0, Cell2{6, 5}};
+  const SearchResult r = run(o, lib, scene, 2);
+  EXPECT_TRUE(r.success) << "steps " << r.steps;
+}
+
+TEST(Planner, SameSeedSameEpisode) {
+  const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  Scene scene;
+  scene.target = PlacedObject{"T", 2, Cell2{12, 4}};
+  Trace a, b, c;
+  const auto ra = run(o, lib, scene, 42, &a);
+  const auto rb = run(o, lib, scene, 42, &b);
+  run(o, lib, scene, 43, &c);
+  EXPECT_EQ(a.actions, b.actions);
+  EXPECT_EQ(a.top_share, b.top_share);
+  EXPECT_EQ(ra.steps, rb.steps);
+  EXPECT_NE(a.actions, c.actions) << "another seed should give another episode";
+}
+
+TEST(Planner, TreeReuseAndTimeBudget) {
+  const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  Scene scene;
+  scene.target = PlacedObject{"I", 0, Cell2{8, 8}};
+  const PoseSpace poses(lib.get("I"), o.placement, o.grid, {});
+  SearchModel model(o, &poses, Cell2{0, 0});
+  o.planner.time_budget_ms = 2.0;
+  SearchPlanner planner(&model, o.planner);
+  planner.initialiseBelief();
+  GridWorld world(scene, lib, o, 1);
+  planner.update(-1, world.observe(ObservationKind::kGrid));
+  int reused = 0;
+  for (int i = 0; i < 5; ++i) {
+    const int a = planner.plan();
+    EXPECT_GT(planner.lastPlanStats().simulations, 10);
+    EXPECT_GE(planner.lastPlanStats().elapsed_ms, 2.0);
+    std::string err;
+    ASSERT_TRUE(world.move(a, &err)) << err;
+    reused += planner.update(a, world.observe(ObservationKind::kGrid)).tree_reused;
+  }
+  EXPECT_GT(reused, 0) << "an empty view is predicted by most particles: its subtree exists";
+}
+
+}  // namespace
+}  // namespace ape

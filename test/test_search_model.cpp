@@ -1,0 +1,190 @@
+// The 2D search model: footprints, generative step, rewards, belief update, re-invigoration.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "active_pose_estimation/search/search_episode.h"
+
+namespace ape {
+namespace {
+
+ObjectLibrary lib() {
+  return ObjectLibrary::loadString(
+      "objects:\n  - {name: L, glyph: ['#.', '#.', '##']}\n  - {name: I, glyph: ['#', '#', '#']}\n");
+}
+
+struct World2D {
+  ObjectLibrary objects = lib();
+  SearchOptions options;
+  PoseSpace poses;
+  std::unique_ptr<SearchModel> model;
+  explicit World2D(double flip = 0.03, std::vector<Cell2> blocked = {}, std::string object = "L") {
+    options.error.cell_flip_probability = flip;
+    poses = PoseSpace(objects.get(object), PlacementSet::kFlat, options.grid, blocked);
+    model = std::make_unique<SearchModel>(options, &poses, Cell2{0, 0}, blocked);
+  }
+  int find(Cell2 anchor, int orientation) const {
+    for (int i = 0; i < poses.size(); ++i)
+      if (poses[i].pose.anchor == anchor && poses[i].pose.orientation == orientation) return i;
+    return -1;
+  }
+  SearchObservation truthObservation(const Scene& scene, int agent_index) const {
+    SearchOptions noiseless = options;
+    noiseless.error.cell_flip_probability = 0.0;
+    GridWorld w(scene, objects, noiseless, 1);
+    std::string err;
+    const Cell2 target = options.grid.cell2(agent_index);
+    while (w.agentCell().x < target.x) w.move(kEast, &err);
+    while (w.agentCell().y < target.y) w.move(kNorth, &err);
+    return w.observe(ObservationKind::kGrid);
+  }
+};
+
+TEST(SearchModel, FootprintsAndLegalMoves) {
+  World2D s;
+  const GridSpec& g = s.options.grid;
+  EXPECT_EQ(s.model->footprint(g.index(Cell2{0, 0})).count(), 9);
+  EXPECT_EQ(s.model->footprint(g.index(Cell2{10, 10})).count(), 25);
+  EXPECT_EQ(s.model->footprint(g.index(Cell2{19, 10})).count(), 15);
+  SearchState st;
+  st.agent = g.index(Cell2{0, 0});
+  EXPECT_TRUE(s.model->isLegal(st, kNorth));
+  EXPECT_TRUE(s.model->isLegal(st, kEast));
+  EXPECT_FALSE(s.model->isLegal(st, kSouth));
+  EXPECT_FALSE(s.model->isLegal(st, kWest));
+  // Flat L: 4 orientations, each 2 x 3 or 3 x 2 -> 4 * 18 * 19 anchors.
+  EXPECT_EQ(s.poses.size(), 4 * 18 * 19);
+  World2D blocked(0.03, {Cell2{5, 5}});
+  EXPECT_LT(blocked.poses.size(), s.poses.size());
+  for (const auto& p : blocked.poses.poses()) EXPECT_FALSE(p.footprint.test(g.index(Cell2{5, 5})));
+}
+
+TEST(SearchModel, GenerativeStepRewardsAndTerminal) {
+  World2D s;
+  const GridSpec& g = s.options.grid;
+  Rng rng(1);
+  // After the first real view from (0, 0) (cells x, y in 0..2, nothing there) ...
+  Scene empty_scene;
+  empty_scene.target = PlacedObject{"L", 0, Cell2{15, 15}};
+  s.model->commit(-1, s.truthObservation(empty_scene, g.index(Cell2{0, 0})));
+  // ... a hypothesis with a cell at (3, 1): L at anchor (3, 1) orientation 0 has (3,1),(4,1),(3,2),(3,3).
+  const int h = s.find(Cell2{3, 1}, 0);
+  ASSERT_GE(h, 0);
+  SearchState st = s.model->rebase(SearchState{h, 0, {}});
+  SearchState next;
+  // EAST to (1, 0): new column x = 3, y = 0..2 (3 cells), of which (3,1), (3,2) are the object.
+  auto r = s.model->step(st, kEast, &next, rng);
+  EXPECT_DOUBLE_EQ(r.reward, -1.0 + 3 * 1.0 + 2 * 5.0);
+  EXPECT_FALSE(r.terminal);
+  EXPECT_EQ(next.agent, g.index(Cell2{1, 0}));
+  // WEST back: nothing new -> P_action + P_re-observe.
+  SearchState back;
+  r = s.model->step(next, kWest, &back, rng);
+  EXPECT_DOUBLE_EQ(r.reward, -1.0 - 2.0);
+  // Walk until all four cells are seen: NORTH to (1,1) sees y = 3 -> (3,3) seen, (4,1) not yet
+  // (x = 4 needs the agent at x >= 2).
+  SearchState a, b;
+  s.model->step(next, kNorth, &a, rng);
+  r = s.model->step(a, kEast, &b, rng);  // agent (2,1): x 0..4 -> (4,1) seen
+  EXPECT_TRUE(r.terminal);
+  EXPECT_DOUBLE_EQ(r.reward, -1.0 + 4 * 1.0 + 1 * 5.0 + 100.0);  // column x = 4, y 0..3
+}
+
+TEST(SearchModel, BeliefUpdateKeepsExactlyTheConsistentStates) {
+  World2D s(0.0);  // an exact error model: a mismatch is impossible
+  const GridSpec& g = s.options.grid;
+  // Truth: an L that the first view sees partly: anchor (1, 2) orientation 0 -> (1,2),(2,2),(1,3),(1,4).
+  Scene scene;
+  scene.target = PlacedObject{"L", 0, Cell2{1, 2}};
+  const SearchObservation o = s.truthObservation(scene, g.index(Cell2{0, 0}));
+  pomcp::PlannerOptions po;
+  po.num_particles = s.poses.size();
+  po.reinvigoration_fraction = 0.0;
+  SearchPlanner planner(s.model.get(), po);
+  pomcp::Belief<SearchState> all;
+  for (int i = 0; i < s.poses.size(); ++i) all.particles.push_back(SearchState{i, 0, {}});
+  planner.setBelief(all);
+  const auto stats = planner.update(-1, o);
+  EXPECT_FALSE(stats.rebuilt);
+  // The consistent set, by brute force: cells of the view that are object == hypothesis cells in view.
+  CellMask view, seen_object;
+  for (size_t i = 0; i < o.cells.size(); ++i) {
+    view.set(o.cells[i]);
+    if (o.values[i] == CellValue::kObject) seen_object.set(o.cells[i]);
+  }
+  std::set<int> expected;
+  for (int i = 0; i < s.poses.size(); ++i)
+    if ((s.poses[i].footprint & view) == seen_object) expected.insert(i);
+  std::set<int> kept;
+  for (const auto& p : planner.belief().particles) kept.insert(p.hypothesis);
+  EXPECT_EQ(kept, expected);
+  EXPECT_EQ(stats.consistent, static_cast<int>(expected.size()));
+  EXPECT_TRUE(expected.count(s.find(Cell2{1, 2}, 0)));
+}
+
+TEST(SearchModel, NoisyObservationKeepsTheTrueStateOnAFlippedCell) {
+  // With 3 % flips, an exact match over 25 cells would reject the truth on about half the
+  // steps; the likelihood weighting keeps it, just less weighted than a perfect match.
+  World2D s(0.03);
+  const GridSpec& g = s.options.grid;
+  Scene scene;
+  scene.target = PlacedObject{"L", 0, Cell2{1, 2}};
+  SearchObservation o = s.truthObservation(scene, g.index(Cell2{0, 0}));
+  // Flip one empty cell of the view to object.
+  for (size_t i = 0; i < o.cells.size(); ++i)
+    if (o.values[i] == CellValue::kEmpty) {
+      o.values[i] = CellValue::kObject;
+      break;
+    }
+  const SearchState truth{s.find(Cell2{1, 2}, 0), g.index(Cell2{0, 0}), {}};
+  const double lr = s.model->observationLogLikelihood(truth, -1, o);
+  EXPECT_LT(lr, 0.0);
+  EXPECT_GT(lr, -6.9);  // above the rebuild threshold
+  const SearchState far{s.find(Cell2{10, 10}, 0), g.index(Cell2{0, 0}), {}};
+  EXPECT_LT(s.model->observationLogLikelihood(far, -1, o), lr);  // misses 3 seen cells
+}
+
+TEST(SearchModel, ReinvigoratesWhenEveryParticleDies) {
+  World2D s(0.0);
+  const GridSpec& g = s.options.grid;
+  Scene scene;
+  scene.target = PlacedObject{"L", 0, Cell2{1, 0}};
+  const SearchObservation o = s.truthObservation(scene, g.index(Cell2{0, 0}));
+  pomcp::PlannerOptions po;
+  po.num_particles = 50;
+  po.reinvigoration_fraction = 0.0;
+  SearchPlanner planner(s.model.get(), po);
+  // Every particle believes in an L far away: the observation is impossible for all of them.
+  pomcp::Belief<SearchState> wrong;
+  wrong.particles.assign(50, SearchState{s.find(Cell2{15, 15}, 0), 0, {}});
+  planner.setBelief(wrong);
+  const auto stats = planner.update(-1, o);
+  EXPECT_TRUE(stats.rebuilt);
+  EXPECT_EQ(stats.consistent, 0);
+  ASSERT_EQ(planner.belief().particles.size(), 50u);
+  double wsum = 0;
+  for (double w : planner.belief().weights) wsum += w;
+  EXPECT_NEAR(wsum, 1.0, 1e-9);
+  // Every new particle agrees with the map: its cells in the first view are the seen object cells.
+  for (const auto& p : planner.belief().particles) {
+    EXPECT_EQ(s.model->observationLogLikelihood(p, -1, o), 0.0);
+  }
+  // The planner can plan from the rebuilt belief.
+  EXPECT_GE(planner.plan(), 0);
+}
+
+TEST(SearchModel, BinaryObservationLikelihood) {
+  World2D s(0.03);
+  const GridSpec& g = s.options.grid;
+  SearchObservation seen;
+  seen.kind = ObservationKind::kBinary;
+  seen.target_seen = true;
+  const SearchState near{s.find(Cell2{1, 1}, 0), g.index(Cell2{0, 0}), {}};
+  const SearchState far{s.find(Cell2{10, 10}, 0), g.index(Cell2{0, 0}), {}};
+  EXPECT_EQ(s.model->observationLogLikelihood(near, -1, seen), 0.0);
+  EXPECT_NEAR(s.model->observationLogLikelihood(far, -1, seen), std::log(0.03 / 0.97), 1e-12);
+  EXPECT_NE(s.model->observationKey(seen), 0u);
+}
+
+}  // namespace
+}  // namespace ape
