@@ -33,7 +33,8 @@ planner:               # POMCP (Silver & Veness 2010)
   num_simulations: 200          # N_sim per step (when time_budget_ms is 0)
   time_budget_ms: 0.0           # > 0: plan for this long instead
   num_particles: 200            # K
-  discount: 0.95
+  discount: 0.90                # 0.95 in the paper's reference; 0.90 commits to the nearer
+                                # of two belief clusters instead of dithering between them
   max_depth: 30
   exploration_constant: 10.0    # UCB1 c
   reuse_tree: true              # keep the subtree of the real action and observation
@@ -42,6 +43,8 @@ planner:               # POMCP (Silver & Veness 2010)
   seed: 1                       # planner seed (tools derive per-episode seeds from theirs)
 
 search:
-  preferred_rollout: false      # false: uniformly random rollouts; true: head for the object
+  rollout_policy: towards_hypothesis  # random (the paper's) | greedy_exploration | towards_hypothesis
+  rollout_greedy_probability: 1.0     # share of rollout moves the non-random policies choose
   terminal_belief_share: 0.9    # stop when one footprint holds this share and is all observed
+  terminal_confirmations: 2     # views in a row that must see a cell as object to count it found
   max_steps: 100                # budget of real steps

@@ -38,7 +38,10 @@ TEST(ConfigFiles, SearchOptionsMatchTheReferenceScenario) {
   EXPECT_EQ(o.grid.levels, 5);
   EXPECT_EQ(o.planner.num_simulations, 200);
   EXPECT_EQ(o.planner.num_particles, 200);
-  EXPECT_DOUBLE_EQ(o.planner.discount, 0.95);
+  EXPECT_DOUBLE_EQ(o.planner.discount, 0.90);
+  const SearchOptions paper = loadSearchOptionsFile(kConfig + "/search_paper.yaml");
+  EXPECT_DOUBLE_EQ(paper.planner.discount, 0.95);
+  EXPECT_EQ(paper.rollout_policy, RolloutPolicy::kRandom);
   EXPECT_EQ(o.planner.max_depth, 30);
   EXPECT_DOUBLE_EQ(o.planner.exploration_constant, 10.0);
   EXPECT_NEAR(o.camera.intrinsics.fx, 128.0, 1e-3);

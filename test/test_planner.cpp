@@ -54,14 +54,37 @@ TEST(Planner, FindsTheTargetAmongDistractorsAndObstacles) {
   EXPECT_TRUE(r.success) << "steps " << r.steps;
 }
 
-TEST(Planner, BinaryObservationsAlsoFindTheObject) {
+TEST(Planner, BinaryObservationsConcentrateTheBeliefAroundTheObject) {
+  // One bit per image says little about which cells are the object, but the belief must
+  // still move onto the object: after the budget, most of it overlaps the true footprint.
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
   SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
   o.observation = ObservationKind::kBinary;
   Scene scene;
-  scene.target = PlacedObject{"L", 0, Cell2{6, 5}};
-  const SearchResult r = run(o, lib, scene, 2);
-  EXPECT_TRUE(r.success) << "steps " << r.steps;
+  scene.target = PlacedObject{"L", 0, Cell2{9, 8}};
+  const PoseSpace poses(lib.get("L"), o.placement, o.grid, {});
+  SearchModel model(o, &poses, Cell2{0, 0});
+  SearchPlanner planner(&model, o.planner);
+  planner.initialiseBelief();
+  GridWorld world(scene, lib, o, 4);
+  CellMask truth;
+  for (const Cell2& c : scene.target.footprint(lib)) truth.set(o.grid.index(c));
+  auto overlap = [&] {
+    double w = 0;
+    for (size_t i = 0; i < planner.belief().particles.size(); ++i)
+      if (poses[planner.belief().particles[i].hypothesis].footprint.intersects(truth))
+        w += planner.belief().weights[i];
+    return w;
+  };
+  planner.update(-1, world.observe(ObservationKind::kBinary));
+  const double prior = overlap();
+  for (int step = 0; step < 60; ++step) {
+    const int a = planner.plan();
+    ASSERT_TRUE(world.move(a, nullptr));
+    planner.update(a, world.observe(ObservationKind::kBinary));
+  }
+  EXPECT_LT(prior, 0.1);
+  EXPECT_GT(overlap(), 0.5);
 }
 
 TEST(Planner, SameSeedSameEpisode) {

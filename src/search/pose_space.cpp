@@ -24,6 +24,8 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
           if (blocked[i]) ok = false;
           h.footprint.set(i);
         }
+        const Cell2 mid{x + (ori.extent.x - 1) / 2, y + (ori.extent.y - 1) / 2};
+        h.centre = grid.index(mid);
         if (ok) poses_.push_back(h);
       }
     }

@@ -64,6 +64,9 @@ SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary&
     result.estimate = maskCells(summary.top_footprint, opt.grid);
     result.estimated_pose = poses[summary.top_hypothesis].pose;
   }
+  for (const Cell2& c : result.truth)
+    result.truth_cells_seen += model.map().at(c) == CellValue::kObject;
+  result.final_top_share = summary.top_share;
   result.success = result.terminal && result.estimate == result.truth;
   return result;
 }

@@ -74,6 +74,7 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
   }
   known_ = blocked_;
   known_nonobject_ = blocked_;
+  object_streak_.assign(num_cells_, 0);
 }
 
 pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng&) const {
@@ -96,11 +97,14 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
   if (options_.observation == ObservationKind::kGrid) {
     uint64_t miss = 0;
     for (int k = 0; k < CellMask::kWords; ++k)
-      miss |= obj.words[k] & ~(next->seen.words[k] | known_object_.words[k]);
+      miss |= obj.words[k] & ~(next->seen.words[k] | confirmed_object_.words[k]);
     r.terminal = miss == 0;
     r.observation_key = (obj & fp).hash();
   } else {
-    r.terminal = obj.subsetOf(fp);
+    // A binary detector cannot say which cells are the object: the simulated search ends
+    // when the hypothesis is in view and centred under the camera (visual docking), which
+    // makes the planner approach and cross the hypotheses rather than stop at first sight.
+    r.terminal = nb == (*poses_)[s.hypothesis].centre && obj.subsetOf(fp);
     r.observation_key = obj.intersects(fp) ? 1 : 2;
   }
   if (r.terminal) r.reward += R.terminal;
@@ -108,10 +112,29 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
 }
 
 int SearchModel::rolloutAction(const State& s, Rng& rng) const {
-  if (options_.preferred_rollout && rng.bernoulli(0.5)) {
+  int legal[4], n = 0;
+  for (int a = 0; a < 4; ++a)
+    if (neighbour_[s.agent * 4 + a] >= 0) legal[n++] = a;
+  if (n == 0) return -1;
+  if (options_.rollout_policy == RolloutPolicy::kGreedyExploration &&
+      rng.bernoulli(options_.rollout_greedy_probability)) {
+    // The move that observes the most cells new to this simulation; ties broken at random.
+    const CellMask known = known_ | s.seen;
+    int best[4], nb = 0, best_new = -1;
+    for (int k = 0; k < n; ++k) {
+      const int fresh = andNot(footprint_[neighbour_[s.agent * 4 + legal[k]]], known).count();
+      if (fresh > best_new) {
+        best_new = fresh;
+        nb = 0;
+      }
+      if (fresh == best_new) best[nb++] = legal[k];
+    }
+    if (best_new > 0) return best[rng.uniformInt(nb)];
+  } else if (options_.rollout_policy == RolloutPolicy::kTowardsHypothesis &&
+             rng.bernoulli(options_.rollout_greedy_probability)) {
     // Head for an object cell of the hypothesis that is not yet observed as object.
     const CellMask& obj = (*poses_)[s.hypothesis].footprint;
-    const CellMask todo = andNot(obj, s.seen | known_object_);
+    const CellMask todo = andNot(obj, s.seen | confirmed_object_);
     int target = -1;
     todo.forEach([&](int i) {
       if (target < 0) target = i;
@@ -125,10 +148,6 @@ int SearchModel::rolloutAction(const State& s, Rng& rng) const {
       if (act >= 0 && isLegal(s, act)) return act;
     }
   }
-  int legal[4], n = 0;
-  for (int a = 0; a < 4; ++a)
-    if (neighbour_[s.agent * 4 + a] >= 0) legal[n++] = a;
-  if (n == 0) return -1;
   return legal[rng.uniformInt(n)];
 }
 
@@ -200,9 +219,12 @@ void SearchModel::commit(int action, const Observation& o) {
     if (v == CellValue::kObject) {
       known_object_.set(c);
       known_nonobject_.reset(c);
+      if (++object_streak_[c] >= options_.terminal_confirmations) confirmed_object_.set(c);
     } else {
       known_object_.reset(c);
       known_nonobject_.set(c);
+      object_streak_[c] = 0;
+      confirmed_object_.reset(c);
     }
   }
 }
@@ -274,7 +296,7 @@ SearchModel::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& be
   out.top_footprint = (*poses_)[out.top_hypothesis].footprint;
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
   if (options_.observation == ObservationKind::kGrid) {
-    out.terminal = out.top_footprint.subsetOf(known_object_);
+    out.terminal = out.top_footprint.subsetOf(confirmed_object_);
   } else {
     out.terminal = !views_.empty() && views_.back().target_seen &&
                    out.top_footprint.subsetOf(views_.back().footprint);

@@ -15,6 +15,23 @@ ObservationKind observationKindFromString(const std::string& s) {
   throw std::invalid_argument("unknown observation '" + s + "' (grid, binary)");
 }
 
+const char* toString(RolloutPolicy p) {
+  switch (p) {
+    case RolloutPolicy::kRandom: return "random";
+    case RolloutPolicy::kGreedyExploration: return "greedy_exploration";
+    case RolloutPolicy::kTowardsHypothesis: return "towards_hypothesis";
+  }
+  return "?";
+}
+
+RolloutPolicy rolloutPolicyFromString(const std::string& s) {
+  for (auto p : {RolloutPolicy::kRandom, RolloutPolicy::kGreedyExploration,
+                 RolloutPolicy::kTowardsHypothesis})
+    if (s == toString(p)) return p;
+  throw std::invalid_argument("unknown rollout policy '" + s +
+                              "' (random, greedy_exploration, towards_hypothesis)");
+}
+
 void SearchOptions::validate() const {
   grid.validate();
   if (grid.numCells() > CellMask::kCapacity)
@@ -28,6 +45,10 @@ void SearchOptions::validate() const {
   if (error.num_classes < 2) throw std::invalid_argument("error.num_classes: must be >= 2");
   if (!(terminal_belief_share > 0.0 && terminal_belief_share <= 1.0))
     throw std::invalid_argument("search.terminal_belief_share: must be in (0, 1]");
+  if (!(rollout_greedy_probability >= 0.0 && rollout_greedy_probability <= 1.0))
+    throw std::invalid_argument("search.rollout_greedy_probability: must be in [0, 1]");
+  if (terminal_confirmations < 1)
+    throw std::invalid_argument("search.terminal_confirmations: must be >= 1");
   if (max_steps < 1) throw std::invalid_argument("search.max_steps: must be >= 1");
   for (double r : {rewards.action, rewards.exploration, rewards.discovery, rewards.reobserve,
                    rewards.terminal})
@@ -106,9 +127,19 @@ void readOptions(const YAML::Node& root, const std::string& origin, SearchOption
     readField(p, "seed", "planner", origin, &pl.seed);
   }
   if (const YAML::Node s = root["search"]) {
-    checkKeys(s, {"preferred_rollout", "terminal_belief_share", "max_steps"}, "search", origin);
-    readField(s, "preferred_rollout", "search", origin, &o->preferred_rollout);
+    checkKeys(s, {"rollout_policy", "rollout_greedy_probability", "terminal_belief_share",
+                  "terminal_confirmations", "max_steps"},
+              "search", origin);
+    std::string policy = toString(o->rollout_policy);
+    readField(s, "rollout_policy", "search", origin, &policy);
+    try {
+      o->rollout_policy = rolloutPolicyFromString(policy);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(origin, "search.rollout_policy", e.what());
+    }
+    readField(s, "rollout_greedy_probability", "search", origin, &o->rollout_greedy_probability);
     readField(s, "terminal_belief_share", "search", origin, &o->terminal_belief_share);
+    readField(s, "terminal_confirmations", "search", origin, &o->terminal_confirmations);
     readField(s, "max_steps", "search", origin, &o->max_steps);
   }
 }

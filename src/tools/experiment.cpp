@@ -113,7 +113,7 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
 void writeCsvHeader(std::ostream& out) {
   out << "episode,object,seed,placement,orientation,anchor_x,anchor_y,world,phase,observation,"
          "n_sim,particles,steps,terminal,success,estimate_x,estimate_y,estimate_orientation,"
-         "mean_planning_ms,p95_planning_ms,wall_s,error\n";
+         "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,wall_s,error\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -127,7 +127,8 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << cfg.search.planner.num_simulations << ',' << cfg.search.planner.num_particles << ','
       << r.search.steps << ',' << r.search.terminal << ',' << r.search.success << ','
       << r.search.estimated_pose.anchor.x << ',' << r.search.estimated_pose.anchor.y << ','
-      << r.search.estimated_pose.orientation << ',' << f.mean_planning_ms << ','
+      << r.search.estimated_pose.orientation << ',' << r.search.truth_cells_seen << ','
+      << r.search.final_top_share << ',' << f.mean_planning_ms << ','
       << f.p95_planning_ms << ',' << r.wall_s << ',' << '"' << r.search.error << '"' << '\n';
 }
 

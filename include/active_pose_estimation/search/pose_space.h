@@ -14,6 +14,7 @@ namespace ape {
 struct PoseHypothesis {
   PlacedObject pose;
   CellMask footprint;  // 2D cells under the object
+  int centre = 0;      // linear index of the cell nearest the footprint's centre
 };
 
 class PoseSpace {

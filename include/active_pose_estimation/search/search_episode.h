@@ -37,6 +37,8 @@ struct SearchResult {
   std::vector<Cell2> truth;     // the true footprint
   PlacedObject estimated_pose;  // the top hypothesis
   std::vector<double> planning_ms;
+  int truth_cells_seen = 0;     // true footprint cells that the final map holds as object
+  double final_top_share = 0.0; // the belief share of the believed footprint at the end
   std::string error;      // a refused move, if the episode stopped on one
 };
 

@@ -110,6 +110,8 @@ class SearchModel {
   int agent_;
   CellMask known_;         // cells not candidate
   CellMask known_object_;  // cells observed as the target
+  CellMask confirmed_object_;  // cells observed as the target terminal_confirmations times in a row
+  std::vector<int> object_streak_;  // per cell: consecutive observations as the target
   CellMask known_nonobject_;
   CellMask blocked_;
   std::vector<View> views_;  // binary evidence

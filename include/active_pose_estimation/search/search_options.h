@@ -13,6 +13,9 @@
 namespace ape {
 
 enum class ObservationKind { kGrid, kBinary };
+enum class RolloutPolicy { kRandom, kGreedyExploration, kTowardsHypothesis };
+const char* toString(RolloutPolicy p);
+RolloutPolicy rolloutPolicyFromString(const std::string& s);
 const char* toString(ObservationKind k);
 ObservationKind observationKindFromString(const std::string& s);  // "grid" | "binary"
 
@@ -33,6 +36,8 @@ struct ErrorModel {
 };
 
 struct SearchOptions {
+  SearchOptions() { planner.discount = 0.90; }  // config/search.yaml explains the choice
+
   GridSpec grid;
   CameraSpec camera;
   ObservationKind observation = ObservationKind::kGrid;
@@ -40,12 +45,19 @@ struct SearchOptions {
   SearchRewards rewards;
   ErrorModel error;
   pomcp::PlannerOptions planner;
-  // Rollout policy: false = uniformly random legal actions (the reference), true = moves
-  // towards the particle's nearest unobserved object cell with probability 0.5.
-  bool preferred_rollout = false;
+  // Rollout policy (with probability rollout_greedy_probability, else uniformly random):
+  //   random: uniformly random legal moves (the paper's rollouts);
+  //   greedy_exploration: the move that observes the most unobserved cells (a preferred
+  //     rollout in the sense of Silver & Veness 2010);
+  //   towards_hypothesis: a move towards the particle's nearest unobserved object cell.
+  RolloutPolicy rollout_policy = RolloutPolicy::kTowardsHypothesis;
+  double rollout_greedy_probability = 1.0;
   // The search ends when one footprint holds at least this share of the belief and (grid)
   // all its cells are observed as object, or (binary) it lies in a view that saw the target.
   double terminal_belief_share = 0.9;
+  // A cell counts as found object after this many consecutive observations as object, so
+  // that two flipped cells in one view cannot end the search on a wrong footprint.
+  int terminal_confirmations = 2;
   int max_steps = 100;
 
   // Throws std::invalid_argument naming the bad field.
