@@ -1,0 +1,89 @@
+// Ray-cast RGB-D camera (pinhole, no distortion) looking into a sim::World.
+//
+// Frames: the camera pose is the REP 103 optical frame (z forward, x right, y down) in the
+// `table` frame. Pixel (u, v) (column u, row v) has the centre ray
+// ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1) in the optical frame.
+// Units: metres; colours in [0, 1] inside, 8-bit in the frame.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "active_pose_estimation/sim/world.h"
+
+namespace ape::sim {
+
+/// Pinhole intrinsics, pixels. Defaults: the reference 64 x 64 camera whose table footprint
+/// at 0.20 m is 0.10 m wide (fx = fy = (64 / 2) / tan(fov / 2) = 32 / 0.25 = 128).
+struct Intrinsics {
+  int width = 64;
+  int height = 64;
+  double fx = 128.0;
+  double fy = 128.0;
+  double cx = 32.0;
+  double cy = 32.0;
+  /// Square pixels, principal point in the centre, footprint `footprint_m` wide at `range_m`.
+  static Intrinsics fromFootprint(int width, int height, double footprint_m, double range_m);
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+struct CameraNoise {
+  double depth_sigma_m = 0.001;  ///< Gaussian, added to the depth (metres along optical z)
+  double colour_sigma = 0.02;    ///< Gaussian, per channel, on the [0, 1] scale
+  uint64_t seed = 1;             ///< the noise generator's seed (std::mt19937_64)
+  void validate() const;
+};
+
+/// Lambertian shading with one directional light from above plus ambient light.
+struct Shading {
+  Eigen::Vector3d towards_light{0.0, 0.0, 1.0};  ///< table frame (normalised on use)
+  double ambient = 0.45;
+  double diffuse = 0.55;
+  void validate() const;
+};
+
+struct RgbdFrame {
+  Intrinsics K;
+  Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity();  ///< optical frame in table
+  std::vector<uint8_t> rgb;   ///< row-major, 3 bytes per pixel (r, g, b)
+  std::vector<float> depth;   ///< metres along optical z; NaN where nothing is hit (REP 118)
+  std::vector<Eigen::Vector3f> points;  ///< organised, width * height, optical frame, NaN: no hit
+  std::vector<uint32_t> point_rgb;      ///< packed 0x00RRGGBB (PCL's rgb layout), 0 where no hit
+  std::vector<int> label;               ///< per pixel the Box label hit, -1 none (evaluation)
+
+  int index(int u, int v) const { return v * K.width + u; }
+};
+
+class RgbdCamera {
+ public:
+  explicit RgbdCamera(const Intrinsics& intrinsics = Intrinsics(),
+                      const CameraNoise& noise = CameraNoise(), const Shading& shading = Shading());
+
+  /// Renders one frame; `table_T_optical` is the optical frame in the table frame. Draws
+  /// the frame's noise from the camera's generator, which advances: the n-th frame after
+  /// construction (or reseed) is a function of the seed, the world and the poses only.
+  RgbdFrame render(const World& world, const Eigen::Isometry3d& table_T_optical);
+
+  /// The unit-depth ray of pixel (u, v) in the optical frame (z = 1).
+  Eigen::Vector3d pixelRay(int u, int v) const;
+
+  void reseed(uint64_t seed);
+  const Intrinsics& intrinsics() const { return intrinsics_; }
+  const CameraNoise& noise() const { return noise_; }
+  double maxRange() const { return max_range_m_; }
+
+ private:
+  Intrinsics intrinsics_;
+  CameraNoise noise_;
+  Shading shading_;
+  double max_range_m_ = 10.0;
+  std::mt19937_64 rng_;
+  std::vector<Eigen::Vector3d> rays_;  ///< per pixel, optical frame, z = 1
+};
+
+}  // namespace ape::sim

@@ -1,0 +1,94 @@
+// Facade of the ROS-free simulator: a Panda (kinematics only) carrying a down-looking RGB-D
+// camera over a grid of cells on a table (SPEC.md §1).
+//
+// Frames: `table` (origin at the outer corner of cell (0, 0), x and y along the grid, z up);
+// the camera's REP 103 optical frame. Cell (i, j) has its centre at
+// ((i + 0.5) cell_size_m, (j + 0.5) cell_size_m). Units: metres, radians.
+//
+// What the camera sees is what the arm does: cameraPose() and render() use the forward
+// kinematics of the joints actually reached by the IK, not the requested pose.
+// Not thread-safe; use one Simulator per thread.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "active_pose_estimation/sim/panda.h"
+#include "active_pose_estimation/sim/rgbd_camera.h"
+#include "active_pose_estimation/sim/world.h"
+
+namespace ape::sim {
+
+struct SimOptions {
+  int grid_width = 20;           ///< cells along table x
+  int grid_height = 20;          ///< cells along table y
+  double cell_size_m = 0.02;
+  double camera_height_m = 0.20;  ///< optical centre above the table top
+  Intrinsics intrinsics;          ///< default: 64 x 64, 0.10 m footprint at 0.20 m
+  CameraNoise noise;
+  Shading shading;
+  Eigen::Vector3d base_position_m{0.20, -0.35, 0.0};  ///< panda_link0 in the table frame
+  double base_yaw_rad = M_PI / 2;                      ///< base x axis = table +y
+  int start_i = 0;  ///< start cell
+  int start_j = 0;
+  IkOptions ik;
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+struct GridCell {
+  int i = 0;
+  int j = 0;
+  bool operator==(const GridCell& o) const { return i == o.i && j == o.j; }
+};
+
+struct MoveResult {
+  bool success = false;
+  std::string message;
+};
+
+class Simulator {
+ public:
+  /// Loads the URDF, builds an empty world (the table only) and moves to the start cell.
+  /// Throws std::invalid_argument for a bad option or a missing URDF, std::runtime_error if
+  /// the start cell is unreachable.
+  explicit Simulator(const std::string& urdf_path, const SimOptions& options = SimOptions());
+  ~Simulator();
+
+  /// Replaces the scene. Throws std::invalid_argument for an invalid description.
+  void setWorld(const WorldDescription& description);
+
+  /// Moves the camera over cell (i, j): IK seeded from the current joints. Refuses a cell off
+  /// the grid or out of reach with a message saying why, and then changes nothing.
+  MoveResult moveToCell(int i, int j);
+
+  /// Cell centre in the table frame, metres (no range check).
+  Eigen::Vector2d cellCenter(int i, int j) const;
+  bool onGrid(int i, int j) const;
+
+  GridCell cell() const { return cell_; }
+  const Joints& joints() const { return joints_; }
+  /// Optical frame in the table frame: forward kinematics of joints().
+  Eigen::Isometry3d cameraPose() const { return camera_pose_; }
+  /// One RGB-D frame + organised cloud from the current pose.
+  RgbdFrame render();
+
+  const SimOptions& options() const { return options_; }
+  const PandaKinematics& kinematics() const { return kinematics_; }
+  const World& world() const { return *world_; }
+  RgbdCamera& camera() { return camera_; }
+
+ private:
+  SimOptions options_;
+  PandaKinematics kinematics_;
+  RgbdCamera camera_;
+  std::unique_ptr<World> world_;
+  GridCell cell_;
+  Joints joints_;
+  Eigen::Isometry3d camera_pose_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace ape::sim

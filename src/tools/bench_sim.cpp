@@ -1,0 +1,70 @@
+// Google Benchmark microbenchmarks of the simulator (ape_sim): one rendered 64 x 64 RGB-D +
+// cloud frame, and one move (IK + render). BENCHMARK_MAIN lives in bench_main.cpp.
+#include <cstdlib>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "active_pose_estimation/sim/simulator.h"
+
+namespace {
+
+std::string sourceDir() {
+#ifdef APE_SOURCE_DIR
+  return APE_SOURCE_DIR;
+#else
+  const char* env = std::getenv("APE_SOURCE_DIR");
+  return env ? std::string(env) : std::string(".");
+#endif
+}
+
+// A reference-like scene: an L of red cubes, two blue distractor cubes, a grey obstacle.
+ape::sim::WorldDescription benchWorld() {
+  using ape::sim::cellCube;
+  ape::sim::WorldDescription w;
+  const double c = 0.02;
+  const Eigen::Vector3f red(0.85f, 0.1f, 0.1f), blue(0.1f, 0.2f, 0.85f), grey(0.4f, 0.4f, 0.4f);
+  for (int j = 9; j <= 11; ++j) w.boxes.push_back(cellCube(9, j, 0, c, red, 1));
+  w.boxes.push_back(cellCube(10, 9, 0, c, red, 1));
+  w.boxes.push_back(cellCube(12, 12, 0, c, blue, 2));
+  w.boxes.push_back(cellCube(12, 12, 1, c, blue, 2));
+  w.boxes.push_back(cellCube(7, 11, 0, c, grey, 3));
+  return w;
+}
+
+void BM_SimRender64(benchmark::State& state) {
+  ape::sim::SimOptions options;
+  options.start_i = 10;
+  options.start_j = 10;
+  ape::sim::Simulator sim(sourceDir() + "/urdf/panda.urdf", options);
+  sim.setWorld(benchWorld());
+  const double rays = double(options.intrinsics.width) * options.intrinsics.height;
+  for (auto _ : state) {
+    ape::sim::RgbdFrame frame = sim.render();
+    benchmark::DoNotOptimize(frame.depth.data());
+  }
+  state.counters["rays_per_s"] =
+      benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SimRender64)->Unit(benchmark::kMicrosecond);
+
+void BM_SimMove(benchmark::State& state) {
+  ape::sim::SimOptions options;
+  options.start_i = 8;
+  options.start_j = 8;
+  ape::sim::Simulator sim(sourceDir() + "/urdf/panda.urdf", options);
+  sim.setWorld(benchWorld());
+  // A closed square walk of single-cell moves, as the planner makes them.
+  const int path[][2] = {{9, 8}, {10, 8}, {10, 9}, {10, 10}, {9, 10}, {8, 10}, {8, 9}, {8, 8}};
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto result = sim.moveToCell(path[k][0], path[k][1]);
+    if (!result.success) state.SkipWithError(result.message.c_str());
+    ape::sim::RgbdFrame frame = sim.render();
+    benchmark::DoNotOptimize(frame.depth.data());
+    k = (k + 1) % (sizeof(path) / sizeof(path[0]));
+  }
+}
+BENCHMARK(BM_SimMove)->Unit(benchmark::kMillisecond);
+
+}  // namespace
