@@ -23,10 +23,15 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(benchmark QUIET)
 
+# Messages and services of the ROS interface (SPEC §5).
+add_message_files(FILES Particle.msg BeliefArray.msg GroundTruth.msg)
+add_service_files(FILES Move.srv Reset.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ape_core ape_search
-  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs
+  LIBRARIES ape_core ape_search ape_sim
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_runtime
   DEPENDS EIGEN3 YAML_CPP)
 
 # ---------------------------------------------------------------- core (ROS-free)
@@ -59,6 +64,12 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim.cmake)
   include(cmake/sim.cmake)
 endif()
 
+# ---------------------------------------------------------------- nodes (ROS)
+# cmake/nodes.cmake defines the ROS layer: message conversions and the *_node executables.
+if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes.cmake)
+  include(cmake/nodes.cmake)
+endif()
+
 # ---------------------------------------------------------------- tools
 add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp)
 target_link_libraries(ape_experiment ape_search CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -89,6 +100,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_search ape_search gtest_main)
   if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim_tests.cmake)
     include(cmake/sim_tests.cmake)
+  endif()
+  if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes_tests.cmake)
+    include(cmake/nodes_tests.cmake)
   endif()
 endif()
 
