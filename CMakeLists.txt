@@ -11,6 +11,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra)
+# The planners count cells with popcount: use the instruction (every x86-64 CPU since 2008
+# has it) rather than libgcc's software loop. Turn off for older CPUs.
+option(APE_USE_POPCNT "compile with -mpopcnt on x86-64" ON)
+if(APE_USE_POPCNT AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-mpopcnt)
+endif()
 
 set(APE_ROS_DEPS
   roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_generation
@@ -33,6 +39,11 @@ catkin_package(
   LIBRARIES ape_core ape_search ape_sim
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_runtime
   DEPENDS EIGEN3 YAML_CPP)
+
+# catkin's include path is needed for the generated message headers of the nodes layer; the
+# layers below it include no ROS header (scripts/check_layers.sh checks that).
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
 # ---------------------------------------------------------------- core (ROS-free)
 add_library(ape_core
@@ -66,7 +77,8 @@ endif()
 
 # ---------------------------------------------------------------- nodes (ROS)
 # cmake/nodes.cmake defines the ROS layer: message conversions and the *_node executables.
-if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes.cmake)
+option(APE_BUILD_NODES "build the ROS nodes layer (off: the ROS-free libraries and tools)" ON)
+if(APE_BUILD_NODES AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes.cmake)
   include(cmake/nodes.cmake)
 endif()
 
@@ -101,7 +113,7 @@ if(CATKIN_ENABLE_TESTING)
   if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim_tests.cmake)
     include(cmake/sim_tests.cmake)
   endif()
-  if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes_tests.cmake)
+  if(APE_BUILD_NODES AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes_tests.cmake)
     include(cmake/nodes_tests.cmake)
   endif()
 endif()

@@ -13,6 +13,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <build_depend>message_generation</build_depend>
+  <build_depend>benchmark</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
   <depend>roscpp</depend>
@@ -41,7 +42,6 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>benchmark</test_depend>
 
   <export/>
 </package>

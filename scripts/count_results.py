@@ -17,6 +17,8 @@ def main():
     ap.add_argument("results")
     ap.add_argument("--smoke")
     ap.add_argument("--smoke-rc", type=int, default=0)
+    ap.add_argument("--check", action="append", default=[],
+                    help="NAME=RC: a further check that passed when RC is 0")
     a = ap.parse_args()
     passed = failed = 0
     files = sorted(glob.glob(os.path.join(a.results, "**", "*.xml"), recursive=True))
@@ -58,6 +60,13 @@ def main():
         else:
             failed += 1
             print(f"FAILED: ape_experiment smoke run: {why}")
+    for check in a.check:
+        name, _, rc = check.rpartition("=")
+        if rc == "0":
+            passed += 1
+        else:
+            failed += 1
+            print(f"FAILED: {name} (exit code {rc})")
     print(f"{passed} passed, {failed} failed")
     return 1 if failed or passed == 0 else 0
 

@@ -38,7 +38,10 @@ Cell2 moveCell(Cell2 c, int action) {
 
 SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, Cell2 agent_start,
                          const std::vector<Cell2>& known_blocked)
-    : options_(options), poses_(poses), num_cells_(options.grid.numCells()) {
+    : options_(options),
+      poses_(poses),
+      num_cells_(options.grid.numCells()),
+      active_words_((num_cells_ + 63) / 64) {
   options_.validate();
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("search model: no pose space");
   if (!options_.grid.contains(agent_start))
@@ -84,28 +87,35 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
   int n_new = 0, n_disc = 0;
   next->hypothesis = s.hypothesis;
   next->agent = nb;
-  for (int k = 0; k < CellMask::kWords; ++k) {
+  next->seen = s.seen;
+  // Only the words that hold grid cells: the rest are zero in every mask.
+  const int W = active_words_;
+  uint64_t visible_object[CellMask::kWords];
+  uint64_t miss = 0, in_view = 0, outside_view = 0;
+  for (int k = 0; k < W; ++k) {
     const uint64_t fresh = fp.words[k] & ~known_.words[k] & ~s.seen.words[k];
     n_new += __builtin_popcountll(fresh);
     n_disc += __builtin_popcountll(fresh & obj.words[k]);
-    next->seen.words[k] = s.seen.words[k] | fp.words[k];
+    const uint64_t seen = s.seen.words[k] | fp.words[k];
+    next->seen.words[k] = seen;
+    miss |= obj.words[k] & ~(seen | confirmed_object_.words[k]);
+    visible_object[k] = obj.words[k] & fp.words[k];
+    in_view |= visible_object[k];
+    outside_view |= obj.words[k] & ~fp.words[k];
   }
   const SearchRewards& R = options_.rewards;
   pomcp::StepResult r;
   r.reward = R.action + R.exploration * n_new + R.discovery * n_disc;
   if (n_new == 0) r.reward += R.reobserve;
   if (options_.observation == ObservationKind::kGrid) {
-    uint64_t miss = 0;
-    for (int k = 0; k < CellMask::kWords; ++k)
-      miss |= obj.words[k] & ~(next->seen.words[k] | confirmed_object_.words[k]);
     r.terminal = miss == 0;
-    r.observation_key = (obj & fp).hash();
+    r.observation_key = CellMask::hashWords(visible_object, W);
   } else {
     // A binary detector cannot say which cells are the object: the simulated search ends
     // when the hypothesis is in view and centred under the camera (visual docking), which
     // makes the planner approach and cross the hypotheses rather than stop at first sight.
-    r.terminal = nb == (*poses_)[s.hypothesis].centre && obj.subsetOf(fp);
-    r.observation_key = obj.intersects(fp) ? 1 : 2;
+    r.terminal = nb == (*poses_)[s.hypothesis].centre && outside_view == 0;
+    r.observation_key = in_view ? 1 : 2;
   }
   if (r.terminal) r.reward += R.terminal;
   return r;
@@ -185,7 +195,7 @@ uint64_t SearchModel::observationKey(const Observation& o) const {
   if (o.kind == ObservationKind::kBinary) return o.target_seen ? 1 : 2;
   CellMask seen, object;
   observationMasks(o, &seen, &object);
-  return object.hash();
+  return CellMask::hashWords(object.words.data(), active_words_);  // as step() does
 }
 
 void SearchModel::commit(int action, const Observation& o) {

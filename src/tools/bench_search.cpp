@@ -45,18 +45,27 @@ struct Fixture {
   }
 };
 
+// One planning step from the situation after a real step (the reused subtree included):
+// every iteration plans from a fresh copy of the same planner.
+void planningStep(benchmark::State& state, Fixture& f) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    SearchPlanner planner = *f.planner;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(planner.plan());
+  }
+  state.counters["simulations"] = f.options.planner.num_simulations;
+}
+
 void BM_SearchPlanningStep(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(f.planner->plan());
-  }
-  state.counters["simulations"] = static_cast<double>(state.range(0));
+  planningStep(state, f);
 }
 BENCHMARK(BM_SearchPlanningStep)->Args({200, 200})->Args({800, 200})->Unit(benchmark::kMicrosecond);
 
 void BM_SearchPlanningStepBinary(benchmark::State& state) {
   Fixture f(200, 200, ObservationKind::kBinary);
-  for (auto _ : state) benchmark::DoNotOptimize(f.planner->plan());
+  planningStep(state, f);
 }
 BENCHMARK(BM_SearchPlanningStepBinary)->Unit(benchmark::kMicrosecond);
 

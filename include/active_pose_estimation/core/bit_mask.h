@@ -67,10 +67,14 @@ struct BitMask {
 
   // A 64-bit hash of the set bits (splitmix64 finaliser over the words); equal masks give
   // equal hashes. Used as the observation key in the planner's tree.
-  uint64_t hash() const {
+  uint64_t hash() const { return hashWords(words.data(), W); }
+
+  // A hash of the first n words only (for masks whose higher words are known to be zero;
+  // not equal to hash() of the same mask: use one or the other for a set of keys).
+  static uint64_t hashWords(const uint64_t* w, int n) {
     uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (uint64_t w : words) {
-      h ^= w + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    for (int k = 0; k < n; ++k) {
+      h ^= w[k] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
       h ^= h >> 31;
       h *= 0xBF58476D1CE4E5B9ull;
       h ^= h >> 29;

@@ -98,6 +98,7 @@ class SearchModel {
   SearchOptions options_;
   const PoseSpace* poses_;
   int num_cells_;
+  int active_words_;  // mask words that hold grid cells
   std::vector<int> neighbour_;               // [cell * 4 + action] -> cell or -1
   std::vector<CellMask> footprint_;          // per agent cell
   std::vector<std::vector<int>> footprint_cells_;
