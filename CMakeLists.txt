@@ -36,7 +36,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ape_core ape_search ape_sim
+  LIBRARIES ape_core ape_search ape_pose ape_sim
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_runtime
   DEPENDS EIGEN3 YAML_CPP)
 
@@ -65,12 +65,19 @@ add_library(ape_search
 target_include_directories(ape_search PUBLIC include)
 target_link_libraries(ape_search PUBLIC ape_core)
 
+add_library(ape_pose
+  src/pose/pose_model.cpp
+  src/pose/hand_off.cpp
+  src/pose/pose_episode.cpp)
+target_include_directories(ape_pose PUBLIC include)
+target_link_libraries(ape_pose PUBLIC ape_search)
+
 # ---------------------------------------------------------------- simulator (ROS-free)
 # cmake/sim.cmake defines ape_sim (Bullet, KDL, urdf) and appends to APE_BENCH_SOURCES,
 # APE_BENCH_LIBRARIES and APE_INSTALL_TARGETS.
 set(APE_BENCH_SOURCES src/tools/bench_main.cpp src/tools/bench_search.cpp)
 set(APE_BENCH_LIBRARIES ape_search)
-set(APE_INSTALL_TARGETS ape_core ape_search)
+set(APE_INSTALL_TARGETS ape_core ape_search ape_pose)
 if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim.cmake)
   include(cmake/sim.cmake)
 endif()
@@ -84,7 +91,7 @@ endif()
 
 # ---------------------------------------------------------------- tools
 add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp)
-target_link_libraries(ape_experiment ape_search CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(ape_experiment ape_pose CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(ape_experiment PRIVATE
   APE_DEFAULT_OBJECTS="${PROJECT_SOURCE_DIR}/config/objects.yaml")
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
@@ -110,6 +117,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_search_model.cpp
     test/test_planner.cpp)
   target_link_libraries(test_search ape_search gtest_main)
+  catkin_add_gtest(test_pose test/test_pose_model.cpp)
+  target_link_libraries(test_pose ape_pose gtest_main)
   if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim_tests.cmake)
     include(cmake/sim_tests.cmake)
   endif()

@@ -72,23 +72,24 @@ TEST(Camera, VoxelFootprintShrinksWithHeightAndOcclusionHidesBelow) {
   // level 3 top at 0.08 m: distance 0.12, 128 * 0.02 k / 0.12 < 32 -> |k| <= 1 (9 voxels).
   EXPECT_EQ(level0, 25);
   EXPECT_EQ(level3, 9);
-  // A stack of two cubes at (11, 10): the lower one's top face is covered by the upper one.
-  std::vector<bool> occ(g.numVoxels(), false);
-  occ[g.index(Cell3{11, 10, 0})] = true;
-  occ[g.index(Cell3{11, 10, 1})] = true;
-  auto visibleWith = [&](const std::vector<bool>& o, Cell3 c) {
-    const auto vis = unoccludedVoxels(g, pose, in_view, o);
-    return std::find(vis.begin(), vis.end(), g.index(c)) != vis.end();
+  // Occlusion, from the camera over (10, 10): a stack of two cubes at (12, 10).
+  std::vector<int> occ{g.index(Cell3{12, 10, 0}), g.index(Cell3{12, 10, 1})};
+  auto visible = [&](Cell3 c) {
+    const auto vis = visibleVoxels(g, pose, cam.intrinsics, {g.index(c)}, occ);
+    return !vis.empty();
   };
-  EXPECT_TRUE(visibleWith(occ, Cell3{11, 10, 1}));   // the top cube
-  EXPECT_FALSE(visibleWith(occ, Cell3{11, 10, 0}));  // under it
-  // Beyond a 4 cm stack the ray to (12, 10, 0) passes above it (z = 0.065 m at x = 0.24 m) ...
-  EXPECT_TRUE(visibleWith(occ, Cell3{12, 10, 0}));
-  // ... but a stack of four (top at 0.08 m) hides it: the ray is at z = 0.08 m at x = 0.237 m.
-  occ[g.index(Cell3{11, 10, 2})] = true;
-  occ[g.index(Cell3{11, 10, 3})] = true;
-  EXPECT_FALSE(visibleWith(occ, Cell3{12, 10, 0}));
-  EXPECT_TRUE(visibleWith(occ, Cell3{9, 10, 0}));    // on the other side nothing is in the way
+  EXPECT_TRUE(visible(Cell3{12, 10, 1}));   // the top cube: its top face
+  // The lower cube's top face is covered; its -x side faces the camera and is seen.
+  EXPECT_TRUE(visible(Cell3{12, 10, 0}));
+  // The empty voxels behind the stack, on the table: hidden by it.
+  EXPECT_FALSE(visible(Cell3{13, 10, 0}));
+  // On the other side nothing is in the way.
+  EXPECT_TRUE(visible(Cell3{8, 10, 0}));
+  // Straight under the camera, the side faces of a cube are seen edge-on: only its top face
+  // counts, and a cube on top of it hides it completely.
+  std::vector<int> under{g.index(Cell3{10, 10, 0}), g.index(Cell3{10, 10, 1})};
+  EXPECT_TRUE(visibleVoxels(g, pose, cam.intrinsics, {g.index(Cell3{10, 10, 0})}, under).empty());
+  EXPECT_FALSE(visibleVoxels(g, pose, cam.intrinsics, {g.index(Cell3{10, 10, 1})}, under).empty());
 }
 
 }  // namespace

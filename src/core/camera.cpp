@@ -1,5 +1,6 @@
 #include "active_pose_estimation/core/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -86,56 +87,107 @@ std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& cam
   return out;
 }
 
-std::vector<int> unoccludedVoxels(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
-                                  const std::vector<int>& in_view,
-                                  const std::vector<bool>& occupied) {
-  std::vector<int> out;
+namespace {
+
+// True when the segment from o to p (excluding its last 1e-9) crosses the box [lo, hi].
+bool segmentHitsBox(const Eigen::Vector3d& o, const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
+                    const Eigen::Vector3d& hi) {
+  double t0 = 0.0, t1 = 1.0 - 1e-9;
+  const Eigen::Vector3d d = p - o;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (o[k] <= lo[k] || o[k] >= hi[k]) return false;
+      continue;
+    }
+    double a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 >= t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
+                               const Intrinsics& K, const std::vector<int>& candidates,
+                               const std::vector<int>& occluders,
+                               const VisibilityOptions& options) {
+  const Eigen::Isometry3d T_cam_table = camera_pose.inverse();
   const Eigen::Vector3d o = camera_pose.translation();
   const double c = grid.cell_size_m;
-  for (int idx : in_view) {
-    const Cell3 target = grid.cell3(idx);
-    // Aim just inside the top face so the ray ends in the target voxel.
-    Eigen::Vector3d end = topCentre(grid, target);
-    end.z() -= 1e-6 * c;
-    const Eigen::Vector3d d = end - o;
-    // Amanatides-Woo traversal from the camera to the target voxel.
-    Eigen::Vector3d pos = o / c;
-    Cell3 cur{static_cast<int>(std::floor(pos.x())), static_cast<int>(std::floor(pos.y())),
-              static_cast<int>(std::floor(pos.z()))};
-    int step[3];
-    double t_max[3], t_delta[3];
-    for (int k = 0; k < 3; ++k) {
-      const double dk = d[k] / c;
-      const int ck = k == 0 ? cur.x : (k == 1 ? cur.y : cur.z);
-      if (dk > 0) {
-        step[k] = 1;
-        t_max[k] = (ck + 1 - pos[k]) / dk;
-        t_delta[k] = 1.0 / dk;
-      } else if (dk < 0) {
-        step[k] = -1;
-        t_max[k] = (ck - pos[k]) / dk;
-        t_delta[k] = -1.0 / dk;
-      } else {
-        step[k] = 0;
-        t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+  struct Box {
+    int index;
+    Eigen::Vector3d lo, hi;
+  };
+  std::vector<Box> boxes;
+  boxes.reserve(occluders.size());
+  for (int i : occluders) {
+    const Cell3 v = grid.cell3(i);
+    const Eigen::Vector3d lo(v.x * c, v.y * c, v.z * c);
+    boxes.push_back({i, lo, lo + Eigen::Vector3d::Constant(c)});
+  }
+  auto project = [&](const Eigen::Vector3d& p, Eigen::Vector2d* uv) {
+    const Eigen::Vector3d q = T_cam_table * p;
+    if (!(q.z() > 1e-9)) return false;
+    *uv = Eigen::Vector2d(K.cx + K.fx * q.x() / q.z(), K.cy + K.fy * q.y() / q.z());
+    return true;
+  };
+  std::vector<int> out;
+  for (int idx : candidates) {
+    const Cell3 v = grid.cell3(idx);
+    const Eigen::Vector3d lo(v.x * c, v.y * c, v.z * c);
+    const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(c);
+    bool seen = false;
+    // Faces: axis k, side s (0: the low face, 1: the high face); never the bottom.
+    for (int k = 0; k < 3 && !seen; ++k) {
+      for (int side = 0; side < 2 && !seen; ++side) {
+        if (k == 2 && side == 0) continue;
+        const double plane = side ? hi[k] : lo[k];
+        if (side ? o[k] <= plane : o[k] >= plane) continue;  // turned away from the camera
+        const int a1 = (k + 1) % 3, a2 = (k + 2) % 3;
+        Eigen::Vector3d corner[4];
+        for (int q = 0; q < 4; ++q) {
+          corner[q][k] = plane;
+          corner[q][a1] = (q == 1 || q == 2) ? hi[a1] : lo[a1];
+          corner[q][a2] = (q >= 2) ? hi[a2] : lo[a2];
+        }
+        Eigen::Vector2d uv[4];
+        bool ok = true;
+        for (int q = 0; q < 4 && ok; ++q) ok = project(corner[q], &uv[q]);
+        if (!ok) continue;
+        double area = 0.0;
+        for (int q = 0; q < 4; ++q) {
+          const auto& p0 = uv[q];
+          const auto& p1 = uv[(q + 1) % 4];
+          area += p0.x() * p1.y() - p1.x() * p0.y();
+        }
+        if (std::abs(0.5 * area) < options.min_face_area_px) continue;
+        bool all = true;
+        for (int q = 0; q < 4 && all; ++q) {
+          Eigen::Vector3d p;
+          p[k] = plane;
+          p[a1] = lo[a1] + c * ((q & 1) ? 0.75 : 0.25);
+          p[a2] = lo[a2] + c * ((q & 2) ? 0.75 : 0.25);
+          Eigen::Vector2d px;
+          if (!project(p, &px) || px.x() < 0 || px.y() < 0 || px.x() >= K.width ||
+              px.y() >= K.height) {
+            all = false;
+            break;
+          }
+          for (const Box& b : boxes) {
+            if (b.index == idx) continue;
+            if (segmentHitsBox(o, p, b.lo, b.hi)) {
+              all = false;
+              break;
+            }
+          }
+        }
+        seen = all;
       }
     }
-    bool blocked = false;
-    for (int guard = 0; guard < 4 * (grid.width + grid.height + grid.levels) + 64; ++guard) {
-      if (cur == target) break;
-      if (grid.contains(cur) && occupied[grid.index(cur)]) {
-        blocked = true;
-        break;
-      }
-      const int k = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2)
-                                          : (t_max[1] < t_max[2] ? 1 : 2);
-      if (t_max[k] > 1.0) break;  // reached the end point
-      if (k == 0) cur.x += step[0];
-      else if (k == 1) cur.y += step[1];
-      else cur.z += step[2];
-      t_max[k] += t_delta[k];
-    }
-    if (!blocked) out.push_back(idx);
+    if (seen) out.push_back(idx);
   }
   return out;
 }

@@ -10,9 +10,10 @@ std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid) {
   return out;
 }
 
-SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
-                              const Scene& scene, SearchWorld* world, uint64_t seed,
-                              const std::function<void(const SearchStepRecord&)>& on_step) {
+SearchResult runSearchEpisode(
+    const SearchOptions& options, const ObjectLibrary& lib, const Scene& scene,
+    SearchWorld* world, uint64_t seed, const std::function<void(const SearchStepRecord&)>& on_step,
+    const std::function<void(const SearchModel&, const pomcp::Belief<SearchState>&)>& on_end) {
   SearchOptions opt = options;
   opt.grid = scene.grid;
   opt.planner.seed = seed;
@@ -68,6 +69,7 @@ SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary&
     result.truth_cells_seen += model.map().at(c) == CellValue::kObject;
   result.final_top_share = summary.top_share;
   result.success = result.terminal && result.estimate == result.truth;
+  if (on_end) on_end(model, planner.belief());
   return result;
 }
 

@@ -50,6 +50,11 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_file, "write one row per episode here");
   app.add_option("--config", config_file, "search options YAML (config/search.yaml)");
   app.add_flag("--verbose,-v", cfg.verbose, "print every step of every episode");
+  std::string pose_prior = "handoff", pose_placement = "any";
+  app.add_option("--pose-prior", pose_prior, "handoff | uniform: the pose phase's prior")
+      ->capture_default_str();
+  app.add_option("--pose-placement", pose_placement, "flat | upright | any: 3D hypotheses")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -63,6 +68,11 @@ int main(int argc, char** argv) {
     if (n_sim > 0) cfg.search.planner.num_simulations = n_sim;
     if (particles > 0) cfg.search.planner.num_particles = particles;
     if (time_budget_ms > 0) cfg.search.planner.time_budget_ms = time_budget_ms;
+    cfg.pose = ape::poseOptionsFrom(cfg.search);
+    cfg.pose.placement = ape::placementSetFromString(pose_placement);
+    if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
+    else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;
+    else throw std::invalid_argument("--pose-prior: '" + pose_prior + "' (handoff, uniform)");
     if (std::sscanf(shard.c_str(), "%d/%d", &cfg.shard_index, &cfg.shard_count) != 2)
       throw std::invalid_argument("--shard: expected i/n, got '" + shard + "'");
 
@@ -81,8 +91,22 @@ int main(int argc, char** argv) {
                    s.agent.y, s.consistent, s.reinvigorated, s.rebuilt ? ", rebuilt" : "",
                    s.distinct_footprints, s.top_share, s.entropy_bits, s.planning_ms);
     };
+    auto on_pose_step = [&](const ape::EpisodeRecord& r, const ape::PoseStepRecord& s) {
+      if (!cfg.verbose) return;
+      std::fprintf(stderr,
+                   "[%s #%d] pose %3d %-5s agent (%2d,%2d)  particles kept %3d (+%d fresh%s)  "
+                   "voxel sets %3d  top %.2f  entropy %.2f bit  plan %.2f ms\n",
+                   r.object.c_str(), r.index, s.step, ape::actionName(s.action), s.agent.x,
+                   s.agent.y, s.consistent, s.reinvigorated, s.rebuilt ? ", rebuilt" : "",
+                   s.distinct_voxel_sets, s.top_share, s.entropy_bits, s.planning_ms);
+    };
     auto on_episode = [&](const ape::EpisodeRecord& r) {
       if (csv) ape::writeCsvRow(csv, cfg, r);
+      if (r.pose_ran)
+        std::fprintf(stderr, "episode %d %s: pose %s in %d steps: %s %s at (%d,%d)\n", r.index,
+                     r.object.c_str(), r.pose.success ? "estimated" : "WRONG", r.pose.steps,
+                     r.pose.estimate.orientation < 4 ? "flat" : "upright",
+                     r.object.c_str(), r.pose.estimate.anchor.x, r.pose.estimate.anchor.y);
       std::fprintf(stderr, "episode %d %s: %s in %d steps%s\n", r.index, r.object.c_str(),
                    r.search.success ? "found" : (r.search.terminal ? "WRONG" : "not found"),
                    r.search.steps, r.search.error.empty() ? "" : (" (" + r.search.error + ")").c_str());
@@ -92,7 +116,7 @@ int main(int argc, char** argv) {
                      cellsToString(r.search.truth).c_str());
       }
     };
-    const auto records = ape::runExperiment(cfg, lib, on_episode, on_step);
+    const auto records = ape::runExperiment(cfg, lib, on_episode, on_step, on_pose_step);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << ape::summaryJson(cfg, records, wall) << std::endl;

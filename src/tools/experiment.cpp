@@ -15,10 +15,9 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
     throw std::invalid_argument("--world: '" + cfg.world +
                                 "' is not available yet (the Bullet world comes with the "
                                 "simulator); use 'grid'");
-  if (cfg.phase != "search")
-    throw std::invalid_argument("--phase: '" + cfg.phase +
-                                "' is not available yet (pose estimation is not built); use "
-                                "'search'");
+  if (cfg.phase != "search" && cfg.phase != "search+pose")
+    throw std::invalid_argument("--phase: '" + cfg.phase + "' (search, search+pose)");
+  cfg.pose.validate();
   for (const auto& o : cfg.objects) lib.get(o);
   if (cfg.episodes < 1) throw std::invalid_argument("--episodes: must be >= 1");
   if (cfg.distractors < 0) throw std::invalid_argument("--distractors: must be >= 0");
@@ -30,7 +29,8 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
 std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
-    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step) {
+    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step,
+    const std::function<void(const EpisodeRecord&, const PoseStepRecord&)>& on_pose_step) {
   validate(cfg, lib);
   std::vector<std::string> objects = cfg.objects.empty() ? lib.names() : cfg.objects;
   Scene fixed;
@@ -64,7 +64,20 @@ std::vector<EpisodeRecord> runExperiment(
       GridWorld world(r.scene, lib, cfg.search, Rng::derive(r.seed, 2));
       std::function<void(const SearchStepRecord&)> step_cb;
       if (on_step) step_cb = [&](const SearchStepRecord& s) { on_step(r, s); };
-      r.search = runSearchEpisode(cfg.search, lib, r.scene, &world, Rng::derive(r.seed, 1), step_cb);
+      BeliefHandOff handoff;
+      r.search = runSearchEpisode(
+          cfg.search, lib, r.scene, &world, Rng::derive(r.seed, 1), step_cb,
+          [&](const SearchModel& m, const pomcp::Belief<SearchState>& b) {
+            if (cfg.withPose()) handoff = makeHandOff(m, b);
+          });
+      if (cfg.withPose() && r.search.terminal) {
+        PoseGridWorld pose_world(r.scene, lib, cfg.pose, world.agentCell(), Rng::derive(r.seed, 4));
+        std::function<void(const PoseStepRecord&)> pose_cb;
+        if (on_pose_step) pose_cb = [&](const PoseStepRecord& s) { on_pose_step(r, s); };
+        r.pose = runPoseEpisode(cfg.pose, lib, r.scene, &pose_world, handoff, cfg.pose_prior,
+                                Rng::derive(r.seed, 5), pose_cb);
+        r.pose_ran = true;
+      }
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (on_episode) on_episode(r);
       out.push_back(std::move(r));
@@ -94,17 +107,26 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
   Figures f;
   f.episodes = static_cast<int>(records.size());
   if (records.empty()) return f;
-  std::vector<double> plan_ms;
-  int successes = 0;
-  double steps = 0;
+  std::vector<double> plan_ms, pose_ms;
+  int successes = 0, pose_successes = 0, pose_runs = 0;
+  double steps = 0, pose_steps = 0;
   for (const auto* r : records) {
     successes += r->search.success;
     steps += r->search.steps;
     f.wall_s += r->wall_s;
     plan_ms.insert(plan_ms.end(), r->search.planning_ms.begin(), r->search.planning_ms.end());
+    if (r->pose_ran) {
+      ++pose_runs;
+      pose_successes += r->pose.success;
+      pose_steps += r->pose.steps;
+      pose_ms.insert(pose_ms.end(), r->pose.planning_ms.begin(), r->pose.planning_ms.end());
+    }
   }
   f.success_rate = static_cast<double>(successes) / records.size();
   f.mean_steps = steps / records.size();
+  f.pose_success_rate = static_cast<double>(pose_successes) / records.size();
+  f.mean_pose_steps = pose_runs ? pose_steps / pose_runs : 0.0;
+  f.mean_pose_planning_ms = mean(pose_ms);
   f.mean_planning_ms = mean(plan_ms);
   f.p95_planning_ms = percentile(plan_ms, 0.95);
   return f;
@@ -113,7 +135,9 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
 void writeCsvHeader(std::ostream& out) {
   out << "episode,object,seed,placement,orientation,anchor_x,anchor_y,world,phase,observation,"
          "n_sim,particles,steps,terminal,success,estimate_x,estimate_y,estimate_orientation,"
-         "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,wall_s,error\n";
+         "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,pose_ran,pose_prior,"
+         "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
+         "pose_estimate_orientation,pose_mean_planning_ms,wall_s,error\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -129,17 +153,29 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << r.search.estimated_pose.anchor.x << ',' << r.search.estimated_pose.anchor.y << ','
       << r.search.estimated_pose.orientation << ',' << r.search.truth_cells_seen << ','
       << r.search.final_top_share << ',' << f.mean_planning_ms << ','
-      << f.p95_planning_ms << ',' << r.wall_s << ',' << '"' << r.search.error << '"' << '\n';
+      << f.p95_planning_ms << ',' << r.pose_ran << ','
+      << (cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform") << ',' << r.pose.steps
+      << ',' << r.pose.terminal << ',' << r.pose.success << ',' << r.pose.estimate.anchor.x << ','
+      << r.pose.estimate.anchor.y << ',' << r.pose.estimate.orientation << ','
+      << f.mean_pose_planning_ms << ',' << r.wall_s << ',' << '"' << r.search.error
+      << r.pose.error << '"' << '\n';
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
                         double wall_s) {
-  auto figures = [](const Figures& f) {
+  auto figures = [&](const Figures& f) {
     nlohmann::json j;
     j["episodes"] = f.episodes;
     j["success_rate"] = f.success_rate;
     j["mean_steps"] = f.mean_steps;
-    j["pose_success_rate"] = nullptr;  // the pose phase is not built yet
+    j["mean_search_steps"] = f.mean_steps;
+    if (cfg.withPose()) {
+      j["pose_success_rate"] = f.pose_success_rate;
+      j["mean_pose_steps"] = f.mean_pose_steps;
+      j["mean_pose_planning_ms"] = f.mean_pose_planning_ms;
+    } else {
+      j["pose_success_rate"] = nullptr;  // no pose phase in this run
+    }
     j["mean_planning_ms"] = f.mean_planning_ms;
     j["p95_planning_ms"] = f.p95_planning_ms;
     return j;
@@ -166,6 +202,7 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["world"] = cfg.world;
   j["phase"] = cfg.phase;
   j["observation"] = toString(cfg.search.observation);
+  if (cfg.withPose()) j["pose_prior"] = cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform";
   j["n_sim"] = cfg.search.planner.num_simulations;
   j["particles"] = cfg.search.planner.num_particles;
   j["seed"] = cfg.seed;

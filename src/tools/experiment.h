@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/pose/pose_episode.h"
 #include "active_pose_estimation/search/search_episode.h"
 
 namespace ape {
@@ -24,6 +25,9 @@ struct ExperimentConfig {
   int shard_count = 1;
   bool verbose = false;           // print every step
   SearchOptions search;
+  PoseOptions pose;               // grid, camera, error and planner follow `search`
+  PosePrior pose_prior = PosePrior::kHandOff;
+  bool withPose() const { return phase == "search+pose"; }
 };
 
 struct EpisodeRecord {
@@ -32,13 +36,18 @@ struct EpisodeRecord {
   uint64_t seed = 0;
   Scene scene;
   SearchResult search;
+  bool pose_ran = false;
+  PoseResult pose;
   double wall_s = 0.0;
 };
 
 struct Figures {
   int episodes = 0;
   double success_rate = 0.0;
-  double mean_steps = 0.0;
+  double mean_steps = 0.0;        // search steps
+  double pose_success_rate = 0.0;
+  double mean_pose_steps = 0.0;   // over the episodes whose pose phase ran
+  double mean_pose_planning_ms = 0.0;
   double mean_planning_ms = 0.0;
   double p95_planning_ms = 0.0;
   double wall_s = 0.0;
@@ -51,7 +60,8 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib);
 std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
-    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step = {});
+    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step = {},
+    const std::function<void(const EpisodeRecord&, const PoseStepRecord&)>& on_pose_step = {});
 
 Figures summarise(const std::vector<const EpisodeRecord*>& records);
 

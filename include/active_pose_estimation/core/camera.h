@@ -4,8 +4,7 @@
 // x right, y down) expressed in the table frame. A pixel (u, v) covers continuous image
 // coordinates [u, u+1) x [v, v+1); a point (X, Y, Z) in the optical frame with Z > 0 lands at
 // (cx + fx X / Z, cy + fy Y / Z). The camera sees a cell when the centre of its top face lands
-// inside the image, and a voxel when the centre of its top face does and no occupied voxel
-// lies on the ray in between (occlusion).
+// inside the image; voxels see visibleVoxels() (faces, quadrants and occlusion).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -53,10 +52,20 @@ std::vector<int> visibleCells(const GridSpec& grid, const Eigen::Isometry3d& cam
 std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
                               const Intrinsics& K);
 
-// The voxels of `in_view` that are not occluded by an occupied voxel (occupied[index] true)
-// between them and the camera. An occupied voxel is itself visible when its own ray is free.
-std::vector<int> unoccludedVoxels(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
-                                  const std::vector<int>& in_view,
-                                  const std::vector<bool>& occupied);
+// When a voxel counts as seen (SPEC §4: a core cell has points in all four quadrants of its
+// top face or of a side face, as seen by the camera).
+struct VisibilityOptions {
+  double min_face_area_px = 16.0;  // a face seen edge-on gives no usable points
+};
+
+// The voxels of `candidates` that the camera sees: some face turned to the camera projects
+// to at least min_face_area_px pixels and the rays to the centres of its four quadrants land
+// in the image without passing through a voxel of `occluders` (linear indices; a voxel does
+// not occlude itself). An empty candidate that is seen is seen empty; an occupied one is a
+// core cell. Ascending order is kept.
+std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
+                               const Intrinsics& K, const std::vector<int>& candidates,
+                               const std::vector<int>& occluders,
+                               const VisibilityOptions& options = {});
 
 }  // namespace ape

@@ -43,10 +43,12 @@ struct SearchResult {
 };
 
 // Runs an episode of the scene's target in `world`. `seed` seeds the planner.
-// The belief and the model are left in *planner_out / *model_out when given.
-SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
-                              const Scene& scene, SearchWorld* world, uint64_t seed,
-                              const std::function<void(const SearchStepRecord&)>& on_step = {});
+// `on_end` sees the model and the final belief (e.g. to hand the belief over).
+SearchResult runSearchEpisode(
+    const SearchOptions& options, const ObjectLibrary& lib, const Scene& scene,
+    SearchWorld* world, uint64_t seed,
+    const std::function<void(const SearchStepRecord&)>& on_step = {},
+    const std::function<void(const SearchModel&, const pomcp::Belief<SearchState>&)>& on_end = {});
 
 // The cells of a mask as sorted cells.
 std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid);

@@ -1,0 +1,170 @@
+// The 3D pose model: hand-off, occlusion and side views, soft equality, whole episodes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "active_pose_estimation/pose/pose_episode.h"
+
+namespace ape {
+namespace {
+
+const std::string kConfig = std::string(APE_SOURCE_DIR) + "/config";
+
+struct Fixture {
+  ObjectLibrary lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  SearchOptions search = loadSearchOptionsFile(kConfig + "/search.yaml");
+  PoseOptions pose = poseOptionsFrom(search);
+};
+
+std::vector<Cell2> sorted(std::vector<Cell2> v) {
+  std::sort(v.begin(), v.end(), [](Cell2 a, Cell2 b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  return v;
+}
+
+TEST(HandOff, KeepsEveryConsistentPoseAndNoOther) {
+  Fixture f;
+  const PoseSpace3D poses(f.lib.get("L"), PlacementSet::kAny, f.pose.grid, {});
+  BeliefHandOff h;
+  h.object = "L";
+  h.grid = f.pose.grid;
+  h.map = Grid2D(20, 20);
+  const PlacedObject flat{"L", 0, Cell2{4, 4}}, upright{"L", 4, Cell2{10, 2}};
+  h.particles = {{0.5, flat}, {0.25, flat}, {0.25, upright}};
+  const auto belief = handOffBelief(h, poses, 0);
+  std::map<int, double> got;
+  for (size_t i = 0; i < belief.particles.size(); ++i) got[belief.particles[i].hypothesis] += belief.weights[i];
+  // By brute force: every pose whose footprint is one of the two footprints.
+  const auto fp_flat = sorted(flat.footprint(f.lib)), fp_up = sorted(upright.footprint(f.lib));
+  std::set<int> expected_flat, expected_up;
+  for (int i = 0; i < poses.size(); ++i) {
+    const auto fp = sorted(poses[i].pose.footprint(f.lib));
+    if (fp == fp_flat) expected_flat.insert(i);
+    if (fp == fp_up) expected_up.insert(i);
+  }
+  ASSERT_EQ(expected_flat.size(), 1u);  // an L's 4-cell footprint fixes the flat pose
+  ASSERT_EQ(expected_up.size(), 2u);    // an upright L's 2-cell line: the foot either way
+  std::set<int> keys;
+  for (const auto& kv : got) keys.insert(kv.first);
+  std::set<int> expected = expected_flat;
+  expected.insert(expected_up.begin(), expected_up.end());
+  EXPECT_EQ(keys, expected);
+  EXPECT_NEAR(got[*expected_flat.begin()], 0.75, 1e-12);  // weights kept
+  for (int i : expected_up) EXPECT_NEAR(got[i], 0.125, 1e-12);
+  // A 2D particle of a pose the 3D space does not admit is dropped, not invented.
+  const PoseSpace3D flat_only(f.lib.get("L"), PlacementSet::kFlat, f.pose.grid, {});
+  BeliefHandOff only_up = h;
+  only_up.particles = {{1.0, upright}};
+  EXPECT_THROW(handOffBelief(only_up, flat_only, 0), std::runtime_error);
+}
+
+TEST(PoseModel, UprightTHiddenCellsNeedASideView) {
+  Fixture f;
+  // An upright T along x at (9, 10): the bar at level 2 over x 9..11, the stem at x = 10,
+  // levels 0 and 1, hidden under the bar's middle cube from straight above.
+  Scene scene;
+  scene.target = PlacedObject{"T", 4, Cell2{9, 10}};
+  const Cell2 above{10, 10};
+  PoseGridWorld world(scene, f.lib, f.pose, above, 1);
+  f.pose.error.cell_flip_probability = 0.0;
+  PoseGridWorld exact(scene, f.lib, f.pose, above, 1);
+  const GridSpec& g = f.pose.grid;
+  const int stem0 = g.index(Cell3{10, 10, 0}), stem1 = g.index(Cell3{10, 10, 1});
+  auto sees = [&](const PoseObservation& o, int v) {
+    return std::find(o.voxels.begin(), o.voxels.end(), v) != o.voxels.end();
+  };
+  const PoseObservation top = exact.observe();
+  EXPECT_FALSE(sees(top, stem0));
+  EXPECT_FALSE(sees(top, stem1));
+  EXPECT_TRUE(sees(top, g.index(Cell3{10, 10, 2})));  // the bar's top
+  // Two cells to the side (south), the stem's -y face is seen.
+  std::string err;
+  ASSERT_TRUE(exact.move(kSouth, &err));
+  ASSERT_TRUE(exact.move(kSouth, &err));
+  const PoseObservation side = exact.observe();
+  EXPECT_TRUE(sees(side, stem0));
+  EXPECT_TRUE(sees(side, stem1));
+
+  // The episode from above ends only after such a view, with the right pose.
+  BeliefHandOff h;
+  h.object = "T";
+  h.grid = g;
+  h.map = Grid2D(20, 20);
+  h.particles = {{1.0, scene.target}};
+  PoseOptions opt = poseOptionsFrom(f.search);
+  int side_views = 0;
+  const PoseResult r = runPoseEpisode(opt, f.lib, scene, &world, h, PosePrior::kHandOff, 3,
+                                      [&](const PoseStepRecord& s) { side_views += s.agent.y != 10; });
+  EXPECT_TRUE(r.success);
+  EXPECT_GE(r.steps, 1);
+  EXPECT_GE(side_views, 1);
+}
+
+TEST(PoseModel, SoftEqualityComparesCoreVoxelsOnly) {
+  Fixture f;
+  const PoseSpace3D poses(f.lib.get("L"), PlacementSet::kAny, f.pose.grid, {});
+  PoseModel model(f.pose, &poses, Cell2{5, 5});
+  PoseObservation a, b, c;
+  const GridSpec& g = f.pose.grid;
+  a.voxels = {g.index(Cell3{5, 5, 0}), g.index(Cell3{6, 5, 0}), g.index(Cell3{5, 6, 0})};
+  a.values = {CellValue::kObject, CellValue::kEmpty, CellValue::kEmpty};
+  b = a;  // the same core voxel, other empty voxels seen (noise in the rest of the cloud)
+  b.voxels.push_back(g.index(Cell3{7, 7, 0}));
+  b.values.push_back(CellValue::kEmpty);
+  b.values[1] = CellValue::kOtherObject;
+  c = a;  // another core voxel
+  c.values[2] = CellValue::kObject;
+  EXPECT_EQ(model.observationKey(a), model.observationKey(b));
+  EXPECT_NE(model.observationKey(a), model.observationKey(c));
+  // Bad input: a voxel off the grid is refused with a clear error.
+  PoseObservation bad = a;
+  bad.voxels[0] = g.numVoxels() + 3;
+  EXPECT_THROW(model.commit(-1, bad), std::invalid_argument);
+}
+
+TEST(PoseModel, EstimatesEveryShippedLetterFlatAndUpright) {
+  Fixture f;
+  for (const auto& name : f.lib.names()) {
+    for (int orientation : {1, 5}) {  // flat and upright, a quarter turn
+      Scene scene;
+      scene.target = PlacedObject{name, orientation, Cell2{8, 9}};
+      ASSERT_NO_THROW(scene.validate(f.lib));
+      // The search's belief as it would hand it over: every footprint-consistent pose.
+      BeliefHandOff h;
+      h.object = name;
+      h.grid = f.pose.grid;
+      h.map = Grid2D(20, 20);
+      h.particles = {{1.0, scene.target}};
+      PoseGridWorld world(scene, f.lib, f.pose, Cell2{9, 8}, 11);
+      const PoseResult r =
+          runPoseEpisode(f.pose, f.lib, scene, &world, h, PosePrior::kHandOff, 7);
+      EXPECT_TRUE(r.success) << name << " orientation " << orientation << " steps " << r.steps;
+      EXPECT_EQ(r.estimated_voxels, r.true_voxels) << name;
+    }
+  }
+}
+
+TEST(PoseModel, HandOffNeedsFewerStepsThanAUniformPrior) {
+  Fixture f;
+  int handoff_steps = 0, uniform_steps = 0;
+  for (const auto& name : {"L", "Z"}) {
+    Scene scene;
+    scene.target = PlacedObject{name, 4, Cell2{6, 6}};  // upright: the foot's side is unknown
+    BeliefHandOff h;
+    h.object = name;
+    h.grid = f.pose.grid;
+    h.map = Grid2D(20, 20);
+    h.particles = {{1.0, scene.target}};
+    PoseGridWorld w1(scene, f.lib, f.pose, Cell2{12, 12}, 5), w2(scene, f.lib, f.pose, Cell2{12, 12}, 5);
+    const auto a = runPoseEpisode(f.pose, f.lib, scene, &w1, h, PosePrior::kHandOff, 2);
+    const auto b = runPoseEpisode(f.pose, f.lib, scene, &w2, h, PosePrior::kUniform, 2);
+    EXPECT_TRUE(a.success) << name;
+    handoff_steps += a.steps;
+    uniform_steps += b.success ? b.steps : f.pose.max_steps;
+  }
+  EXPECT_LT(handoff_steps, uniform_steps);
+}
+
+}  // namespace
+}  // namespace ape
