@@ -22,7 +22,8 @@ add_library(ape_sim
   src/sim/panda.cpp
   src/sim/world.cpp
   src/sim/rgbd_camera.cpp
-  src/sim/simulator.cpp)
+  src/sim/simulator.cpp
+  src/sim/scene_world.cpp)
 target_include_directories(ape_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(ape_sim SYSTEM PRIVATE

@@ -7,11 +7,13 @@
 
 namespace ape::sim {
 
-Intrinsics Intrinsics::fromFootprint(int width, int height, double footprint_m, double range_m) {
+Intrinsics intrinsicsFromFootprint(int width, int height, double footprint_m, double range_m) {
   if (width <= 0) throw std::invalid_argument("intrinsics.width: must be > 0");
   if (height <= 0) throw std::invalid_argument("intrinsics.height: must be > 0");
-  if (!(footprint_m > 0.0)) throw std::invalid_argument("footprint_m: must be > 0");
-  if (!(range_m > 0.0)) throw std::invalid_argument("range_m: must be > 0");
+  if (!(footprint_m > 0.0) || !std::isfinite(footprint_m))
+    throw std::invalid_argument("footprint_m: must be > 0");
+  if (!(range_m > 0.0) || !std::isfinite(range_m))
+    throw std::invalid_argument("range_m: must be > 0");
   Intrinsics K;
   K.width = width;
   K.height = height;
@@ -19,16 +21,6 @@ Intrinsics Intrinsics::fromFootprint(int width, int height, double footprint_m, 
   K.cx = 0.5 * width;
   K.cy = 0.5 * height;
   return K;
-}
-
-void Intrinsics::validate() const {
-  if (width <= 0 || width > 8192) throw std::invalid_argument("intrinsics.width: must be 1..8192");
-  if (height <= 0 || height > 8192)
-    throw std::invalid_argument("intrinsics.height: must be 1..8192");
-  if (!(fx > 0.0) || !std::isfinite(fx)) throw std::invalid_argument("intrinsics.fx: must be > 0");
-  if (!(fy > 0.0) || !std::isfinite(fy)) throw std::invalid_argument("intrinsics.fy: must be > 0");
-  if (!std::isfinite(cx)) throw std::invalid_argument("intrinsics.cx: not finite");
-  if (!std::isfinite(cy)) throw std::invalid_argument("intrinsics.cy: not finite");
 }
 
 void CameraNoise::validate() const {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace ape::sim {
 
@@ -19,7 +20,11 @@ void SimOptions::validate() const {
     throw std::invalid_argument("start_i: must be in [0, grid_width)");
   if (start_j < 0 || start_j >= grid_height)
     throw std::invalid_argument("start_j: must be in [0, grid_height)");
-  intrinsics.validate();
+  try {
+    intrinsics.validate();  // ape::Intrinsics (core): "camera.<field>: ..."
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("intrinsics: ") + e.what());
+  }
   noise.validate();
   shading.validate();
 }

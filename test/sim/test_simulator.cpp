@@ -159,7 +159,7 @@ TEST(Simulator, BadOptionsAndMissingUrdfThrowNamingTheField) {
   expectThrowWith(o, "start_j");
   o = SimOptions();
   o.intrinsics.width = 0;
-  expectThrowWith(o, "intrinsics.width");
+  expectThrowWith(o, "width_px");  // "intrinsics: camera.width_px: ..."
   o = SimOptions();
   o.noise.colour_sigma = -1;
   expectThrowWith(o, "noise.colour_sigma");

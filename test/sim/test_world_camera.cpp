@@ -256,7 +256,7 @@ TEST(RgbdCamera, SameSeedSameNoisyFrame) {
 }
 
 TEST(RgbdCamera, ReferenceIntrinsicsAndValidation) {
-  const Intrinsics K = Intrinsics::fromFootprint(64, 64, 0.10, 0.20);
+  const Intrinsics K = intrinsicsFromFootprint(64, 64, 0.10, 0.20);
   EXPECT_DOUBLE_EQ(K.fx, 128.0);
   EXPECT_DOUBLE_EQ(K.cx, 32.0);
   Intrinsics bad;

@@ -13,24 +13,19 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "active_pose_estimation/core/camera.h"
 #include "active_pose_estimation/sim/world.h"
 
 namespace ape::sim {
 
-/// Pinhole intrinsics, pixels. Defaults: the reference 64 x 64 camera whose table footprint
-/// at 0.20 m is 0.10 m wide (fx = fy = (64 / 2) / tan(fov / 2) = 32 / 0.25 = 128).
-struct Intrinsics {
-  int width = 64;
-  int height = 64;
-  double fx = 128.0;
-  double fy = 128.0;
-  double cx = 32.0;
-  double cy = 32.0;
-  /// Square pixels, principal point in the centre, footprint `footprint_m` wide at `range_m`.
-  static Intrinsics fromFootprint(int width, int height, double footprint_m, double range_m);
-  /// Throws std::invalid_argument naming the field.
-  void validate() const;
-};
+/// Pinhole intrinsics: the core's ape::Intrinsics (core/camera.h, pixels; same conventions as
+/// above). Its default is the reference 64 x 64 camera whose table footprint at 0.20 m is
+/// 0.10 m wide (fx = fy = (64 / 2) / tan(fov / 2) = 32 / 0.25 = 128).
+using ape::Intrinsics;
+
+/// Square pixels, principal point in the centre, a footprint `footprint_m` wide (along the
+/// image x axis) at depth `range_m`. Throws std::invalid_argument naming the bad argument.
+Intrinsics intrinsicsFromFootprint(int width, int height, double footprint_m, double range_m);
 
 struct CameraNoise {
   double depth_sigma_m = 0.001;  ///< Gaussian, added to the depth (metres along optical z)

@@ -1,0 +1,128 @@
+// sim_node: the ROS face of the ROS-free simulator (ape::sim::Simulator), SPEC §5.
+//
+// Publishes (names relative to the node's namespace, ~ = private):
+//   camera/rgb/image_raw      sensor_msgs/Image rgb8, frame camera_optical_frame
+//   camera/rgb/camera_info    sensor_msgs/CameraInfo, same stamp
+//   camera/depth/image_raw    sensor_msgs/Image 32FC1, metres along optical z, NaN = no return
+//                              (REP 118)
+//   camera/depth/points       sensor_msgs/PointCloud2 x y z rgb, organised, optical frame,
+//                              NaN for misses
+//   joint_states              sensor_msgs/JointState panda_joint1..7 (robot_state_publisher
+//                              turns them into the arm's TF, camera frames included)
+//   sim/ground_truth          active_pose_estimation/GroundTruth, latched, frame table
+//   ~markers                  visualization_msgs/MarkerArray, latched, frame table
+//   /tf_static                world -> table (identity: the table frame is the world here)
+//                              and table -> panda_link0 (the SPEC §1 base pose)
+// Services:
+//   sim/move   active_pose_estimation/Move: one cell NORTH/EAST/SOUTH/WEST. A refused move
+//              (bad direction, off the grid, out of reach) changes nothing. A successful one
+//              answers after joint_states and then the new frames are published, all with
+//              one stamp taken after the move.
+//   sim/reset  active_pose_estimation/Reset: load another scene (path or name); an invalid
+//              scene answers success = false with the validation message and keeps the old one.
+// Every 1 / ~publish_rate_hz seconds the latest frames are re-published with a fresh stamp
+// (and joint_states with the same stamp), so that late subscribers get data and TF at each
+// image stamp exists.
+//
+// Parameters (private, read once at start-up, checked; a bad one throws std::invalid_argument
+// naming it):
+//   ~scene (string, "flat_l")        scene YAML path, or a name of config/scenes/<name>.yaml
+//   ~objects (string, <pkg>/config/objects.yaml)  object library
+//   ~urdf (string, <pkg>/urdf/panda.urdf)         plain URDF of the Panda with the camera
+//   ~seed (int >= 0, 0)               0: the scene's own seed; else redraws the scene's random
+//                                     fields and the camera noise from it
+//   ~image_width_px, ~image_height_px (int, 64, 64)  the footprint stays 5 cells wide
+//   ~depth_noise_sigma_m (double >= 0, 0.001)   Gaussian depth noise
+//   ~colour_noise_sigma (double >= 0, 0.02)     Gaussian colour noise on the [0, 1] scale
+//   ~publish_rate_hz (double >= 0, 2.0)         re-publication rate; 0 disables it
+//   ~world_frame ("world"), ~table_frame ("table"), ~base_frame ("panda_link0"),
+//   ~camera_frame ("camera_optical_frame")      TF frame names
+//
+// Threading: all callbacks run on the single ros::spin() thread; no locking.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include "active_pose_estimation/Move.h"
+#include "active_pose_estimation/Reset.h"
+#include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/sim/simulator.h"
+
+namespace ape_nodes {
+
+struct SimNodeOptions {
+  std::string scene = "flat_l";
+  std::string objects_path;  ///< empty: <package>/config/objects.yaml
+  std::string urdf_path;     ///< empty: <package>/urdf/panda.urdf
+  int seed = 0;
+  int image_width_px = 64;
+  int image_height_px = 64;
+  double depth_noise_sigma_m = 0.001;
+  double colour_noise_sigma = 0.02;
+  double publish_rate_hz = 2.0;
+  std::string world_frame = "world";
+  std::string table_frame = "table";
+  std::string base_frame = "panda_link0";
+  std::string camera_frame = "camera_optical_frame";
+
+  /// Reads the private parameters over the defaults, fills the package paths and validates.
+  /// Throws std::invalid_argument naming the parameter (wrong type or bad value).
+  static SimNodeOptions load(const ros::NodeHandle& private_nh);
+  void validate() const;
+};
+
+/// A scene argument resolved against the package: an existing path as is, else
+/// <package_dir>/config/scenes/<name>.yaml (".yaml" appended unless present).
+std::string resolveScenePath(const std::string& scene, const std::string& package_dir);
+
+/// Loads a scene; seed != 0 overrides the file's `seed` (and so its random fields).
+/// Throws std::runtime_error "<file>: <field>: <problem>" as ape::loadSceneFile.
+ape::Scene loadScene(const std::string& path, const ape::ObjectLibrary& library, uint64_t seed);
+
+class SimNode {
+ public:
+  /// `nh`: the namespace of the topics and services; `private_nh`: "~". Throws
+  /// std::invalid_argument / std::runtime_error with one clear message for a bad parameter,
+  /// a missing file, an invalid scene or an unreachable start cell.
+  SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  ~SimNode();
+
+  const SimNodeOptions& options() const { return options_; }
+
+ private:
+  bool onMove(active_pose_estimation::Move::Request& req,
+              active_pose_estimation::Move::Response& res);
+  bool onReset(active_pose_estimation::Reset::Request& req,
+               active_pose_estimation::Reset::Response& res);
+  void onTimer(const ros::WallTimerEvent& event);
+
+  /// Builds a simulator for `scene` (camera over its start cell). Throws on failure.
+  std::unique_ptr<ape::sim::Simulator> makeSimulator(const ape::Scene& scene,
+                                                     uint64_t noise_seed) const;
+  /// Renders the current view and publishes joint_states then the frames, stamped `stamp`.
+  void renderAndPublish(const ros::Time& stamp);
+  /// Publishes the stored frame (and joint_states) again with `stamp`.
+  void publishView(const ros::Time& stamp);
+  void publishSceneTopics();  ///< ground truth, markers, static TF
+
+  SimNodeOptions options_;
+  ros::NodeHandle nh_, private_nh_;
+  ape::ObjectLibrary library_;
+  ape::Scene scene_;
+  std::unique_ptr<ape::sim::Simulator> sim_;
+  ape::sim::RgbdFrame frame_;  ///< the latest rendering of the current view
+
+  ros::Publisher rgb_pub_, info_pub_, depth_pub_, points_pub_, joints_pub_, truth_pub_,
+      markers_pub_;
+  ros::ServiceServer move_srv_, reset_srv_;
+  ros::WallTimer timer_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  ros::Time last_stamp_;  ///< stamp of the latest publication (strictly increasing)
+};
+
+}  // namespace ape_nodes

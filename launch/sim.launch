@@ -1,0 +1,35 @@
+<!-- The simulated Panda with its down-looking RGB-D camera over the table (SPEC §1, §5).
+
+     roslaunch active_pose_estimation sim.launch [scene:=flat_l] [seed:=0] [rviz:=false]
+     rosservice call /sim/move "direction: 1"        # NORTH=0 EAST=1 SOUTH=2 WEST=3
+     rosservice call /sim/reset "{scene: upright_t, seed: 0}"
+
+     TF: sim_node publishes world -> table (identity) and table -> panda_link0 (the SPEC base
+     pose) on /tf_static; robot_state_publisher turns sim_node's joint_states and the URDF into
+     the arm's links, camera_link and camera_optical_frame. -->
+<launch>
+  <arg name="scene" default="flat_l" doc="scene YAML path, or a name in config/scenes/"/>
+  <arg name="seed" default="0" doc="0: the scene's own seed; else redraws its random fields and the noise"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/sim.rviz"/>
+  <arg name="publish_rate_hz" default="2.0" doc="re-publication rate of the latest view"/>
+
+  <param name="robot_description" textfile="$(find active_pose_estimation)/urdf/panda.urdf"/>
+
+  <node pkg="active_pose_estimation" type="sim_node" name="sim_node" output="screen" required="true">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="objects" value="$(find active_pose_estimation)/config/objects.yaml"/>
+    <param name="urdf" value="$(find active_pose_estimation)/urdf/panda.urdf"/>
+    <rosparam command="load" file="$(find active_pose_estimation)/config/sim_node.yaml"/>
+    <param name="publish_rate_hz" value="$(arg publish_rate_hz)"/>
+  </node>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <!-- publish TF for every joint state, however close to the previous one: each image
+         stamp then has the arm's TF at exactly that time -->
+    <param name="ignore_timestamp" value="true"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find active_pose_estimation)/rviz/sim.rviz"/>
+</launch>

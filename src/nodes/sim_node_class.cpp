@@ -1,0 +1,295 @@
+#include "active_pose_estimation/nodes/sim_node.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <ros/package.h>
+#include <yaml-cpp/yaml.h>
+
+#include "active_pose_estimation/nodes/conversions.h"
+#include "active_pose_estimation/sim/scene_world.h"
+
+namespace ape_nodes {
+namespace {
+
+constexpr char kPackage[] = "active_pose_estimation";
+
+/// The XmlRpc types a parameter of C++ type T may have: int only from an integer (roscpp
+/// would round a double silently), double from a double or an integer, string from a string.
+bool typeFits(const XmlRpc::XmlRpcValue& v, const int*) {
+  return v.getType() == XmlRpc::XmlRpcValue::TypeInt;
+}
+bool typeFits(const XmlRpc::XmlRpcValue& v, const double*) {
+  return v.getType() == XmlRpc::XmlRpcValue::TypeDouble ||
+         v.getType() == XmlRpc::XmlRpcValue::TypeInt;
+}
+bool typeFits(const XmlRpc::XmlRpcValue& v, const std::string*) {
+  return v.getType() == XmlRpc::XmlRpcValue::TypeString;
+}
+
+/// Reads private parameter `name` into *value if it is set. A parameter that is set but
+/// has the wrong type is an error, never silently replaced by the default or rounded.
+template <typename T>
+void readParam(const ros::NodeHandle& nh, const std::string& name, const char* type, T* value) {
+  if (!nh.hasParam(name)) return;
+  XmlRpc::XmlRpcValue raw;
+  if (!nh.getParam(name, raw) || !typeFits(raw, value) || !nh.getParam(name, *value))
+    throw std::invalid_argument("~" + name + ": must be of type " + type);
+}
+
+bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+std::string packageDir() {
+  const std::string dir = ros::package::getPath(kPackage);
+  if (dir.empty())
+    throw std::runtime_error(std::string("package '") + kPackage +
+                             "' not found on ROS_PACKAGE_PATH (source devel/setup.bash)");
+  return dir;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------ options
+
+SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
+  SimNodeOptions o;
+  readParam(nh, "scene", "string", &o.scene);
+  readParam(nh, "objects", "string", &o.objects_path);
+  readParam(nh, "urdf", "string", &o.urdf_path);
+  readParam(nh, "seed", "int", &o.seed);
+  readParam(nh, "image_width_px", "int", &o.image_width_px);
+  readParam(nh, "image_height_px", "int", &o.image_height_px);
+  readParam(nh, "depth_noise_sigma_m", "double", &o.depth_noise_sigma_m);
+  readParam(nh, "colour_noise_sigma", "double", &o.colour_noise_sigma);
+  readParam(nh, "publish_rate_hz", "double", &o.publish_rate_hz);
+  readParam(nh, "world_frame", "string", &o.world_frame);
+  readParam(nh, "table_frame", "string", &o.table_frame);
+  readParam(nh, "base_frame", "string", &o.base_frame);
+  readParam(nh, "camera_frame", "string", &o.camera_frame);
+  if (o.objects_path.empty()) o.objects_path = packageDir() + "/config/objects.yaml";
+  if (o.urdf_path.empty()) o.urdf_path = packageDir() + "/urdf/panda.urdf";
+  o.validate();
+  return o;
+}
+
+void SimNodeOptions::validate() const {
+  auto fail = [](const std::string& name, const std::string& why) {
+    throw std::invalid_argument("~" + name + ": " + why);
+  };
+  if (scene.empty()) fail("scene", "must name a scene file or config/scenes/<name>");
+  if (!fileExists(objects_path)) fail("objects", "cannot read '" + objects_path + "'");
+  if (!fileExists(urdf_path)) fail("urdf", "cannot read '" + urdf_path + "'");
+  if (seed < 0) fail("seed", "must be >= 0 (0: the scene's own seed)");
+  if (image_width_px < 1 || image_width_px > 4096) fail("image_width_px", "must be 1..4096");
+  if (image_height_px < 1 || image_height_px > 4096) fail("image_height_px", "must be 1..4096");
+  if (!(depth_noise_sigma_m >= 0.0) || !std::isfinite(depth_noise_sigma_m))
+    fail("depth_noise_sigma_m", "must be a finite value >= 0");
+  if (!(colour_noise_sigma >= 0.0) || !std::isfinite(colour_noise_sigma))
+    fail("colour_noise_sigma", "must be a finite value >= 0");
+  if (!(publish_rate_hz >= 0.0) || !std::isfinite(publish_rate_hz))
+    fail("publish_rate_hz", "must be a finite value >= 0 (0: no re-publication)");
+  const std::vector<std::pair<const char*, const std::string*>> frames = {
+      {"world_frame", &world_frame}, {"table_frame", &table_frame},
+      {"base_frame", &base_frame}, {"camera_frame", &camera_frame}};
+  for (const auto& [name, value] : frames)
+    if (value->empty()) fail(name, "must not be empty");
+}
+
+std::string resolveScenePath(const std::string& scene, const std::string& package_dir) {
+  if (scene.empty()) throw std::invalid_argument("scene: empty (give a path or a name)");
+  if (fileExists(scene)) return scene;
+  const bool looks_like_name = scene.find('/') == std::string::npos;
+  if (looks_like_name) {
+    std::string file = scene;
+    if (file.size() < 5 || file.compare(file.size() - 5, 5, ".yaml") != 0) file += ".yaml";
+    const std::string path = package_dir + "/config/scenes/" + file;
+    if (fileExists(path)) return path;
+    throw std::invalid_argument("scene: '" + scene + "' is neither a readable file nor a scene in " +
+                                package_dir + "/config/scenes/");
+  }
+  throw std::invalid_argument("scene: cannot read '" + scene + "'");
+}
+
+ape::Scene loadScene(const std::string& path, const ape::ObjectLibrary& library, uint64_t seed) {
+  if (seed == 0) return ape::loadSceneFile(path, library);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  if (!root.IsMap()) throw std::runtime_error(path + ": not a YAML map");
+  root["seed"] = seed;
+  return ape::loadSceneString(YAML::Dump(root), library, path);
+}
+
+// ------------------------------------------------------------------------------ node
+
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : options_(SimNodeOptions::load(private_nh)), nh_(nh), private_nh_(private_nh) {
+  try {
+    library_ = ape::ObjectLibrary::loadFile(options_.objects_path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("~objects: ") + e.what());
+  }
+  std::string scene_path;
+  try {
+    scene_path = resolveScenePath(options_.scene, packageDir());
+    scene_ = loadScene(scene_path, library_, static_cast<uint64_t>(options_.seed));
+    sim_ = makeSimulator(scene_, options_.seed != 0 ? options_.seed : scene_.seed);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("~scene: ") + e.what());
+  }
+
+  rgb_pub_ = nh_.advertise<sensor_msgs::Image>("camera/rgb/image_raw", 2);
+  info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera/rgb/camera_info", 2);
+  depth_pub_ = nh_.advertise<sensor_msgs::Image>("camera/depth/image_raw", 2);
+  points_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("camera/depth/points", 2);
+  joints_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  truth_pub_ = nh_.advertise<active_pose_estimation::GroundTruth>("sim/ground_truth", 1, true);
+  markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+
+  publishSceneTopics();
+  renderAndPublish(ros::Time::now());
+
+  move_srv_ = nh_.advertiseService("sim/move", &SimNode::onMove, this);
+  reset_srv_ = nh_.advertiseService("sim/reset", &SimNode::onReset, this);
+  if (options_.publish_rate_hz > 0.0)
+    timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / options_.publish_rate_hz),
+                                 &SimNode::onTimer, this);
+  ROS_INFO("sim_node: scene '%s' (target %s), camera over cell (%d, %d), %d x %d px",
+           scene_path.c_str(), scene_.target.object.c_str(), sim_->cell().i, sim_->cell().j,
+           options_.image_width_px, options_.image_height_px);
+}
+
+SimNode::~SimNode() = default;
+
+std::unique_ptr<ape::sim::Simulator> SimNode::makeSimulator(const ape::Scene& scene,
+                                                            uint64_t noise_seed) const {
+  ape::sim::SimOptions so;
+  so.grid_width = scene.grid.width;
+  so.grid_height = scene.grid.height;
+  so.cell_size_m = scene.grid.cell_size_m;
+  // The reference camera's footprint (5 cells wide at the camera height) at any resolution.
+  so.intrinsics = ape::sim::intrinsicsFromFootprint(
+      options_.image_width_px, options_.image_height_px, 5.0 * so.cell_size_m, so.camera_height_m);
+  so.noise.depth_sigma_m = options_.depth_noise_sigma_m;
+  so.noise.colour_sigma = options_.colour_noise_sigma;
+  so.noise.seed = noise_seed;
+  so.start_i = scene.agent_start.x;
+  so.start_j = scene.agent_start.y;
+  auto sim = std::make_unique<ape::sim::Simulator>(options_.urdf_path, so);
+  sim->setWorld(ape::sim::worldFromScene(scene, library_));
+  return sim;
+}
+
+void SimNode::publishSceneTopics() {
+  const ros::Time now = ros::Time::now();
+  std_msgs::Header header;
+  header.stamp = now;
+  header.frame_id = options_.table_frame;
+  truth_pub_.publish(toGroundTruth(scene_, library_, header));
+  markers_pub_.publish(worldMarkers(sim_->world().description(), header));
+  // world -> table is the identity: the table is the world of this simulation.
+  std::vector<geometry_msgs::TransformStamped> statics = {
+      toTransform(Eigen::Isometry3d::Identity(), options_.world_frame, options_.table_frame, now),
+      toTransform(sim_->kinematics().tableTBase(), options_.table_frame, options_.base_frame, now)};
+  static_tf_.sendTransform(statics);
+}
+
+void SimNode::renderAndPublish(const ros::Time& stamp) {
+  frame_ = sim_->render();
+  publishView(stamp);
+}
+
+void SimNode::publishView(const ros::Time& requested) {
+  // Strictly increasing stamps, so that TF never sees two joint states at one time.
+  ros::Time stamp = requested;
+  if (!last_stamp_.isZero() && stamp <= last_stamp_) stamp = last_stamp_ + ros::Duration(0, 1000);
+  last_stamp_ = stamp;
+  // Joint states first: robot_state_publisher turns them into TF for this stamp while the
+  // images travel.
+  joints_pub_.publish(toJointState(sim_->kinematics().jointNames(), sim_->joints(), stamp));
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = options_.camera_frame;
+  rgb_pub_.publish(toRgbImage(frame_, header));
+  info_pub_.publish(toCameraInfo(frame_.K, header));
+  depth_pub_.publish(toDepthImage(frame_, header));
+  points_pub_.publish(toPointCloud(frame_, header));
+}
+
+bool SimNode::onMove(active_pose_estimation::Move::Request& req,
+                     active_pose_estimation::Move::Response& res) {
+  using active_pose_estimation::Move;
+  const ape::sim::GridCell from = sim_->cell();
+  int di = 0, dj = 0;
+  switch (req.direction) {
+    case Move::Request::NORTH: dj = 1; break;
+    case Move::Request::EAST: di = 1; break;
+    case Move::Request::SOUTH: dj = -1; break;
+    case Move::Request::WEST: di = -1; break;
+    default: {
+      std::ostringstream msg;
+      msg << "direction " << int(req.direction)
+          << " is not one of NORTH=0, EAST=1, SOUTH=2, WEST=3; staying at (" << from.i << ", "
+          << from.j << ")";
+      res.success = false;
+      res.message = msg.str();
+      res.cell_x = from.i;
+      res.cell_y = from.j;
+      ROS_WARN("sim/move refused: %s", res.message.c_str());
+      return true;
+    }
+  }
+  const ape::sim::MoveResult result = sim_->moveToCell(from.i + di, from.j + dj);
+  res.success = result.success;
+  res.message = result.message;
+  res.cell_x = sim_->cell().i;
+  res.cell_y = sim_->cell().j;
+  if (!result.success) {
+    ROS_WARN("sim/move refused: %s", result.message.c_str());
+    return true;
+  }
+  try {
+    renderAndPublish(ros::Time::now());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string("moved, but publishing the new view failed: ") + e.what();
+    ROS_ERROR("sim/move: %s", res.message.c_str());
+  }
+  return true;
+}
+
+bool SimNode::onReset(active_pose_estimation::Reset::Request& req,
+                      active_pose_estimation::Reset::Response& res) {
+  try {
+    const std::string path = resolveScenePath(req.scene, packageDir());
+    ape::Scene scene = loadScene(path, library_, req.seed);
+    std::unique_ptr<ape::sim::Simulator> sim =
+        makeSimulator(scene, req.seed != 0 ? req.seed : scene.seed);
+    // Nothing below throws for a valid scene: commit.
+    scene_ = std::move(scene);
+    sim_ = std::move(sim);
+    publishSceneTopics();
+    renderAndPublish(ros::Time::now());
+    std::ostringstream msg;
+    msg << "loaded '" << path << "' (target " << scene_.target.object << ", seed " << scene_.seed
+        << "), camera over cell (" << sim_->cell().i << ", " << sim_->cell().j << ")";
+    res.success = true;
+    res.message = msg.str();
+    ROS_INFO("sim/reset: %s", res.message.c_str());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    ROS_WARN("sim/reset refused: %s", res.message.c_str());
+  }
+  return true;
+}
+
+void SimNode::onTimer(const ros::WallTimerEvent&) { publishView(ros::Time::now()); }
+
+}  // namespace ape_nodes

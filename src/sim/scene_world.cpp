@@ -1,0 +1,40 @@
+#include "active_pose_estimation/sim/scene_world.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ape::sim {
+
+WorldDescription worldFromScene(const ape::Scene& scene, const ape::ObjectLibrary& library,
+                                const SceneColours& colours) {
+  if (!scene.distractors.empty() && colours.distractors.empty())
+    throw std::invalid_argument("SceneColours.distractors: empty, but the scene has distractors");
+  if (!(colours.table_margin_m >= 0.0))
+    throw std::invalid_argument("SceneColours.table_margin_m: must be >= 0");
+  const double c = scene.grid.cell_size_m;
+  WorldDescription world;
+  world.table_size_x_m = scene.grid.width * c + 2.0 * colours.table_margin_m;
+  world.table_size_y_m = scene.grid.height * c + 2.0 * colours.table_margin_m;
+  world.table_center_xy_m = Eigen::Vector2d(0.5 * scene.grid.width * c, 0.5 * scene.grid.height * c);
+  world.table_rgb = colours.table;
+
+  for (const ape::Cell3& v : scene.target.voxels(library))
+    world.boxes.push_back(cellCube(v.x, v.y, v.z, c, colours.target, kLabelTarget));
+  for (std::size_t d = 0; d < scene.distractors.size(); ++d) {
+    const Eigen::Vector3f& rgb = colours.distractors[d % colours.distractors.size()];
+    for (const ape::Cell3& v : scene.distractors[d].voxels(library))
+      world.boxes.push_back(cellCube(v.x, v.y, v.z, c, rgb, kLabelDistractor));
+  }
+  const int levels = std::max(1, scene.grid.levels);
+  for (const ape::Cell2& o : scene.obstacles) {
+    Box box;
+    box.center_m = Eigen::Vector3d((o.x + 0.5) * c, (o.y + 0.5) * c, 0.5 * levels * c);
+    box.half_extents_m = Eigen::Vector3d(0.5 * c, 0.5 * c, 0.5 * levels * c);
+    box.rgb = colours.obstacle;
+    box.label = kLabelObstacle;
+    world.boxes.push_back(box);
+  }
+  return world;
+}
+
+}  // namespace ape::sim

@@ -1,0 +1,257 @@
+// rostest of sim_node (test/ros/sim_node.test): after sim/move the image, cloud and TF of the
+// new view arrive, with the camera (TF table -> camera_optical_frame at the image stamp, via
+// robot_state_publisher) over the new cell's centre at 0.20 m; refused moves change nothing;
+// sim/reset loads scenes and refuses bad ones with a message; image format and depth.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <vector>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "active_pose_estimation/GroundTruth.h"
+#include "active_pose_estimation/Move.h"
+#include "active_pose_estimation/Reset.h"
+
+namespace {
+
+using active_pose_estimation::GroundTruth;
+using active_pose_estimation::Move;
+using active_pose_estimation::Reset;
+
+constexpr double kCell = 0.02;
+constexpr double kHeight = 0.20;
+
+/// Keeps the latest message of a topic; callbacks run on the fixture's AsyncSpinner.
+template <typename M>
+class Latest {
+ public:
+  Latest(ros::NodeHandle& nh, const std::string& topic) {
+    sub_ = nh.subscribe<M>(topic, 5, [this](const boost::shared_ptr<const M>& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      msgs_.push_back(m);
+      if (msgs_.size() > 20) msgs_.erase(msgs_.begin());
+    });
+  }
+  /// The first message received with a stamp >= `since` (or, when `pred` is given, the first
+  /// one for which it holds); nullptr after `timeout_s`.
+  boost::shared_ptr<const M> waitFor(
+      const std::function<bool(const M&)>& pred, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& m : msgs_)
+          if (pred(*m)) return m;
+      }
+      ros::WallDuration(0.005).sleep();
+    }
+    return nullptr;
+  }
+  boost::shared_ptr<const M> since(const ros::Time& t, double timeout_s) {
+    return waitFor([t](const M& m) { return m.header.stamp >= t; }, timeout_s);
+  }
+
+ private:
+  ros::Subscriber sub_;
+  std::mutex mutex_;
+  std::vector<boost::shared_ptr<const M>> msgs_;
+};
+
+class SimNodeTest : public ::testing::Test {
+ protected:
+  SimNodeTest()
+      : pnh_("~"), spinner_(2), tf_listener_(tf_buffer_), rgb_(nh_, "camera/rgb/image_raw"),
+        depth_(nh_, "camera/depth/image_raw"), cloud_(nh_, "camera/depth/points"),
+        truth_(nh_, "sim/ground_truth") {
+    pnh_.param("pose_tolerance_m", pose_tolerance_m_, 0.001);
+    pnh_.param("depth_tolerance_m", depth_tolerance_m_, 0.004);
+    pnh_.param("timeout_s", timeout_s_, 5.0);
+    pnh_.param("timing_moves", timing_moves_, 20);
+    spinner_.start();
+    move_ = nh_.serviceClient<Move>("sim/move");
+    reset_ = nh_.serviceClient<Reset>("sim/reset");
+  }
+
+  void SetUp() override {
+    ASSERT_TRUE(move_.waitForExistence(ros::Duration(20.0))) << "sim/move not advertised";
+    ASSERT_TRUE(reset_.waitForExistence(ros::Duration(5.0)));
+    // Every test starts from flat_l with the camera over cell (0, 0).
+    Reset r;
+    r.request.scene = "flat_l";
+    ASSERT_TRUE(reset_.call(r));
+    ASSERT_TRUE(r.response.success) << r.response.message;
+  }
+
+  Move::Response move(uint8_t direction) {
+    Move m;
+    m.request.direction = direction;
+    EXPECT_TRUE(move_.call(m)) << "sim/move call failed";
+    return m.response;
+  }
+
+  /// Moves, then checks the new view: image and cloud stamped after the move, and the
+  /// camera pose through TF at the image stamp over the centre of (i, j).
+  void expectView(int i, int j, const ros::Time& after) {
+    const auto image = rgb_.since(after, timeout_s_);
+    ASSERT_TRUE(image) << "no image after the move";
+    const auto cloud = cloud_.since(after, timeout_s_);
+    ASSERT_TRUE(cloud) << "no cloud after the move";
+    EXPECT_EQ(image->header.frame_id, "camera_optical_frame");
+    EXPECT_EQ(cloud->header.frame_id, "camera_optical_frame");
+    geometry_msgs::TransformStamped t;
+    try {
+      t = tf_buffer_.lookupTransform("table", "camera_optical_frame", image->header.stamp,
+                                     ros::Duration(timeout_s_));
+    } catch (const tf2::TransformException& e) {
+      FAIL() << "TF table -> camera_optical_frame at the image stamp: " << e.what();
+    }
+    const Eigen::Isometry3d T = tf2::transformToEigen(t);
+    const Eigen::Vector3d expected((i + 0.5) * kCell, (j + 0.5) * kCell, kHeight);
+    EXPECT_LT((T.translation() - expected).norm(), pose_tolerance_m_)
+        << "camera at " << T.translation().transpose() << ", expected " << expected.transpose();
+    // Looking straight down: optical z = table -z.
+    EXPECT_GT((T.linear() * Eigen::Vector3d::UnitZ()).dot(-Eigen::Vector3d::UnitZ()), 0.9999);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  ros::AsyncSpinner spinner_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  Latest<sensor_msgs::Image> rgb_, depth_;
+  Latest<sensor_msgs::PointCloud2> cloud_;
+  Latest<GroundTruth> truth_;
+  ros::ServiceClient move_, reset_;
+  double pose_tolerance_m_ = 0.001, depth_tolerance_m_ = 0.004, timeout_s_ = 5.0;
+  int timing_moves_ = 20;
+};
+
+TEST_F(SimNodeTest, MovePublishesNewViewAndTf) {
+  expectView(0, 0, ros::Time(0));
+  ros::Time before = ros::Time::now();
+  Move::Response r = move(Move::Request::EAST);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.cell_x, 1);
+  EXPECT_EQ(r.cell_y, 0);
+  expectView(1, 0, before);
+
+  before = ros::Time::now();
+  r = move(Move::Request::NORTH);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.cell_x, 1);
+  EXPECT_EQ(r.cell_y, 1);
+  expectView(1, 1, before);
+}
+
+TEST_F(SimNodeTest, RefusedMovesChangeNothing) {
+  for (int d : {int(Move::Request::WEST), int(Move::Request::SOUTH), 7}) {
+    const Move::Response r = move(static_cast<uint8_t>(d));
+    EXPECT_FALSE(r.success) << "direction " << int(d);
+    EXPECT_FALSE(r.message.empty());
+    EXPECT_EQ(r.cell_x, 0);
+    EXPECT_EQ(r.cell_y, 0);
+  }
+  // The camera is still over (0, 0).
+  expectView(0, 0, ros::Time::now());
+  const Move::Response r = move(Move::Request::NORTH);
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(r.cell_y, 1);
+}
+
+TEST_F(SimNodeTest, ResetLoadsScenesAndRefusesBadOnes) {
+  const auto l = truth_.waitFor([](const GroundTruth& g) { return g.object == "L"; }, timeout_s_);
+  ASSERT_TRUE(l) << "no ground truth for flat_l";
+  EXPECT_EQ(l->header.frame_id, "table");
+  EXPECT_EQ(l->voxel_x.size(), 4u);
+
+  Reset r;
+  r.request.scene = "upright_t";
+  ASSERT_TRUE(reset_.call(r));
+  EXPECT_TRUE(r.response.success) << r.response.message;
+  const auto t = truth_.waitFor([](const GroundTruth& g) { return g.object == "T"; }, timeout_s_);
+  ASSERT_TRUE(t) << "ground truth did not change to T";
+  EXPECT_EQ(t->anchor_x, 9);
+  EXPECT_EQ(t->anchor_y, 14);
+  EXPECT_GE(t->orientation, 4);  // upright
+  EXPECT_GT(*std::max_element(t->voxel_z.begin(), t->voxel_z.end()), 0);
+
+  r.request.scene = "no_such_scene";
+  ASSERT_TRUE(reset_.call(r));
+  EXPECT_FALSE(r.response.success);
+  EXPECT_NE(r.response.message.find("no_such_scene"), std::string::npos) << r.response.message;
+
+  const std::string bad = "/tmp/ape_test_bad_scene_" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(bad) << "seed: 1\ntarget: {object: Q, placement: flat, x: 3, y: 3, yaw_deg: 0}\n"
+                        "agent_start: [0, 0]\n";
+  r.request.scene = bad;
+  ASSERT_TRUE(reset_.call(r));
+  EXPECT_FALSE(r.response.success);
+  EXPECT_NE(r.response.message.find("target"), std::string::npos) << r.response.message;
+  std::remove(bad.c_str());
+
+  // The node still serves the last good scene.
+  const Move::Response m = move(Move::Request::EAST);
+  EXPECT_TRUE(m.success) << m.message;
+}
+
+TEST_F(SimNodeTest, ImageFormatAndDepthOverEmptyTable) {
+  const ros::Time after = ros::Time::now();
+  const auto image = rgb_.since(after, timeout_s_);
+  ASSERT_TRUE(image);
+  EXPECT_EQ(image->encoding, "rgb8");
+  EXPECT_EQ(image->width, 64u);
+  EXPECT_EQ(image->height, 64u);
+  EXPECT_EQ(image->step, 3u * 64u);
+  EXPECT_EQ(image->data.size(), 64u * 64u * 3u);
+  const ros::Time stamp = image->header.stamp;
+  const auto depth = depth_.waitFor(
+      [stamp](const sensor_msgs::Image& d) { return d.header.stamp == stamp; }, timeout_s_);
+  ASSERT_TRUE(depth) << "no depth image with the rgb image's stamp";
+  EXPECT_EQ(depth->encoding, "32FC1");
+  ASSERT_EQ(depth->width, 64u);
+  ASSERT_EQ(depth->height, 64u);
+  ASSERT_EQ(depth->data.size(), 64u * 64u * 4u);
+  std::vector<float> d(64 * 64);
+  std::memcpy(d.data(), depth->data.data(), depth->data.size());
+  // The four pixels around the optical axis; cell (0, 0) of flat_l has nothing on it.
+  for (int v = 31; v <= 32; ++v)
+    for (int u = 31; u <= 32; ++u)
+      EXPECT_NEAR(d[v * 64 + u], kHeight, depth_tolerance_m_) << "pixel " << u << ", " << v;
+}
+
+TEST_F(SimNodeTest, MoveRoundTripTime) {
+  std::vector<double> ms;
+  for (int k = 0; k < timing_moves_; ++k) {
+    const ros::WallTime t0 = ros::WallTime::now();
+    const Move::Response r = move(k % 2 == 0 ? Move::Request::EAST : Move::Request::WEST);
+    ms.push_back((ros::WallTime::now() - t0).toSec() * 1e3);
+    ASSERT_TRUE(r.success) << r.message;
+  }
+  std::sort(ms.begin(), ms.end());
+  const double median = ms[ms.size() / 2];
+  std::printf("sim/move round trip over %d calls: median %.2f ms, min %.2f ms, max %.2f ms\n",
+              timing_moves_, median, ms.front(), ms.back());
+  ROS_INFO("sim/move round trip: median %.2f ms (min %.2f, max %.2f) over %d calls", median,
+           ms.front(), ms.back(), timing_moves_);
+  EXPECT_LT(median, 1000.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_sim_node");
+  return RUN_ALL_TESTS();
+}
