@@ -36,7 +36,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ape_core ape_search ape_pose ape_sim
+  LIBRARIES ape_core ape_search ape_pose ape_sim ape_nodes
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_runtime
   DEPENDS EIGEN3 YAML_CPP)
 
@@ -74,18 +74,16 @@ target_link_libraries(ape_pose PUBLIC ape_search)
 
 # ---------------------------------------------------------------- simulator (ROS-free)
 # cmake/sim.cmake defines ape_sim (Bullet, KDL, urdf) and appends to APE_BENCH_SOURCES,
-# APE_BENCH_LIBRARIES and APE_INSTALL_TARGETS.
+# APE_BENCH_LIBRARIES and APE_INSTALL_TARGETS; cmake/nodes.cmake the ROS layer.
 set(APE_BENCH_SOURCES src/tools/bench_main.cpp src/tools/bench_search.cpp)
 set(APE_BENCH_LIBRARIES ape_search)
 set(APE_INSTALL_TARGETS ape_core ape_search ape_pose)
-if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim.cmake)
-  include(cmake/sim.cmake)
-endif()
+include(cmake/sim.cmake)
 
 # ---------------------------------------------------------------- nodes (ROS)
 # cmake/nodes.cmake defines the ROS layer: message conversions and the *_node executables.
 option(APE_BUILD_NODES "build the ROS nodes layer (off: the ROS-free libraries and tools)" ON)
-if(APE_BUILD_NODES AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes.cmake)
+if(APE_BUILD_NODES)
   include(cmake/nodes.cmake)
 endif()
 
@@ -119,10 +117,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_search ape_search gtest_main)
   catkin_add_gtest(test_pose test/test_pose_model.cpp)
   target_link_libraries(test_pose ape_pose gtest_main)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/sim_tests.cmake)
-    include(cmake/sim_tests.cmake)
-  endif()
-  if(APE_BUILD_NODES AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/nodes_tests.cmake)
+  include(cmake/sim_tests.cmake)
+  if(APE_BUILD_NODES)
     include(cmake/nodes_tests.cmake)
   endif()
 endif()

@@ -13,7 +13,7 @@ APE_DEBIAN_PACKAGES=(
   # build tools
   cmake g++ catkin python3-catkin-pkg catkin-lint colcon python3-colcon-ros python3-colcon-cmake
   # ROS 1 (Debian's packages)
-  ros-core-dev ros-message-generation libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev
+  ros-core-dev ros-message-generation libroscpp-dev libroslib-dev libstd-msgs-dev libgeometry-msgs-dev
   libsensor-msgs-dev libvisualization-msgs-dev libstd-srvs-dev libtf2-dev libtf2-ros-dev
   libtf2-eigen-dev libtf2-geometry-msgs-dev libimage-transport-dev libcv-bridge-dev
   libpcl-ros-dev liburdf-dev libkdl-parser-dev ros-robot-state-publisher
@@ -48,7 +48,7 @@ ape_build() {
   mkdir -p "$APE_WS/src"
   ln -sfn "$APE_ROOT" "$APE_WS/src/active_pose_estimation"
   ape_log "building the catkin workspace in $APE_WS"
-  (cd "$APE_WS" && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release \
+  (cd "$APE_WS" && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release -DAPE_BUILD_NODES=ON \
       -j"$(nproc)" "$@" > "$APE_WS/build.log" 2>&1) || {
     tail -n 60 "$APE_WS/build.log" >&2
     ape_log "build failed; the whole log is $APE_WS/build.log"

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "active_pose_estimation/core/scene.h"
 #include "active_pose_estimation/search/search_options.h"
 
@@ -62,6 +64,11 @@ TEST(ConfigFiles, EveryShippedYamlParses) {
       EXPECT_NO_THROW(ObjectLibrary::loadFile(f)) << f;
     } else if (f.find("search") != std::string::npos) {
       EXPECT_NO_THROW(loadSearchOptionsFile(f)) << f;
+    } else {
+      // Node parameter files (rosparam): valid YAML maps.
+      YAML::Node n;
+      EXPECT_NO_THROW(n = YAML::LoadFile(f)) << f;
+      EXPECT_TRUE(n.IsMap()) << f;
     }
   }
 }
