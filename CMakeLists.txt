@@ -75,10 +75,11 @@ target_link_libraries(ape_pose PUBLIC ape_search)
 # ---------------------------------------------------------------- simulator (ROS-free)
 # cmake/sim.cmake defines ape_sim (Bullet, KDL, urdf) and appends to APE_BENCH_SOURCES,
 # APE_BENCH_LIBRARIES and APE_INSTALL_TARGETS; cmake/nodes.cmake the ROS layer.
-set(APE_BENCH_SOURCES src/tools/bench_main.cpp src/tools/bench_search.cpp)
-set(APE_BENCH_LIBRARIES ape_search)
+set(APE_BENCH_SOURCES src/tools/bench_main.cpp src/tools/bench_search.cpp src/tools/bench_pose.cpp)
+set(APE_BENCH_LIBRARIES ape_pose)
 set(APE_INSTALL_TARGETS ape_core ape_search ape_pose)
 include(cmake/sim.cmake)
+include(cmake/perception.cmake)
 
 # ---------------------------------------------------------------- nodes (ROS)
 # cmake/nodes.cmake defines the ROS layer: message conversions and the *_node executables.
@@ -88,10 +89,14 @@ if(APE_BUILD_NODES)
 endif()
 
 # ---------------------------------------------------------------- tools
-add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp)
-target_link_libraries(ape_experiment ape_pose CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp
+  src/tools/bullet_world.cpp)
+target_link_libraries(ape_experiment ape_pose ape_perception ape_sim CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(ape_experiment PRIVATE
-  APE_DEFAULT_OBJECTS="${PROJECT_SOURCE_DIR}/config/objects.yaml")
+  APE_DEFAULT_OBJECTS="${PROJECT_SOURCE_DIR}/config/objects.yaml"
+  APE_DEFAULT_URDF="${PROJECT_SOURCE_DIR}/urdf/panda.urdf"
+  APE_DEFAULT_PERCEPTION="${PROJECT_SOURCE_DIR}/config/perception.yaml")
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
 
 if(benchmark_FOUND)
@@ -118,6 +123,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_pose test/test_pose_model.cpp)
   target_link_libraries(test_pose ape_pose gtest_main)
   include(cmake/sim_tests.cmake)
+  include(cmake/perception_tests.cmake)
   if(APE_BUILD_NODES)
     include(cmake/nodes_tests.cmake)
   endif()

@@ -1,0 +1,6 @@
+# gtest for ape_perception (no roscore), on frames rendered by ape_sim. Included by the
+# top-level CMakeLists.txt inside if(CATKIN_ENABLE_TESTING); APE_SOURCE_DIR is defined there.
+catkin_add_gtest(test_perception test/test_perception.cpp)
+if(TARGET test_perception)
+  target_link_libraries(test_perception ape_perception ape_sim gtest_main)
+endif()
