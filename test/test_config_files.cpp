@@ -62,7 +62,7 @@ TEST(ConfigFiles, EveryShippedYamlParses) {
   for (const auto& f : yamlFiles(kConfig)) {
     if (f.find("objects.yaml") != std::string::npos) {
       EXPECT_NO_THROW(ObjectLibrary::loadFile(f)) << f;
-    } else if (f.find("search") != std::string::npos) {
+    } else if (f.find("/search") != std::string::npos && f.find("_node.yaml") == std::string::npos) {
       EXPECT_NO_THROW(loadSearchOptionsFile(f)) << f;
     } else {
       // Node parameter files (rosparam): valid YAML maps.

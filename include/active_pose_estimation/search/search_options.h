@@ -36,7 +36,10 @@ struct ErrorModel {
 };
 
 struct SearchOptions {
-  SearchOptions() { planner.discount = 0.90; }  // config/search.yaml explains the choice
+  SearchOptions() {  // config/search.yaml explains both choices
+    planner.discount = 0.90;
+    planner.reinvigoration_fraction = 0.5;
+  }
 
   GridSpec grid;
   CameraSpec camera;
