@@ -10,6 +10,9 @@ PoseOptions poseOptionsFrom(const SearchOptions& search) {
   p.camera = search.camera;
   p.error = search.error;
   p.planner = search.planner;
+  // A 3D view holds ~100 voxels: at 3 % flips about three disagree with the true pose, so the
+  // belief is rebuilt only beyond six mismatches (the 2D threshold is two of 25 cells).
+  p.planner.reinvigoration_log_ratio = 3.0 * search.planner.reinvigoration_log_ratio;
   p.rollout_policy = search.rollout_policy;
   p.rollout_greedy_probability = search.rollout_greedy_probability;
   p.terminal_belief_share = search.terminal_belief_share;
@@ -37,12 +40,7 @@ bool PoseGridWorld::move(int action, std::string* error) {
 PoseObservation PoseGridWorld::observe() {
   const GridSpec& g = options_.grid;
   const auto pose = cameraPoseOverCell(g, agent_, options_.camera.height_m);
-  std::vector<int> candidates;
-  for (int z = 0; z < g.levels; ++z)
-    for (int y = std::max(0, agent_.y - 4); y <= std::min(g.height - 1, agent_.y + 4); ++y)
-      for (int x = std::max(0, agent_.x - 4); x <= std::min(g.width - 1, agent_.x + 4); ++x)
-        candidates.push_back(g.index(Cell3{x, y, z}));
-  std::sort(candidates.begin(), candidates.end());
+  const std::vector<int> candidates = voxelCandidates(g, pose, options_.camera.intrinsics);
   PoseObservation o;
   o.voxels = visibleVoxels(g, pose, options_.camera.intrinsics, candidates, occupied_,
                            options_.visibility);

@@ -84,25 +84,9 @@ PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2
       if (g.contains(n)) neighbour_[i * 4 + a] = g.index(n);
     }
     camera_pose_[i] = cameraPoseOverCell(g, c, options_.camera.height_m);
-    // Candidates: the columns of the table footprint and one cell around it (side faces of
-    // voxels just outside it can still face the camera inside the image).
-    const auto cells = visibleCells(g, camera_pose_[i], options_.camera.intrinsics);
-    std::vector<bool> column(num_cells_, false);
-    for (int cell : cells) {
-      const Cell2 cc = g.cell2(cell);
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Cell2 n{cc.x + dx, cc.y + dy};
-          if (g.contains(n)) column[g.index(n)] = true;
-        }
-    }
-    for (int z = 0; z < g.levels; ++z)
-      for (int cell = 0; cell < num_cells_; ++cell)
-        if (column[cell]) {
-          const Cell2 cc = g.cell2(cell);
-          in_view_[i].push_back(g.index(Cell3{cc.x, cc.y, z}));
-        }
-    std::sort(in_view_[i].begin(), in_view_[i].end());
+    // Candidates: the columns of the table footprint and one cell around it (shared with the
+    // grid world and perception).
+    in_view_[i] = voxelCandidates(g, camera_pose_[i], options_.camera.intrinsics);
   }
   const double e = options_.error.cell_flip_probability;
   const double e_other = e / (options_.error.num_classes - 1);
@@ -122,6 +106,8 @@ PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2
   }
   agent_ = g.index(agent_start);
   object_streak_.assign(g.numVoxels(), 0);
+  n_object_.assign(g.numVoxels(), 0);
+  n_nonobject_.assign(g.numVoxels(), 0);
 }
 
 const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
@@ -248,12 +234,11 @@ void PoseModel::commit(int action, const Observation& o) {
     map_[v] = value;
     known_.set(v);
     if (value == CellValue::kObject) {
-      known_object_.set(v);
-      known_nonobject_.reset(v);
+      ++n_object_[v];
+      ++total_object_reports_;
       if (++object_streak_[v] >= options_.terminal_confirmations) confirmed_object_.set(v);
     } else {
-      known_object_.reset(v);
-      known_nonobject_.set(v);
+      ++n_nonobject_[v];
       confirmed_object_.reset(v);
       prior_object_.reset(v);
       object_streak_[v] = 0;
@@ -277,9 +262,12 @@ void PoseModel::setPrior(std::vector<double> log_prior) {
 std::vector<double> PoseModel::hypothesisLogLikelihoods() const {
   std::vector<double> ll(poses_->size());
   for (int h = 0; h < poses_->size(); ++h) {
-    const VoxelMask& obj = (*poses_)[h].voxels;
-    ll[h] = log_prior_[h] +
-            mismatchLogRatio((obj & known_nonobject_).count(), andNot(known_object_, obj).count());
+    int object_inside = 0, nonobject_inside = 0;
+    for (int v : (*poses_)[h].voxel_list) {
+      object_inside += n_object_[v];
+      nonobject_inside += n_nonobject_[v];
+    }
+    ll[h] = log_prior_[h] + mismatchLogRatio(nonobject_inside, total_object_reports_ - object_inside);
   }
   return ll;
 }
@@ -318,7 +306,7 @@ PoseModel::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief
   out.distinct_voxel_sets = static_cast<int>(by_voxels.size());
   for (const auto& kv : by_voxels) {
     const double p = kv.second.first;
-    if (p > 0) out.entropy_bits -= p * std::log2(p);
+    if (p > 0 && p < 1) out.entropy_bits -= p * std::log2(p);
     if (p > out.top_share) {
       out.top_share = p;
       out.top_hypothesis = kv.second.second;

@@ -22,6 +22,7 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
         for (const Cell3& c : ori.cells) {
           const int i = grid.index(Cell2{x + c.x, y + c.y});
           if (blocked[i]) ok = false;
+          if (!h.footprint.test(i)) h.cells.push_back(i);
           h.footprint.set(i);
         }
         const Cell2 mid{x + (ori.extent.x - 1) / 2, y + (ori.extent.y - 1) / 2};

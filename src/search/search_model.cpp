@@ -76,8 +76,9 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
     blocked_.set(g.index(b));
   }
   known_ = blocked_;
-  known_nonobject_ = blocked_;
   object_streak_.assign(num_cells_, 0);
+  n_object_.assign(num_cells_, 0);
+  n_nonobject_.assign(num_cells_, 0);
 }
 
 pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng&) const {
@@ -208,10 +209,7 @@ void SearchModel::commit(int action, const Observation& o) {
     known_ |= fp;
     if (!o.target_seen) {
       fp.forEach([&](int i) {
-        if (!blocked_.test(i)) {
-          map_[i] = CellValue::kEmpty;
-          known_nonobject_.set(i);
-        }
+        if (!blocked_.test(i)) map_[i] = CellValue::kEmpty;
       });
     }
     return;
@@ -227,12 +225,11 @@ void SearchModel::commit(int action, const Observation& o) {
     map_[c] = v;
     known_.set(c);
     if (v == CellValue::kObject) {
-      known_object_.set(c);
-      known_nonobject_.reset(c);
+      ++n_object_[c];
+      ++total_object_reports_;
       if (++object_streak_[c] >= options_.terminal_confirmations) confirmed_object_.set(c);
     } else {
-      known_object_.reset(c);
-      known_nonobject_.set(c);
+      ++n_nonobject_[c];
       object_streak_[c] = 0;
       confirmed_object_.reset(c);
     }
@@ -255,7 +252,13 @@ std::vector<double> SearchModel::hypothesisLogLikelihoods() const {
       for (const View& v : views_) wrong += obj.intersects(v.footprint) != v.target_seen;
       ll[h] = wrong ? wrong * log_binary_ : 0.0;
     } else {
-      ll[h] = mismatchLogRatio((obj & known_nonobject_).count(), andNot(known_object_, obj).count());
+      int object_reports_inside = 0, nonobject_reports_inside = 0;
+      for (int c : (*poses_)[h].cells) {
+        object_reports_inside += n_object_[c];
+        nonobject_reports_inside += n_nonobject_[c];
+      }
+      ll[h] = mismatchLogRatio(nonobject_reports_inside,
+                               total_object_reports_ - object_reports_inside);
     }
   }
   return ll;
@@ -296,7 +299,7 @@ SearchModel::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& be
   out.distinct_footprints = static_cast<int>(by_footprint.size());
   for (const auto& kv : by_footprint) {
     const double p = kv.second.first;
-    if (p > 0) out.entropy_bits -= p * std::log2(p);
+    if (p > 0 && p < 1) out.entropy_bits -= p * std::log2(p);
     if (p > out.top_share) {
       out.top_share = p;
       out.top_hypothesis = kv.second.second;

@@ -146,11 +146,12 @@ class PoseModel {
   Grid3D map_;
   int agent_;
   VoxelMask known_;            // voxels seen in real observations
-  VoxelMask known_object_;     // last seen as object
-  VoxelMask known_nonobject_;  // last seen as not object
   VoxelMask confirmed_object_;
   VoxelMask prior_object_;     // level-0 voxels the 2D map holds as object (for R_refinement)
   std::vector<int> object_streak_;
+  // Evidence per voxel: reports as object and as anything else (independent draws).
+  std::vector<int> n_object_, n_nonobject_;
+  int total_object_reports_ = 0;
 };
 
 }  // namespace ape

@@ -14,6 +14,7 @@ namespace ape {
 struct PoseHypothesis {
   PlacedObject pose;
   CellMask footprint;  // 2D cells under the object
+  std::vector<int> cells;  // the same cells as linear indices
   int centre = 0;      // linear index of the cell nearest the footprint's centre
 };
 

@@ -72,7 +72,8 @@ class SearchModel {
   }
   const PoseSpace& poses() const { return *poses_; }
   const SearchOptions& options() const { return options_; }
-  // The log-likelihood ratio of all real evidence for each hypothesis (0 = explains all).
+  // The log-likelihood ratio of all real evidence for each hypothesis (0 = explains all):
+  // every report of every cell so far, not only the latest.
   std::vector<double> hypothesisLogLikelihoods() const;
   // The real terminal test on a belief: the footprint holding most of the belief, its share,
   // and whether the search may stop (SearchOptions::terminal_belief_share).
@@ -110,10 +111,12 @@ class SearchModel {
   Grid2D map_;
   int agent_;
   CellMask known_;         // cells not candidate
-  CellMask known_object_;  // cells observed as the target
   CellMask confirmed_object_;  // cells observed as the target terminal_confirmations times in a row
   std::vector<int> object_streak_;  // per cell: consecutive observations as the target
-  CellMask known_nonobject_;
+  // Evidence: per cell, how often it was reported as the target and as anything else; each
+  // report is an independent draw of the error model, so the counts give the posterior.
+  std::vector<int> n_object_, n_nonobject_;
+  int total_object_reports_ = 0;
   CellMask blocked_;
   std::vector<View> views_;  // binary evidence
 };
