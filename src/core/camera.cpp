@@ -87,6 +87,27 @@ std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& cam
   return out;
 }
 
+std::vector<int> voxelCandidates(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
+                                 const Intrinsics& K) {
+  std::vector<bool> column(grid.numCells(), false);
+  for (int cell : visibleCells(grid, camera_pose, K)) {
+    const Cell2 cc = grid.cell2(cell);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell2 n{cc.x + dx, cc.y + dy};
+        if (grid.contains(n)) column[grid.index(n)] = true;
+      }
+  }
+  std::vector<int> out;
+  for (int z = 0; z < grid.levels; ++z)
+    for (int cell = 0; cell < grid.numCells(); ++cell)
+      if (column[cell]) {
+        const Cell2 cc = grid.cell2(cell);
+        out.push_back(grid.index(Cell3{cc.x, cc.y, z}));
+      }
+  return out;  // ascending: level-major, then cell index
+}
+
 namespace {
 
 // True when the segment from o to p (excluding its last 1e-9) crosses the box [lo, hi].

@@ -28,10 +28,16 @@ int main(int argc, char** argv) {
   CLI::App app{"Headless episodes of hierarchical active pose estimation (Hellwig et al.)"};
   ape::ExperimentConfig cfg;
   std::string config_file, objects_file = APE_DEFAULT_OBJECTS, csv_file, observation = "grid",
-              placement = "flat", shard = "0/1";
+              placement = "flat", shard = "0/1", perception_file = APE_DEFAULT_PERCEPTION;
+  cfg.urdf_path = APE_DEFAULT_URDF;
   int n_sim = -1, particles = -1;
   double time_budget_ms = -1;
-  app.add_option("--world", cfg.world, "grid | bullet")->capture_default_str();
+  app.add_option("--world", cfg.world,
+                 "grid (truth with flipped cells) | bullet (simulator + perception)")
+      ->capture_default_str();
+  app.add_option("--urdf", cfg.urdf_path, "bullet world: the Panda URDF")->capture_default_str();
+  app.add_option("--perception", perception_file, "bullet world: perception options YAML")
+      ->capture_default_str();
   app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
   app.add_option("--observation", observation, "grid | binary")->capture_default_str();
   app.add_option("--objects", objects_file, "object library YAML")->capture_default_str();
@@ -69,6 +75,8 @@ int main(int argc, char** argv) {
     if (particles > 0) cfg.search.planner.num_particles = particles;
     if (time_budget_ms > 0) cfg.search.planner.time_budget_ms = time_budget_ms;
     cfg.pose = ape::poseOptionsFrom(cfg.search);
+    if (cfg.world == "bullet")
+      cfg.perception = ape::perception::loadPerceptionOptionsFile(perception_file);
     cfg.pose.placement = ape::placementSetFromString(pose_placement);
     if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
     else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;
@@ -107,6 +115,9 @@ int main(int argc, char** argv) {
                      r.object.c_str(), r.pose.success ? "estimated" : "WRONG", r.pose.steps,
                      r.pose.estimate.orientation < 4 ? "flat" : "upright",
                      r.object.c_str(), r.pose.estimate.anchor.x, r.pose.estimate.anchor.y);
+      if (r.pose_refined)
+        std::fprintf(stderr, "episode %d %s: ICP-refined pose error %.2f mm, %.2f deg\n",
+                     r.index, r.object.c_str(), r.pose_error_mm, r.pose_error_deg);
       std::fprintf(stderr, "episode %d %s: %s in %d steps%s\n", r.index, r.object.c_str(),
                    r.search.success ? "found" : (r.search.terminal ? "WRONG" : "not found"),
                    r.search.steps, r.search.error.empty() ? "" : (" (" + r.search.error + ")").c_str());

@@ -2,19 +2,34 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "active_pose_estimation/core/rng.h"
+#include "bullet_world.h"
 
 namespace ape {
 
 void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
-  if (cfg.world != "grid")
-    throw std::invalid_argument("--world: '" + cfg.world +
-                                "' is not available yet (the Bullet world comes with the "
-                                "simulator); use 'grid'");
+  if (cfg.world != "grid" && cfg.world != "bullet")
+    throw std::invalid_argument("--world: '" + cfg.world + "' (grid, bullet)");
+  if (cfg.world == "bullet") {
+    if (cfg.urdf_path.empty()) throw std::invalid_argument("--urdf: needed by the bullet world");
+    try {
+      cfg.perception.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--perception: ") + e.what());
+    }
+    if (cfg.perception.visibility.min_face_area_px != cfg.pose.visibility.min_face_area_px)
+      throw std::invalid_argument(
+          "--perception: voxels.min_face_area_px (" +
+          std::to_string(cfg.perception.visibility.min_face_area_px) +
+          ") must equal the pose model's (" +
+          std::to_string(cfg.pose.visibility.min_face_area_px) + ")");
+  }
   if (cfg.phase != "search" && cfg.phase != "search+pose")
     throw std::invalid_argument("--phase: '" + cfg.phase + "' (search, search+pose)");
   cfg.pose.validate();
@@ -61,22 +76,49 @@ std::vector<EpisodeRecord> runExperiment(
         r.scene = randomScene(spec, lib, Rng::derive(r.seed, 0));
       }
       const auto start = std::chrono::steady_clock::now();
-      GridWorld world(r.scene, lib, cfg.search, Rng::derive(r.seed, 2));
+      // The world: the grid world's ground truth with flipped cells, or one simulator shared
+      // by both phases (bullet).
+      std::unique_ptr<BulletEpisodeSim> bullet;
+      std::unique_ptr<SearchWorld> world;
+      if (cfg.world == "bullet") {
+        bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, r.scene, lib, cfg.search.camera,
+                                                    Rng::derive(r.seed, 2));
+        world = std::make_unique<BulletSearchWorld>(bullet.get(), cfg.perception);
+      } else {
+        world = std::make_unique<GridWorld>(r.scene, lib, cfg.search, Rng::derive(r.seed, 2));
+      }
       std::function<void(const SearchStepRecord&)> step_cb;
       if (on_step) step_cb = [&](const SearchStepRecord& s) { on_step(r, s); };
       BeliefHandOff handoff;
       r.search = runSearchEpisode(
-          cfg.search, lib, r.scene, &world, Rng::derive(r.seed, 1), step_cb,
+          cfg.search, lib, r.scene, world.get(), Rng::derive(r.seed, 1), step_cb,
           [&](const SearchModel& m, const pomcp::Belief<SearchState>& b) {
             if (cfg.withPose()) handoff = makeHandOff(m, b);
           });
       if (cfg.withPose() && r.search.terminal) {
-        PoseGridWorld pose_world(r.scene, lib, cfg.pose, world.agentCell(), Rng::derive(r.seed, 4));
+        std::unique_ptr<PoseWorld> pose_world;
+        BulletPoseWorld* bullet_pose = nullptr;
+        if (bullet) {
+          auto w = std::make_unique<BulletPoseWorld>(bullet.get(), cfg.perception);
+          bullet_pose = w.get();
+          pose_world = std::move(w);
+        } else {
+          pose_world = std::make_unique<PoseGridWorld>(r.scene, lib, cfg.pose, world->agentCell(),
+                                                       Rng::derive(r.seed, 4));
+        }
         std::function<void(const PoseStepRecord&)> pose_cb;
         if (on_pose_step) pose_cb = [&](const PoseStepRecord& s) { on_pose_step(r, s); };
-        r.pose = runPoseEpisode(cfg.pose, lib, r.scene, &pose_world, handoff, cfg.pose_prior,
+        r.pose = runPoseEpisode(cfg.pose, lib, r.scene, pose_world.get(), handoff, cfg.pose_prior,
                                 Rng::derive(r.seed, 5), pose_cb);
         r.pose_ran = true;
+        if (bullet_pose && !r.pose.estimated_voxels.empty()) {
+          const RefinedPose refined =
+              refineEstimate(r.pose.estimate, r.scene.target, lib, r.scene.grid.cell_size_m,
+                             bullet_pose->targetPoints(), cfg.perception.icp);
+          r.pose_refined = true;
+          r.pose_error_mm = 1e3 * refined.error.translation_m;
+          r.pose_error_deg = refined.error.rotation_rad * 180.0 / M_PI;
+        }
       }
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (on_episode) on_episode(r);
@@ -107,7 +149,7 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
   Figures f;
   f.episodes = static_cast<int>(records.size());
   if (records.empty()) return f;
-  std::vector<double> plan_ms, pose_ms;
+  std::vector<double> plan_ms, pose_ms, error_mm, error_deg;
   int successes = 0, pose_successes = 0, pose_runs = 0;
   double steps = 0, pose_steps = 0;
   for (const auto* r : records) {
@@ -121,6 +163,10 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
       pose_steps += r->pose.steps;
       pose_ms.insert(pose_ms.end(), r->pose.planning_ms.begin(), r->pose.planning_ms.end());
     }
+    if (r->pose_refined) {
+      error_mm.push_back(r->pose_error_mm);
+      error_deg.push_back(r->pose_error_deg);
+    }
   }
   f.success_rate = static_cast<double>(successes) / records.size();
   f.mean_steps = steps / records.size();
@@ -129,6 +175,9 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
   f.mean_pose_planning_ms = mean(pose_ms);
   f.mean_planning_ms = mean(plan_ms);
   f.p95_planning_ms = percentile(plan_ms, 0.95);
+  f.pose_refined = static_cast<int>(error_mm.size());
+  f.median_pose_error_mm = percentile(error_mm, 0.5);
+  f.median_pose_error_deg = percentile(error_deg, 0.5);
   return f;
 }
 
@@ -137,7 +186,8 @@ void writeCsvHeader(std::ostream& out) {
          "n_sim,particles,steps,terminal,success,estimate_x,estimate_y,estimate_orientation,"
          "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,pose_ran,pose_prior,"
          "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
-         "pose_estimate_orientation,pose_mean_planning_ms,wall_s,error\n";
+         "pose_estimate_orientation,pose_mean_planning_ms,pose_error_mm,pose_error_deg,wall_s,"
+         "error\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -157,7 +207,10 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << (cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform") << ',' << r.pose.steps
       << ',' << r.pose.terminal << ',' << r.pose.success << ',' << r.pose.estimate.anchor.x << ','
       << r.pose.estimate.anchor.y << ',' << r.pose.estimate.orientation << ','
-      << f.mean_pose_planning_ms << ',' << r.wall_s << ',' << '"' << r.search.error
+      << f.mean_pose_planning_ms << ',';
+  if (r.pose_refined) out << r.pose_error_mm << ',' << r.pose_error_deg << ',';
+  else out << ",,";  // empty: no refined pose (grid world, or no pose phase)
+  out << r.wall_s << ',' << '"' << r.search.error
       << r.pose.error << '"' << '\n';
 }
 
@@ -173,6 +226,13 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
       j["pose_success_rate"] = f.pose_success_rate;
       j["mean_pose_steps"] = f.mean_pose_steps;
       j["mean_pose_planning_ms"] = f.mean_pose_planning_ms;
+      if (cfg.world == "bullet") {  // the ICP-refined pose against the truth
+        j["pose_refined"] = f.pose_refined;
+        j["median_pose_error_mm"] =
+            f.pose_refined ? nlohmann::json(f.median_pose_error_mm) : nlohmann::json(nullptr);
+        j["median_pose_error_deg"] =
+            f.pose_refined ? nlohmann::json(f.median_pose_error_deg) : nlohmann::json(nullptr);
+      }
     } else {
       j["pose_success_rate"] = nullptr;  // no pose phase in this run
     }

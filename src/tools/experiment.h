@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/pose/pose_episode.h"
 #include "active_pose_estimation/search/search_episode.h"
 
@@ -15,6 +16,8 @@ namespace ape {
 
 struct ExperimentConfig {
   std::string world = "grid";     // grid | bullet
+  std::string urdf_path;          // bullet: the Panda URDF
+  perception::PerceptionOptions perception;  // bullet: image / cloud -> observations, ICP
   std::string phase = "search";   // search | search+pose
   std::vector<std::string> objects;  // in turn; empty = every object of the library
   std::string scene_file;         // instead of random scenes
@@ -38,6 +41,11 @@ struct EpisodeRecord {
   SearchResult search;
   bool pose_ran = false;
   PoseResult pose;
+  // Bullet world, after the pose phase: the ICP-refined estimate's error against the truth
+  // (minimum over the object frames of the true voxels).
+  bool pose_refined = false;
+  double pose_error_mm = 0.0;
+  double pose_error_deg = 0.0;
   double wall_s = 0.0;
 };
 
@@ -48,6 +56,9 @@ struct Figures {
   double pose_success_rate = 0.0;
   double mean_pose_steps = 0.0;   // over the episodes whose pose phase ran
   double mean_pose_planning_ms = 0.0;
+  int pose_refined = 0;             // episodes with a refined pose error (bullet world)
+  double median_pose_error_mm = 0.0;
+  double median_pose_error_deg = 0.0;
   double mean_planning_ms = 0.0;
   double p95_planning_ms = 0.0;
   double wall_s = 0.0;

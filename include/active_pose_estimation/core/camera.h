@@ -52,6 +52,13 @@ std::vector<int> visibleCells(const GridSpec& grid, const Eigen::Isometry3d& cam
 std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
                               const Intrinsics& K);
 
+// The voxels the camera may see (the candidates of visibleVoxels()): every level of the
+// columns of visibleCells() and of one cell around them (side faces of voxels just outside
+// the table footprint can still face the camera inside the image), ascending. The pose model,
+// the grid world and perception use this one set.
+std::vector<int> voxelCandidates(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
+                                 const Intrinsics& K);
+
 // When a voxel counts as seen (SPEC §4: a core cell has points in all four quadrants of its
 // top face or of a side face, as seen by the camera).
 struct VisibilityOptions {

@@ -1,0 +1,145 @@
+// Perception, ROS-free (OpenCV, PCL): an RGB image becomes a grid observation or the binary
+// detector's bit; a point cloud becomes a 3D voxel observation with core cells; the final
+// discrete pose is refined by ICP against the letter's model cloud.
+//
+// Frames: images and clouds are in the camera's optical frame (REP 103); camera_pose is that
+// frame in the table frame. Pixels are rgb8, row-major.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "active_pose_estimation/core/camera.h"
+#include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/pose/pose_model.h"
+#include "active_pose_estimation/search/search_model.h"
+
+namespace ape {
+namespace perception {
+
+// Colour classes (HSV): the target's hue band; any other saturated colour, or a dark
+// surface, is another object; the light, unsaturated rest is the table.
+struct ColourClasses {
+  double target_hue_deg = 0.0;           // red
+  double target_hue_tolerance_deg = 20.0;
+  double min_saturation = 0.45;          // below: table or grey
+  double max_table_value_drop = 0.5;     // grey darker than this share of white: an obstacle
+};
+
+enum class PixelClass : uint8_t { kTable = 0, kTarget = 1, kOther = 2 };
+// One pixel's class (HSV by OpenCV, hue in degrees, saturation and value in [0, 1]).
+PixelClass classifyPixel(uint8_t r, uint8_t g, uint8_t b, const ColourClasses& c);
+// The classes of n packed rgb8 pixels (3 n bytes), as classifyPixel() gives them one by one.
+std::vector<PixelClass> classifyPixels(const uint8_t* rgb, size_t n, const ColourClasses& c);
+
+// ICP refinement of the final estimate (refineByIcp, bullet world of ape_experiment).
+struct IcpOptions {
+  int max_iterations = 100;
+  double max_correspondence_m = 0.01;  // pairs farther apart are ignored
+  double downsample_leaf_m = 0.002;    // observed points are thinned to one per leaf cube
+  int model_samples_per_edge = 20;     // modelCloud() density: samples^2 points per face
+};
+
+struct PerceptionOptions {
+  ColourClasses colours;
+  double min_cell_share = 0.3;      // share of a cell's pixels that makes it target / other
+  int min_pixels_per_cell = 4;      // fewer: the cell is not reported
+  int min_target_pixels = 12;       // the binary detector fires at this many target pixels
+  int min_points_per_quadrant = 1;  // a face quadrant counts as covered at this many points
+  int min_points_per_voxel = 3;     // fewer: stray points (edges, noise), the voxel is unseen
+  double edge_margin_m = 0.003;     // points this near (along the ray) to two face planes are
+                                    // edge points, dropped (about 3 sigma of the depth noise)
+  VisibilityOptions visibility;     // must equal the pose model's (PoseOptions::visibility)
+  IcpOptions icp;
+  // Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+// Loads config/perception.yaml ("colours", "grid", "binary", "voxels", "icp" sections; every
+// key optional); throws ConfigError naming the field (also for a value validate() refuses).
+PerceptionOptions loadPerceptionOptionsFile(const std::string& path);
+PerceptionOptions loadPerceptionOptionsString(const std::string& yaml,
+                                              const std::string& origin = "<string>");
+
+struct RgbImageView {
+  int width = 0;
+  int height = 0;
+  const uint8_t* data = nullptr;  // width * height * 3 bytes
+};
+
+// The grid observation (or the binary bit) of an RGB image: each table cell of the camera's
+// footprint (exactly visibleCells()) is decided from the pixels whose rays meet the table
+// plane z = 0 inside it: object / other_object when that class has the most pixels and at
+// least min_cell_share of them, else empty; a cell with fewer than min_pixels_per_cell pixels
+// is not reported. Binary kind: target_seen when at least min_target_pixels pixels that land
+// in the footprint are target-coloured. Throws std::invalid_argument when the image is null or
+// does not match the intrinsics.
+SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isometry3d& camera_pose,
+                                  const Intrinsics& K, const GridSpec& grid,
+                                  const PerceptionOptions& options, ObservationKind kind);
+
+struct CloudView {
+  const Eigen::Vector3f* points = nullptr;  // optical frame; NaN: no return
+  const uint32_t* rgb = nullptr;            // packed 0x00RRGGBB
+  size_t size = 0;
+};
+
+// The 3D observation of a cloud: a voxel is a core cell (object or other_object, by the
+// colour of its points) when one face turned to the camera has points in all four quadrants;
+// the voxels the camera sees past the core cells are empty; voxels with points that are not
+// core are not reported (soft equality). Candidates and visibility are those of the pose model
+// (voxelCandidates(), visibleVoxels() with options.visibility); a core cell must also pass
+// visibleVoxels() with the voxels that have points as occluders, so that perception and the
+// model agree on what "seen" means. An organised cloud (K.width * K.height points, row-major)
+// reports a voxel empty only when the pixel its centre projects to returned a point beyond
+// the centre (seen through); unorganised clouds skip that check. Non-finite points are
+// skipped. Throws std::invalid_argument when points or rgb is null while size > 0.
+PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d& camera_pose,
+                                 const Intrinsics& K, const GridSpec& grid,
+                                 const PerceptionOptions& options);
+
+// The target's points of a cloud in the table frame (for ICP).
+std::vector<Eigen::Vector3d> targetPoints(const CloudView& cloud,
+                                          const Eigen::Isometry3d& camera_pose,
+                                          const ColourClasses& colours);
+
+// The object frame of a pose: glyph column u along x, glyph row v (from the bottom) along
+// y (flat) or z (upright), then the yaw; the origin where the glyph's cell (0, 0) corner lands.
+Eigen::Isometry3d objectPose(const PlacedObject& pose, const ObjectLibrary& lib,
+                             double cell_size_m);
+
+// Points on the outer faces of the object's cubes (not the bottom on the table), table frame.
+std::vector<Eigen::Vector3d> modelCloud(const std::vector<Cell3>& voxels, double cell_size_m,
+                                        int samples_per_edge = 6);
+
+struct IcpResult {
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();  // applied to the model
+  bool converged = false;
+  double fitness = 0.0;  // mean squared distance of matched points, m^2
+  int iterations = 0;
+};
+
+// Point-to-point ICP (PCL) of the model cloud onto the observed points (table frame). The
+// observed points are matched to the model (each observed point lies on some model face, while
+// most model faces are never seen), and the inverse is returned as the model's correction.
+// Fewer than 3 finite points on either side: returns the identity, converged = false.
+IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
+                      const std::vector<Eigen::Vector3d>& model, int max_iterations = 50,
+                      double max_correspondence_m = 0.01);
+
+// One point per occupied leaf cube of edge leaf_m (their mean); non-finite points dropped.
+std::vector<Eigen::Vector3d> downsample(const std::vector<Eigen::Vector3d>& points, double leaf_m);
+
+// Translation (m) and rotation (rad) between two poses, minimised over the poses of the
+// same voxels (symmetric letters have several object frames for one voxel set).
+struct PoseError {
+  double translation_m = 0.0;
+  double rotation_rad = 0.0;
+};
+PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth,
+                    const ObjectLibrary& lib, double cell_size_m);
+
+}  // namespace perception
+}  // namespace ape

@@ -1,0 +1,91 @@
+// ICP pose refinement with PCL (pcl::IterativeClosestPoint, point to point). The only
+// translation unit of ape_perception that includes PCL.
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/icp.h>
+
+#include <stdexcept>
+
+#include "active_pose_estimation/perception/perception.h"
+
+namespace ape {
+namespace perception {
+
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr toCloud(const std::vector<Eigen::Vector3d>& points,
+                                            const Eigen::Vector3d& origin) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->reserve(points.size());
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d q = p - origin;  // centred: float precision stays well below 1 um
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                                   static_cast<float>(q.z())));
+  }
+  return cloud;
+}
+
+// PCL's ICP (transformations in double) with the number of iterations it ran (a protected
+// member of pcl::Registration).
+class CountingIcp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> {
+ public:
+  int iterationsRun() const { return nr_iterations_; }
+};
+
+}  // namespace
+
+IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
+                      const std::vector<Eigen::Vector3d>& model, int max_iterations,
+                      double max_correspondence_m) {
+  if (max_iterations < 1) throw std::invalid_argument("refineByIcp: max_iterations must be >= 1");
+  if (!(max_correspondence_m > 0))
+    throw std::invalid_argument("refineByIcp: max_correspondence_m must be > 0");
+  IcpResult result;
+  // Work about the model's centroid, in float (PCL's point type).
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& p : model)
+    if (p.allFinite()) {
+      centre += p;
+      ++n;
+    }
+  if (n > 0) centre /= n;
+  const auto source = toCloud(observed, centre);
+  const auto target = toCloud(model, centre);
+  if (source->size() < 3 || target->size() < 3) return result;
+
+  // Observed points onto the model: every observed point lies on a model face.
+  CountingIcp icp;
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaximumIterations(max_iterations);
+  icp.setMaxCorrespondenceDistance(max_correspondence_m);
+  icp.setTransformationEpsilon(1e-12);
+  icp.setEuclideanFitnessEpsilon(1e-12);
+  // Stop on a settled transformation or relative error, not on an absolute change of the error
+  // (PCL's absolute criterion, 1e-12 m^2 by default, would stop mid-way at our scale.)
+  icp.getConvergeCriteria()->setAbsoluteMSE(0.0);
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  icp.align(aligned);
+  result.converged = icp.hasConverged();
+  result.fitness = icp.getFitnessScore(max_correspondence_m);
+  result.iterations = icp.iterationsRun();
+  if (!result.converged) return result;
+  // T maps observed (centred) to model (centred); the model's correction is its inverse,
+  // conjugated back to the table frame.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Matrix4d M = icp.getFinalTransformation();
+  T.linear() = M.topLeftCorner<3, 3>();
+  T.translation() = M.topRightCorner<3, 1>();
+  // Re-orthonormalise (float accumulation).
+  const Eigen::Quaterniond qn(T.linear());
+  T.linear() = qn.normalized().toRotationMatrix();
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = centre;
+  result.correction = shift * T.inverse() * shift.inverse();
+  return result;
+}
+
+}  // namespace perception
+}  // namespace ape

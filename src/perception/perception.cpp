@@ -1,0 +1,398 @@
+// Colour classification (OpenCV HSV), the grid observation of an RGB image and the 3D voxel
+// observation of a point cloud (SPEC §4). ICP lives in icp.cpp (PCL), the object frames in
+// object_geometry.cpp.
+#include "active_pose_estimation/perception/perception.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "active_pose_estimation/core/yaml_util.h"
+
+namespace ape {
+namespace perception {
+
+// ---------------------------------------------------------------- colours
+
+namespace {
+
+PixelClass classifyHsv(float h_deg, float s, float v, const ColourClasses& c) {
+  if (s >= c.min_saturation) {
+    double d = std::fmod(std::abs(h_deg - c.target_hue_deg), 360.0);
+    d = std::min(d, 360.0 - d);
+    return d <= c.target_hue_tolerance_deg ? PixelClass::kTarget : PixelClass::kOther;
+  }
+  return v < c.max_table_value_drop ? PixelClass::kOther : PixelClass::kTable;
+}
+
+}  // namespace
+
+std::vector<PixelClass> classifyPixels(const uint8_t* rgb, size_t n, const ColourClasses& c) {
+  std::vector<PixelClass> out(n, PixelClass::kTable);
+  if (n == 0) return out;
+  if (!rgb) throw std::invalid_argument("classifyPixels: null pixel data");
+  // One row of n pixels; float HSV: H in [0, 360) degrees, S and V in [0, 1].
+  const cv::Mat rgb8(1, static_cast<int>(n), CV_8UC3, const_cast<uint8_t*>(rgb));
+  cv::Mat rgbf, hsv;
+  rgb8.convertTo(rgbf, CV_32FC3, 1.0 / 255.0);
+  cv::cvtColor(rgbf, hsv, cv::COLOR_RGB2HSV);
+  const cv::Vec3f* p = hsv.ptr<cv::Vec3f>(0);
+  for (size_t i = 0; i < n; ++i) out[i] = classifyHsv(p[i][0], p[i][1], p[i][2], c);
+  return out;
+}
+
+PixelClass classifyPixel(uint8_t r, uint8_t g, uint8_t b, const ColourClasses& c) {
+  const uint8_t px[3] = {r, g, b};
+  return classifyPixels(px, 1, c)[0];
+}
+
+// ---------------------------------------------------------------- options
+
+void PerceptionOptions::validate() const {
+  auto fail = [](const std::string& field, const std::string& why) {
+    throw std::invalid_argument(field + ": " + why);
+  };
+  if (!std::isfinite(colours.target_hue_deg)) fail("colours.target_hue_deg", "must be finite");
+  if (!(colours.target_hue_tolerance_deg > 0 && colours.target_hue_tolerance_deg < 180))
+    fail("colours.target_hue_tolerance_deg", "must be in (0, 180)");
+  if (!(colours.min_saturation > 0 && colours.min_saturation <= 1))
+    fail("colours.min_saturation", "must be in (0, 1]");
+  if (!(colours.max_table_value_drop >= 0 && colours.max_table_value_drop <= 1))
+    fail("colours.max_table_value_drop", "must be in [0, 1]");
+  if (!(min_cell_share > 0 && min_cell_share <= 1))
+    fail("grid.min_cell_share", "must be in (0, 1]");
+  if (min_pixels_per_cell < 1) fail("grid.min_pixels_per_cell", "must be >= 1");
+  if (min_target_pixels < 1) fail("binary.min_target_pixels", "must be >= 1");
+  if (min_points_per_quadrant < 1) fail("voxels.min_points_per_quadrant", "must be >= 1");
+  if (min_points_per_voxel < 1) fail("voxels.min_points_per_voxel", "must be >= 1");
+  if (!(edge_margin_m >= 0)) fail("voxels.edge_margin_m", "must be >= 0");
+  if (!(visibility.min_face_area_px >= 0)) fail("voxels.min_face_area_px", "must be >= 0");
+  if (icp.max_iterations < 1) fail("icp.max_iterations", "must be >= 1");
+  if (!(icp.max_correspondence_m > 0)) fail("icp.max_correspondence_m", "must be > 0");
+  if (!(icp.downsample_leaf_m >= 0)) fail("icp.downsample_leaf_m", "must be >= 0 (0: off)");
+  if (icp.model_samples_per_edge < 1) fail("icp.model_samples_per_edge", "must be >= 1");
+}
+
+namespace {
+
+PerceptionOptions readOptions(const YAML::Node& root, const std::string& origin) {
+  PerceptionOptions o;
+  if (!root || root.IsNull()) return o;
+  checkKeys(root, {"colours", "grid", "binary", "voxels", "icp"}, "", origin);
+  if (const YAML::Node n = root["colours"]) {
+    checkKeys(n, {"target_hue_deg", "target_hue_tolerance_deg", "min_saturation",
+                  "max_table_value_drop"}, "colours", origin);
+    readField(n, "target_hue_deg", "colours", origin, &o.colours.target_hue_deg);
+    readField(n, "target_hue_tolerance_deg", "colours", origin,
+              &o.colours.target_hue_tolerance_deg);
+    readField(n, "min_saturation", "colours", origin, &o.colours.min_saturation);
+    readField(n, "max_table_value_drop", "colours", origin, &o.colours.max_table_value_drop);
+  }
+  if (const YAML::Node n = root["grid"]) {
+    checkKeys(n, {"min_cell_share", "min_pixels_per_cell"}, "grid", origin);
+    readField(n, "min_cell_share", "grid", origin, &o.min_cell_share);
+    readField(n, "min_pixels_per_cell", "grid", origin, &o.min_pixels_per_cell);
+  }
+  if (const YAML::Node n = root["binary"]) {
+    checkKeys(n, {"min_target_pixels"}, "binary", origin);
+    readField(n, "min_target_pixels", "binary", origin, &o.min_target_pixels);
+  }
+  if (const YAML::Node n = root["voxels"]) {
+    checkKeys(n, {"min_points_per_quadrant", "min_points_per_voxel", "edge_margin_m",
+                  "min_face_area_px"}, "voxels", origin);
+    readField(n, "edge_margin_m", "voxels", origin, &o.edge_margin_m);
+    readField(n, "min_points_per_quadrant", "voxels", origin, &o.min_points_per_quadrant);
+    readField(n, "min_points_per_voxel", "voxels", origin, &o.min_points_per_voxel);
+    readField(n, "min_face_area_px", "voxels", origin, &o.visibility.min_face_area_px);
+  }
+  if (const YAML::Node n = root["icp"]) {
+    checkKeys(n, {"max_iterations", "max_correspondence_m", "downsample_leaf_m",
+                  "model_samples_per_edge"}, "icp", origin);
+    readField(n, "max_iterations", "icp", origin, &o.icp.max_iterations);
+    readField(n, "max_correspondence_m", "icp", origin, &o.icp.max_correspondence_m);
+    readField(n, "downsample_leaf_m", "icp", origin, &o.icp.downsample_leaf_m);
+    readField(n, "model_samples_per_edge", "icp", origin, &o.icp.model_samples_per_edge);
+  }
+  try {
+    o.validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const size_t colon = what.find(": ");
+    if (colon == std::string::npos) throw ConfigError(origin, "options", what);
+    throw ConfigError(origin, what.substr(0, colon), what.substr(colon + 2));
+  }
+  return o;
+}
+
+}  // namespace
+
+PerceptionOptions loadPerceptionOptionsFile(const std::string& path) {
+  return readOptions(parseYamlFile(path), path);
+}
+
+PerceptionOptions loadPerceptionOptionsString(const std::string& yaml, const std::string& origin) {
+  return readOptions(parseYamlString(yaml, origin), origin);
+}
+
+// ---------------------------------------------------------------- grid observation
+
+SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isometry3d& camera_pose,
+                                  const Intrinsics& K, const GridSpec& grid,
+                                  const PerceptionOptions& options, ObservationKind kind) {
+  K.validate();
+  grid.validate();
+  if (!image.data) throw std::invalid_argument("gridObservation: null image data");
+  if (image.width != K.width || image.height != K.height)
+    throw std::invalid_argument("gridObservation: image is " + std::to_string(image.width) +
+                                " x " + std::to_string(image.height) +
+                                " px, the intrinsics say " + std::to_string(K.width) + " x " +
+                                std::to_string(K.height));
+  if (!camera_pose.matrix().allFinite())
+    throw std::invalid_argument("gridObservation: camera pose is not finite");
+
+  SearchObservation obs;
+  obs.kind = kind;
+  const std::vector<int> cells = visibleCells(grid, camera_pose, K);
+  std::vector<int> slot(grid.numCells(), -1);  // cell -> index into `cells`
+  for (size_t i = 0; i < cells.size(); ++i) slot[cells[i]] = static_cast<int>(i);
+  std::vector<std::array<int, 3>> counts(cells.size(), {0, 0, 0});  // per PixelClass
+
+  const size_t n = static_cast<size_t>(K.width) * K.height;
+  const std::vector<PixelClass> cls = classifyPixels(image.data, n, options.colours);
+  const Eigen::Matrix3d R = camera_pose.linear();
+  const Eigen::Vector3d o = camera_pose.translation();
+  const double c = grid.cell_size_m;
+  int target_pixels = 0;
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      // Centre ray of pixel (u, v), table frame; where it meets z = 0.
+      const Eigen::Vector3d d = R * Eigen::Vector3d((u + 0.5 - K.cx) / K.fx,
+                                                    (v + 0.5 - K.cy) / K.fy, 1.0);
+      if (!(d.z() < -1e-12) || !(o.z() > 0)) continue;
+      const double t = -o.z() / d.z();
+      const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
+      const Cell2 cell{static_cast<int>(std::floor(x / c)), static_cast<int>(std::floor(y / c))};
+      if (!grid.contains(cell)) continue;
+      const int s = slot[grid.index(cell)];
+      if (s < 0) continue;
+      const PixelClass pc = cls[static_cast<size_t>(v) * K.width + u];
+      ++counts[s][static_cast<int>(pc)];
+      if (pc == PixelClass::kTarget) ++target_pixels;
+    }
+  }
+  if (kind == ObservationKind::kBinary) {
+    obs.target_seen = target_pixels >= options.min_target_pixels;
+    return obs;
+  }
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const auto& k = counts[i];
+    const int total = k[0] + k[1] + k[2];
+    if (total < options.min_pixels_per_cell) continue;
+    const int target = k[static_cast<int>(PixelClass::kTarget)];
+    const int other = k[static_cast<int>(PixelClass::kOther)];
+    CellValue value = CellValue::kEmpty;
+    if (target >= other && target >= options.min_cell_share * total) value = CellValue::kObject;
+    else if (other > target && other >= options.min_cell_share * total)
+      value = CellValue::kOtherObject;
+    obs.cells.push_back(cells[i]);
+    obs.values.push_back(value);
+  }
+  return obs;
+}
+
+// ---------------------------------------------------------------- voxel observation
+
+namespace {
+
+void checkCloud(const CloudView& cloud, const char* who) {
+  if (cloud.size > 0 && (!cloud.points || !cloud.rgb))
+    throw std::invalid_argument(std::string(who) + ": null points or colours");
+}
+
+std::vector<PixelClass> cloudClasses(const CloudView& cloud, const ColourClasses& colours) {
+  std::vector<uint8_t> rgb(3 * cloud.size);
+  for (size_t i = 0; i < cloud.size; ++i) {
+    rgb[3 * i] = static_cast<uint8_t>((cloud.rgb[i] >> 16) & 0xff);
+    rgb[3 * i + 1] = static_cast<uint8_t>((cloud.rgb[i] >> 8) & 0xff);
+    rgb[3 * i + 2] = static_cast<uint8_t>(cloud.rgb[i] & 0xff);
+  }
+  return classifyPixels(rgb.data(), cloud.size, colours);
+}
+
+struct VoxelStats {
+  std::array<std::array<int, 4>, 6> quadrants{};  // [face = 2 axis + high][quadrant]
+  int points = 0;
+  int target = 0;
+};
+
+}  // namespace
+
+PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d& camera_pose,
+                                 const Intrinsics& K, const GridSpec& grid,
+                                 const PerceptionOptions& options) {
+  K.validate();
+  grid.validate();
+  checkCloud(cloud, "voxelObservation");
+  if (!camera_pose.matrix().allFinite())
+    throw std::invalid_argument("voxelObservation: camera pose is not finite");
+  const std::vector<PixelClass> cls = cloudClasses(cloud, options.colours);
+  const Eigen::Vector3d o = camera_pose.translation();
+  const double c = grid.cell_size_m;
+
+  // Each point to the face of the voxel it lies on: of the three grid planes nearest to it,
+  // the one its ray meets closest to the measured depth (depth noise is along the ray).
+  std::unordered_map<int, VoxelStats> stats;
+  const bool organised = cloud.size == static_cast<size_t>(K.width) * K.height;
+  // Organised clouds: per pixel the voxel (-1: none) and face its point lies on.
+  std::vector<int> pixel_voxel(organised ? cloud.size : 0, -1);
+  std::vector<int8_t> pixel_face(organised ? cloud.size : 0, -1);
+  size_t finite = 0;
+  for (size_t i = 0; i < cloud.size; ++i) {
+    const Eigen::Vector3f& pf = cloud.points[i];
+    if (!pf.allFinite() || !(pf.z() > 0)) continue;
+    ++finite;
+    const Eigen::Vector3d p = camera_pose * pf.cast<double>();
+    const Eigen::Vector3d d = p - o;  // the ray, scaled to reach p at parameter 1
+    // Distances along the ray, metres. A point about as near to a second plane is on an edge
+    // (within the depth noise either face could have returned it): it is dropped, so that no
+    // stray points land on the voxel beyond the edge.
+    const double ray_m = d.norm();
+    int axis = -1;
+    double best = 0, second = std::numeric_limits<double>::infinity(), plane = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(d[k]) < 1e-12) continue;
+      const double P = std::round(p[k] / c) * c;
+      const double dist = std::abs(P - p[k]) / std::abs(d[k]) * ray_m;
+      if (axis < 0 || dist < best) {
+        second = axis < 0 ? second : best;
+        axis = k;
+        best = dist;
+        plane = P;
+      } else {
+        second = std::min(second, dist);
+      }
+    }
+    if (axis < 0 || second < options.edge_margin_m) continue;
+    const double t = (plane - o[axis]) / d[axis];
+    const Eigen::Vector3d q = o + t * d;
+    const long plane_index = std::lround(plane / c);
+    Cell3 v;
+    int idx[3];
+    // The ray enters the voxel beyond the plane: through its low face when it runs towards +k.
+    idx[axis] = static_cast<int>(d[axis] > 0 ? plane_index : plane_index - 1);
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    idx[a1] = static_cast<int>(std::floor(q[a1] / c));
+    idx[a2] = static_cast<int>(std::floor(q[a2] / c));
+    v = Cell3{idx[0], idx[1], idx[2]};
+    if (!grid.contains(v)) continue;  // the table (level -1), or off the grid
+    const int face = 2 * axis + (d[axis] > 0 ? 0 : 1);
+    const int quadrant =
+        ((q[a1] / c - idx[a1]) >= 0.5 ? 1 : 0) | ((q[a2] / c - idx[a2]) >= 0.5 ? 2 : 0);
+    if (organised) {
+      pixel_voxel[i] = grid.index(v);
+      pixel_face[i] = static_cast<int8_t>(face);
+    }
+    VoxelStats& s = stats[grid.index(v)];
+    ++s.quadrants[face][quadrant];
+    ++s.points;
+    if (cls[i] == PixelClass::kTarget) ++s.target;
+  }
+
+  if (finite == 0) return PoseObservation{};  // no return at all: nothing seen
+  // A quadrant is covered when min_points_per_quadrant points lie in it or (organised
+  // clouds) when the pixel that sees the quadrant's centre returned a point on this face: a
+  // face seen nearly edge-on is only two or three pixels wide, and its pixel centres may all
+  // fall into one half of it although every quadrant centre is in view.
+  const Eigen::Isometry3d T_cam_table = camera_pose.inverse();
+  auto pixelOf = [&](const Eigen::Vector3d& p_table, size_t* pixel) {
+    const Eigen::Vector3d q = T_cam_table * p_table;
+    if (!(q.z() > 0)) return false;
+    const double u = K.cx + K.fx * q.x() / q.z(), w = K.cy + K.fy * q.y() / q.z();
+    if (!(u >= 0 && w >= 0 && u < K.width && w < K.height)) return false;
+    *pixel = static_cast<size_t>(std::floor(w)) * K.width + static_cast<size_t>(std::floor(u));
+    return true;
+  };
+  auto quadrantCovered = [&](int voxel, int face, int quadrant, int count) {
+    if (count >= options.min_points_per_quadrant) return true;
+    if (!organised) return false;
+    const Cell3 cv = grid.cell3(voxel);
+    const int axis = face / 2, a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    const double lo[3] = {cv.x * c, cv.y * c, cv.z * c};
+    Eigen::Vector3d p;
+    p[axis] = lo[axis] + ((face & 1) ? c : 0.0);
+    p[a1] = lo[a1] + c * ((quadrant & 1) ? 0.75 : 0.25);
+    p[a2] = lo[a2] + c * ((quadrant & 2) ? 0.75 : 0.25);
+    size_t pixel = 0;
+    return pixelOf(p, &pixel) && pixel_voxel[pixel] == voxel && pixel_face[pixel] == face;
+  };
+  // Voxels with points occlude; a voxel is core when one face has all four quadrants covered.
+  std::vector<int> pointed, raw_core;
+  for (const auto& kv : stats) {
+    if (kv.second.points < options.min_points_per_voxel) continue;
+    pointed.push_back(kv.first);
+    for (int face = 0; face < 6; ++face) {
+      const auto& f = kv.second.quadrants[face];
+      if (f[0] + f[1] + f[2] + f[3] == 0) continue;
+      bool all = true;
+      for (int q = 0; q < 4 && all; ++q) all = quadrantCovered(kv.first, face, q, f[q]);
+      if (all) {
+        raw_core.push_back(kv.first);
+        break;
+      }
+    }
+  }
+  std::sort(pointed.begin(), pointed.end());
+  std::sort(raw_core.begin(), raw_core.end());
+
+
+
+  const std::vector<int> candidates = voxelCandidates(grid, camera_pose, K);
+  const std::vector<int> visible =
+      visibleVoxels(grid, camera_pose, K, candidates, pointed, options.visibility);
+  // An organised cloud also shows where the camera saw through: a voxel is seen empty only
+  // when the ray of the pixel its centre lands in returned a point beyond that centre (no
+  // return, or a return in front of it, is no evidence of empty space).
+  auto seenThrough = [&](int voxel) {
+    if (!organised) return true;
+    const Eigen::Vector3d centre = grid.voxelCentre(grid.cell3(voxel));
+    size_t pixel = 0;
+    if (!pixelOf(centre, &pixel)) return false;
+    const Eigen::Vector3f& p = cloud.points[pixel];
+    return p.allFinite() && p.z() > (T_cam_table * centre).z();
+  };
+  PoseObservation obs;
+  for (int v : visible) {
+    if (std::binary_search(raw_core.begin(), raw_core.end(), v)) {
+      const VoxelStats& s = stats.at(v);
+      obs.voxels.push_back(v);
+      obs.values.push_back(2 * s.target >= s.points ? CellValue::kObject : CellValue::kOtherObject);
+    } else if (!std::binary_search(pointed.begin(), pointed.end(), v) && seenThrough(v)) {
+      obs.voxels.push_back(v);
+      obs.values.push_back(CellValue::kEmpty);
+    }  // points but not core: not reported (soft equality)
+  }
+  return obs;
+}
+
+std::vector<Eigen::Vector3d> targetPoints(const CloudView& cloud,
+                                          const Eigen::Isometry3d& camera_pose,
+                                          const ColourClasses& colours) {
+  checkCloud(cloud, "targetPoints");
+  const std::vector<PixelClass> cls = cloudClasses(cloud, colours);
+  std::vector<Eigen::Vector3d> out;
+  for (size_t i = 0; i < cloud.size; ++i) {
+    if (cls[i] != PixelClass::kTarget || !cloud.points[i].allFinite()) continue;
+    out.push_back(camera_pose * cloud.points[i].cast<double>());
+  }
+  return out;
+}
+
+}  // namespace perception
+}  // namespace ape

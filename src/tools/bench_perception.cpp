@@ -1,0 +1,71 @@
+// Google Benchmark microbenchmarks of perception (ape_perception) at the reference camera:
+// one 64 x 64 RGB image -> grid observation, one organised cloud -> 3D voxel observation.
+// The frames are rendered once by ape_sim (an upright T among distractors). BENCHMARK_MAIN
+// lives in bench_main.cpp.
+#include <cstdlib>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/perception/perception.h"
+#include "active_pose_estimation/sim/scene_world.h"
+#include "active_pose_estimation/sim/simulator.h"
+
+namespace {
+
+std::string sourceDir() {
+#ifdef APE_SOURCE_DIR
+  return APE_SOURCE_DIR;
+#else
+  const char* env = std::getenv("APE_SOURCE_DIR");
+  return env ? std::string(env) : std::string(".");
+#endif
+}
+
+// A frame over an upright T with a flat O beside it; the scene's grid.
+struct BenchFrame {
+  ape::GridSpec grid;
+  ape::sim::RgbdFrame frame;
+};
+
+BenchFrame renderBenchFrame() {
+  const auto lib = ape::ObjectLibrary::loadFile(sourceDir() + "/config/objects.yaml");
+  ape::Scene scene;
+  scene.target = ape::PlacedObject{"T", 4, ape::Cell2{9, 9}};
+  scene.distractors.push_back(ape::PlacedObject{"O", 0, ape::Cell2{11, 11}});
+  ape::sim::SimOptions options;
+  options.start_i = 10;
+  options.start_j = 10;
+  ape::sim::Simulator sim(sourceDir() + "/urdf/panda.urdf", options);
+  sim.setWorld(ape::sim::worldFromScene(scene, lib));
+  return {scene.grid, sim.render()};
+}
+
+void BM_PerceptionGrid(benchmark::State& state) {
+  const BenchFrame b = renderBenchFrame();
+  const ape::perception::PerceptionOptions options;
+  const ape::perception::RgbImageView image{b.frame.K.width, b.frame.K.height, b.frame.rgb.data()};
+  for (auto _ : state) {
+    auto o = ape::perception::gridObservation(image, b.frame.camera_pose, b.frame.K, b.grid,
+                                              options, ape::ObservationKind::kGrid);
+    benchmark::DoNotOptimize(o.values.data());
+  }
+}
+BENCHMARK(BM_PerceptionGrid)->Unit(benchmark::kMicrosecond);
+
+void BM_PerceptionVoxels(benchmark::State& state) {
+  const BenchFrame b = renderBenchFrame();
+  const ape::perception::PerceptionOptions options;
+  const ape::perception::CloudView cloud{b.frame.points.data(), b.frame.point_rgb.data(),
+                                         b.frame.points.size()};
+  for (auto _ : state) {
+    auto o = ape::perception::voxelObservation(cloud, b.frame.camera_pose, b.frame.K, b.grid,
+                                               options);
+    benchmark::DoNotOptimize(o.values.data());
+  }
+}
+BENCHMARK(BM_PerceptionVoxels)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

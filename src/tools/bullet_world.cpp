@@ -1,0 +1,110 @@
+#include "bullet_world.h"
+
+#include <stdexcept>
+
+#include "active_pose_estimation/sim/scene_world.h"
+
+namespace ape {
+
+namespace {
+
+sim::SimOptions simOptions(const Scene& scene, const CameraSpec& camera, uint64_t noise_seed) {
+  sim::SimOptions o;
+  o.grid_width = scene.grid.width;
+  o.grid_height = scene.grid.height;
+  o.cell_size_m = scene.grid.cell_size_m;
+  o.camera_height_m = camera.height_m;
+  o.intrinsics = camera.intrinsics;
+  o.noise.seed = noise_seed;
+  o.start_i = scene.agent_start.x;
+  o.start_j = scene.agent_start.y;
+  return o;
+}
+
+Cell2 simCell(const sim::Simulator& sim) { return Cell2{sim.cell().i, sim.cell().j}; }
+
+}  // namespace
+
+BulletEpisodeSim::BulletEpisodeSim(const std::string& urdf_path, const Scene& scene,
+                                   const ObjectLibrary& lib, const CameraSpec& camera,
+                                   uint64_t noise_seed)
+    : sim(urdf_path, simOptions(scene, camera, noise_seed)), grid(scene.grid) {
+  sim.setWorld(sim::worldFromScene(scene, lib));
+}
+
+bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::string* error) {
+  const Cell2 from = simCell(*sim);
+  if (action < 0 || action >= kNumMoves) {
+    if (error) *error = "unknown action " + std::to_string(action);
+    return false;
+  }
+  const Cell2 to = moveCell(from, action);
+  if (!grid.contains(to)) {
+    if (error)
+      *error = std::string(actionName(action)) + " from (" + std::to_string(from.x) + ", " +
+               std::to_string(from.y) + ") leaves the grid";
+    return false;
+  }
+  const sim::MoveResult r = sim->moveToCell(to.x, to.y);
+  if (!r.success) {
+    if (error) *error = std::string(actionName(action)) + " refused by the simulator: " + r.message;
+    return false;
+  }
+  return true;
+}
+
+BulletSearchWorld::BulletSearchWorld(BulletEpisodeSim* episode,
+                                     const perception::PerceptionOptions& perception_options)
+    : episode_(episode), perception_(perception_options) {
+  if (!episode_) throw std::invalid_argument("BulletSearchWorld: no simulator");
+}
+
+Cell2 BulletSearchWorld::agentCell() const { return simCell(episode_->sim); }
+
+bool BulletSearchWorld::move(int action, std::string* error) {
+  return bulletMove(&episode_->sim, episode_->grid, action, error);
+}
+
+SearchObservation BulletSearchWorld::observe(ObservationKind kind) {
+  const sim::RgbdFrame f = episode_->sim.render();
+  return perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
+                                     episode_->grid, perception_, kind);
+}
+
+BulletPoseWorld::BulletPoseWorld(BulletEpisodeSim* episode,
+                                 const perception::PerceptionOptions& perception_options)
+    : episode_(episode), perception_(perception_options) {
+  if (!episode_) throw std::invalid_argument("BulletPoseWorld: no simulator");
+}
+
+Cell2 BulletPoseWorld::agentCell() const { return simCell(episode_->sim); }
+
+bool BulletPoseWorld::move(int action, std::string* error) {
+  return bulletMove(&episode_->sim, episode_->grid, action, error);
+}
+
+PoseObservation BulletPoseWorld::observe() {
+  const sim::RgbdFrame f = episode_->sim.render();
+  const perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
+  const auto pts = perception::targetPoints(cloud, f.camera_pose, perception_.colours);
+  target_points_.insert(target_points_.end(), pts.begin(), pts.end());
+  return perception::voxelObservation(cloud, f.camera_pose, f.K, episode_->grid, perception_);
+}
+
+RefinedPose refineEstimate(const PlacedObject& estimate, const PlacedObject& truth,
+                           const ObjectLibrary& lib, double cell_size_m,
+                           const std::vector<Eigen::Vector3d>& observed_target_points,
+                           const perception::IcpOptions& icp) {
+  RefinedPose out;
+  const Eigen::Isometry3d discrete = perception::objectPose(estimate, lib, cell_size_m);
+  const auto model =
+      perception::modelCloud(estimate.voxels(lib), cell_size_m, icp.model_samples_per_edge);
+  out.icp = perception::refineByIcp(
+      perception::downsample(observed_target_points, icp.downsample_leaf_m), model,
+      icp.max_iterations, icp.max_correspondence_m);
+  out.pose = out.icp.correction * discrete;
+  out.error = perception::poseError(out.pose, truth, lib, cell_size_m);
+  return out;
+}
+
+}  // namespace ape

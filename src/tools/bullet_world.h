@@ -1,0 +1,80 @@
+// The `bullet` world of ape_experiment: the search and pose phases of one episode see the
+// scene through one shared ape::sim::Simulator (Bullet ray-cast RGB-D camera on the Panda) and
+// ape_perception, instead of the grid world's ground truth with flipped cells.
+//
+// Frames: the simulator's `table` frame is the grid's (origin at the outer corner of cell
+// (0, 0), z up); camera poses are the forward kinematics of the joints the IK reached.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "active_pose_estimation/perception/perception.h"
+#include "active_pose_estimation/pose/pose_episode.h"
+#include "active_pose_estimation/search/grid_world.h"
+#include "active_pose_estimation/sim/simulator.h"
+
+namespace ape {
+
+// The simulator of one episode: the scene's boxes (worldFromScene), the arm over the scene's
+// start cell, camera noise seeded by noise_seed. Throws std::runtime_error when the URDF does
+// not load or the start cell is out of reach.
+struct BulletEpisodeSim {
+  BulletEpisodeSim(const std::string& urdf_path, const Scene& scene, const ObjectLibrary& lib,
+                   const CameraSpec& camera, uint64_t noise_seed);
+  sim::Simulator sim;
+  GridSpec grid;
+};
+
+// Moves refused off the grid (as the grid world) or by the simulator (out of reach).
+bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::string* error);
+
+class BulletSearchWorld : public SearchWorld {
+ public:
+  // `episode` must outlive the world.
+  BulletSearchWorld(BulletEpisodeSim* episode,
+                    const perception::PerceptionOptions& perception_options);
+  Cell2 agentCell() const override;
+  bool move(int action, std::string* error) override;
+  // Renders from the current cell; the grid observation or the binary bit of the RGB image.
+  SearchObservation observe(ObservationKind kind) override;
+
+ private:
+  BulletEpisodeSim* episode_;
+  perception::PerceptionOptions perception_;
+};
+
+class BulletPoseWorld : public PoseWorld {
+ public:
+  // `episode` must outlive the world; it continues where the search left the arm.
+  BulletPoseWorld(BulletEpisodeSim* episode,
+                  const perception::PerceptionOptions& perception_options);
+  Cell2 agentCell() const override;
+  bool move(int action, std::string* error) override;
+  // Renders from the current cell; the voxel observation of the cloud. Also keeps the target's
+  // points (table frame) for the final ICP.
+  PoseObservation observe() override;
+  const std::vector<Eigen::Vector3d>& targetPoints() const { return target_points_; }
+
+ private:
+  BulletEpisodeSim* episode_;
+  perception::PerceptionOptions perception_;
+  std::vector<Eigen::Vector3d> target_points_;
+};
+
+// The ICP-refined pose of a discrete estimate: the model cloud of the estimated voxels onto the
+// observed target points, and the refined pose's error against the truth.
+struct RefinedPose {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // object frame in the table frame
+  perception::IcpResult icp;
+  perception::PoseError error;
+};
+RefinedPose refineEstimate(const PlacedObject& estimate, const PlacedObject& truth,
+                           const ObjectLibrary& lib, double cell_size_m,
+                           const std::vector<Eigen::Vector3d>& observed_target_points,
+                           const perception::IcpOptions& icp);
+
+}  // namespace ape
