@@ -85,6 +85,10 @@ class SimNodeTest : public ::testing::Test {
     reset_ = nh_.serviceClient<Reset>("sim/reset");
   }
 
+  // Stop the spinner's threads before the subscribers' buffers are destroyed: a callback
+  // still running on a destroyed Latest<> aborted the test under load.
+  ~SimNodeTest() override { spinner_.stop(); }
+
   void SetUp() override {
     ASSERT_TRUE(move_.waitForExistence(ros::Duration(20.0))) << "sim/move not advertised";
     ASSERT_TRUE(reset_.waitForExistence(ros::Duration(5.0)));
