@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
-project(active_pose_estimation CXX)
+# C too: PCL pulls in VTK, whose MPI target needs the C language when built standalone (colcon).
+project(active_pose_estimation C CXX)
 
 # Layers (DESIGN.md): core (Eigen + std + yaml-cpp) <- sim, perception <- nodes, tools.
 # Nothing below the nodes layer includes a ROS header or links ${catkin_LIBRARIES}.

@@ -38,6 +38,7 @@ planner:               # POMCP (Silver & Veness 2010)
   max_depth: 30
   exploration_constant: 10.0    # UCB1 c
   reuse_tree: true              # keep the subtree of the real action and observation
+  select_by_visits: false       # real action: highest value (false) or most simulations
   reinvigoration_fraction: 0.5  # share of particles drawn fresh from the map each step: the
                                 # map holds every grid observation, so its posterior is sharp
   reinvigoration_log_ratio: -6.9  # rebuild the belief when no particle explains o this well

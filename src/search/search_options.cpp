@@ -111,7 +111,7 @@ void readOptions(const YAML::Node& root, const std::string& origin, SearchOption
   }
   if (const YAML::Node p = root["planner"]) {
     checkKeys(p, {"num_simulations", "time_budget_ms", "num_particles", "discount", "max_depth",
-                  "exploration_constant", "reuse_tree", "reinvigoration_fraction",
+                  "exploration_constant", "reuse_tree", "select_by_visits", "reinvigoration_fraction",
                   "reinvigoration_log_ratio", "seed"},
               "planner", origin);
     auto& pl = o->planner;
@@ -122,6 +122,7 @@ void readOptions(const YAML::Node& root, const std::string& origin, SearchOption
     readField(p, "max_depth", "planner", origin, &pl.max_depth);
     readField(p, "exploration_constant", "planner", origin, &pl.exploration_constant);
     readField(p, "reuse_tree", "planner", origin, &pl.reuse_tree);
+    readField(p, "select_by_visits", "planner", origin, &pl.select_by_visits);
     readField(p, "reinvigoration_fraction", "planner", origin, &pl.reinvigoration_fraction);
     readField(p, "reinvigoration_log_ratio", "planner", origin, &pl.reinvigoration_log_ratio);
     readField(p, "seed", "planner", origin, &pl.seed);

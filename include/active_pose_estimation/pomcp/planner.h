@@ -53,6 +53,9 @@ struct PlannerOptions {
   int max_depth = 30;
   double exploration_constant = 10.0;  // UCB1 c
   bool reuse_tree = true;
+  // The real action: the root action with the highest value (Silver & Veness), or with the
+  // most simulations (robust when values are close: less switching between targets).
+  bool select_by_visits = false;
   // Share of the particles replaced each real step by fresh draws from the states consistent
   // with the real context (keeps the belief from collapsing on a wrong hypothesis).
   double reinvigoration_fraction = 0.05;
@@ -334,9 +337,13 @@ class Planner {
     for (int a = 0; a < kNumActions; ++a) {
       const ActionNode& an = action_nodes_[on.first_action + a];
       if (!an.legal) continue;
-      // Unvisited actions rank last; ties on value go to the more visited action.
+      // Unvisited actions rank last; ties go to the other criterion.
       const double v = an.visits > 0 ? an.value : -std::numeric_limits<double>::infinity();
-      if (best < 0 || v > best_value || (v == best_value && an.visits > best_visits)) {
+      const bool better =
+          options_.select_by_visits
+              ? (an.visits > best_visits || (an.visits == best_visits && v > best_value))
+              : (v > best_value || (v == best_value && an.visits > best_visits));
+      if (best < 0 || better) {
         best = a;
         best_value = v;
         best_visits = an.visits;
