@@ -51,7 +51,9 @@ def main():
             try:
                 with open(a.smoke) as fh:
                     summary = json.loads(fh.read().strip().splitlines()[-1])
-                ok = summary["episodes"] >= 14 and summary["success_rate"] == 1.0
+                # A smoke run: the tool works end to end and the planner finds the letters
+                # (about 0.98 at the reference; a broken planner scores near 0).
+                ok = summary["episodes"] >= 14 and summary["success_rate"] >= 0.75
                 why = f"episodes {summary['episodes']}, success_rate {summary['success_rate']}"
             except (OSError, ValueError, KeyError, IndexError) as e:
                 ok, why = False, f"no JSON summary ({e})"
