@@ -130,10 +130,12 @@ int SearchModel::rolloutAction(const State& s, Rng& rng) const {
   if (options_.rollout_policy == RolloutPolicy::kGreedyExploration &&
       rng.bernoulli(options_.rollout_greedy_probability)) {
     // The move that observes the most cells new to this simulation; ties broken at random.
-    const CellMask known = known_ | s.seen;
     int best[4], nb = 0, best_new = -1;
     for (int k = 0; k < n; ++k) {
-      const int fresh = andNot(footprint_[neighbour_[s.agent * 4 + legal[k]]], known).count();
+      const CellMask& fp = footprint_[neighbour_[s.agent * 4 + legal[k]]];
+      int fresh = 0;
+      for (int w = 0; w < active_words_; ++w)
+        fresh += __builtin_popcountll(fp.words[w] & ~(known_.words[w] | s.seen.words[w]));
       if (fresh > best_new) {
         best_new = fresh;
         nb = 0;
@@ -145,11 +147,11 @@ int SearchModel::rolloutAction(const State& s, Rng& rng) const {
              rng.bernoulli(options_.rollout_greedy_probability)) {
     // Head for an object cell of the hypothesis that is not yet observed as object.
     const CellMask& obj = (*poses_)[s.hypothesis].footprint;
-    const CellMask todo = andNot(obj, s.seen | confirmed_object_);
     int target = -1;
-    todo.forEach([&](int i) {
-      if (target < 0) target = i;
-    });
+    for (int k = 0; k < active_words_ && target < 0; ++k) {
+      const uint64_t todo = obj.words[k] & ~(s.seen.words[k] | confirmed_object_.words[k]);
+      if (todo) target = k * 64 + __builtin_ctzll(todo);
+    }
     if (target >= 0) {
       const Cell2 a = options_.grid.cell2(s.agent), t = options_.grid.cell2(target);
       const int dx = t.x - a.x, dy = t.y - a.y;
