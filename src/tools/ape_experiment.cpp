@@ -110,22 +110,28 @@ int main(int argc, char** argv) {
     };
     auto on_episode = [&](const ape::EpisodeRecord& r) {
       if (csv) ape::writeCsvRow(csv, cfg, r);
-      if (r.pose_ran)
-        std::fprintf(stderr, "episode %d %s: pose %s in %d steps: %s %s at (%d,%d)\n", r.index,
-                     r.object.c_str(), r.pose.success ? "estimated" : "WRONG", r.pose.steps,
-                     r.pose.estimate.orientation < 4 ? "flat" : "upright",
-                     r.object.c_str(), r.pose.estimate.anchor.x, r.pose.estimate.anchor.y);
-      if (r.pose_refined)
-        std::fprintf(stderr, "episode %d %s: ICP-refined pose error %.2f mm, %.2f deg\n",
-                     r.index, r.object.c_str(), r.pose_error_mm, r.pose_error_deg);
-      std::fprintf(stderr, "episode %d %s: %s in %d steps%s\n", r.index, r.object.c_str(),
-                   r.search.success ? "found" : (r.search.terminal ? "WRONG" : "not found"),
+      std::fprintf(stderr, "episode %d %s: search %s in %d steps%s\n", r.index, r.object.c_str(),
+                   r.search.success ? "found it" : (r.search.terminal ? "WRONG" : "not found"),
                    r.search.steps, r.search.error.empty() ? "" : (" (" + r.search.error + ")").c_str());
       if (cfg.verbose) {
-        std::fprintf(stderr, "  estimate: %s\n  truth:    %s\n",
+        std::fprintf(stderr, "  believed cells: %s\n  true cells:     %s\n",
                      cellsToString(r.search.estimate).c_str(),
                      cellsToString(r.search.truth).c_str());
       }
+      if (r.pose_ran) {
+        const auto& e = r.pose.estimate;
+        const auto& t = r.scene.target;
+        std::fprintf(stderr,
+                     "episode %d %s: pose %s in %d steps: %s, yaw %d deg, anchor (%d,%d); "
+                     "truth %s, yaw %d deg, anchor (%d,%d)\n",
+                     r.index, r.object.c_str(), r.pose.success ? "estimated" : "WRONG",
+                     r.pose.steps, e.orientation < 4 ? "flat" : "upright", 90 * (e.orientation % 4),
+                     e.anchor.x, e.anchor.y, t.orientation < 4 ? "flat" : "upright",
+                     90 * (t.orientation % 4), t.anchor.x, t.anchor.y);
+      }
+      if (r.pose_refined)
+        std::fprintf(stderr, "episode %d %s: ICP-refined pose error %.2f mm, %.2f deg\n",
+                     r.index, r.object.c_str(), r.pose_error_mm, r.pose_error_deg);
     };
     const auto records = ape::runExperiment(cfg, lib, on_episode, on_step, on_pose_step);
     const double wall =
