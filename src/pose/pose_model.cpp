@@ -1,5 +1,7 @@
 #include "active_pose_estimation/pose/pose_model.h"
 
+#include "active_pose_estimation/pomcp/hypothesis_belief.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -273,45 +275,21 @@ std::vector<double> PoseModel::hypothesisLogLikelihoods() const {
 }
 
 void PoseModel::sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const {
-  if (n <= 0) return;
-  const std::vector<double> ll = hypothesisLogLikelihoods();
-  double best = -std::numeric_limits<double>::infinity();
-  for (double x : ll) best = std::max(best, x);
-  std::vector<double> cdf(ll.size());
-  double acc = 0.0;
-  for (size_t i = 0; i < ll.size(); ++i) {
-    acc += std::isfinite(best) ? std::exp(ll[i] - best) : 1.0;
-    cdf[i] = acc;
-  }
-  for (int k = 0; k < n; ++k) {
-    const double u = rng.uniform01() * acc;
-    const size_t i = std::min<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin(),
-                                      cdf.size() - 1);
+  pomcp::sampleHypotheses(hypothesisLogLikelihoods(), n, rng, [&](int h) {
     State s;
-    s.hypothesis = static_cast<int32_t>(i);
+    s.hypothesis = h;
     s.agent = agent_;
     out->push_back(s);
-  }
+  });
 }
 
 PoseModel::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) const {
   BeliefSummary out;
-  std::unordered_map<uint64_t, std::pair<double, int>> by_voxels;
-  for (size_t i = 0; i < belief.particles.size(); ++i) {
-    const int h = belief.particles[i].hypothesis;
-    auto& e = by_voxels[(*poses_)[h].voxels.hash()];
-    e.first += belief.weights[i];
-    e.second = h;
-  }
-  out.distinct_voxel_sets = static_cast<int>(by_voxels.size());
-  for (const auto& kv : by_voxels) {
-    const double p = kv.second.first;
-    if (p > 0 && p < 1) out.entropy_bits -= p * std::log2(p);
-    if (p > out.top_share) {
-      out.top_share = p;
-      out.top_hypothesis = kv.second.second;
-    }
-  }
+  const auto g = pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].voxels.hash(); });
+  out.top_hypothesis = g.top_hypothesis;
+  out.top_share = g.top_share;
+  out.distinct_voxel_sets = g.distinct;
+  out.entropy_bits = g.entropy_bits;
   if (out.top_hypothesis < 0) return out;
   out.terminal = out.top_share + 1e-12 >= options_.terminal_belief_share &&
                  (*poses_)[out.top_hypothesis].voxels.subsetOf(confirmed_object_);

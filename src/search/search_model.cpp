@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "active_pose_estimation/core/camera.h"
+#include "active_pose_estimation/pomcp/hypothesis_belief.h"
 
 namespace ape {
 
@@ -267,46 +268,21 @@ std::vector<double> SearchModel::hypothesisLogLikelihoods() const {
 }
 
 void SearchModel::sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const {
-  if (n <= 0) return;
-  const std::vector<double> ll = hypothesisLogLikelihoods();
-  double best = -std::numeric_limits<double>::infinity();
-  for (double x : ll) best = std::max(best, x);
-  std::vector<double> cdf(ll.size());
-  double acc = 0.0;
-  for (size_t i = 0; i < ll.size(); ++i) {
-    // Relative to the best hypothesis, so some hypothesis always has weight 1.
-    acc += std::isfinite(best) ? std::exp(ll[i] - best) : 1.0;
-    cdf[i] = acc;
-  }
-  for (int k = 0; k < n; ++k) {
-    const double u = rng.uniform01() * acc;
-    const size_t i = std::min<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin(),
-                                      cdf.size() - 1);
+  pomcp::sampleHypotheses(hypothesisLogLikelihoods(), n, rng, [&](int h) {
     State s;
-    s.hypothesis = static_cast<int32_t>(i);
+    s.hypothesis = h;
     s.agent = agent_;
     out->push_back(s);
-  }
+  });
 }
 
 SearchModel::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) const {
   BeliefSummary out;
-  std::unordered_map<uint64_t, std::pair<double, int>> by_footprint;
-  for (size_t i = 0; i < belief.particles.size(); ++i) {
-    const int h = belief.particles[i].hypothesis;
-    auto& e = by_footprint[(*poses_)[h].footprint.hash()];
-    e.first += belief.weights[i];
-    e.second = h;
-  }
-  out.distinct_footprints = static_cast<int>(by_footprint.size());
-  for (const auto& kv : by_footprint) {
-    const double p = kv.second.first;
-    if (p > 0 && p < 1) out.entropy_bits -= p * std::log2(p);
-    if (p > out.top_share) {
-      out.top_share = p;
-      out.top_hypothesis = kv.second.second;
-    }
-  }
+  const auto g = pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].footprint.hash(); });
+  out.top_hypothesis = g.top_hypothesis;
+  out.top_share = g.top_share;
+  out.distinct_footprints = g.distinct;
+  out.entropy_bits = g.entropy_bits;
   if (out.top_hypothesis < 0) return out;
   out.top_footprint = (*poses_)[out.top_hypothesis].footprint;
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
