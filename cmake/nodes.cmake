@@ -7,19 +7,48 @@
 
 find_package(roslib REQUIRED)
 
-# ape_nodes: conversions (RgbdFrame -> Image / PointCloud2 / CameraInfo, ground truth, markers)
-# and the node classes. main() of each node lives in its own *_node.cpp.
+# ape_nodes: conversions (RgbdFrame -> Image / PointCloud2 / CameraInfo, ground truth, markers),
+# the belief hand-off <-> BeliefArray, parameter helpers and the sim node class. main() of
+# each node lives in its own *_node.cpp.
 add_library(ape_nodes
   src/nodes/conversions.cpp
+  src/nodes/belief_conversions.cpp
+  src/nodes/node_params.cpp
   src/nodes/sim_node_class.cpp)
 target_include_directories(ape_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_include_directories(ape_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${roslib_INCLUDE_DIRS})
-target_link_libraries(ape_nodes PUBLIC ape_sim ${catkin_LIBRARIES} ${roslib_LIBRARIES} yaml-cpp)
+target_link_libraries(ape_nodes PUBLIC ape_sim ape_pose ${catkin_LIBRARIES} ${roslib_LIBRARIES}
+  yaml-cpp)
 add_dependencies(ape_nodes ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(sim_node src/nodes/sim_node.cpp)
 target_link_libraries(sim_node ape_nodes)
 
 list(APPEND APE_INSTALL_TARGETS ape_nodes sim_node)
+
+# The estimators need perception (cmake/perception.cmake defines ape_perception).
+if(TARGET ape_perception)
+  # ape_estimator_nodes: the SearchNode and PoseEstimationNode classes, the evaluation of an
+  # estimate against the ground truth and the demo's reporter.
+  add_library(ape_estimator_nodes
+    src/nodes/search_node_class.cpp
+    src/nodes/pose_estimation_node_class.cpp
+    src/nodes/estimate_check.cpp
+    src/nodes/estimate_reporter.cpp)
+  target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_perception)
+  add_dependencies(ape_estimator_nodes ${PROJECT_NAME}_generate_messages_cpp)
+
+  add_executable(search_node src/nodes/search_node.cpp)
+  target_link_libraries(search_node ape_estimator_nodes)
+  add_executable(pose_estimation_node src/nodes/pose_estimation_node.cpp)
+  target_link_libraries(pose_estimation_node ape_estimator_nodes)
+  # estimate_report: prints progress and the estimate against sim/ground_truth (ros_demo.sh).
+  add_executable(estimate_report src/nodes/estimate_report.cpp)
+  target_link_libraries(estimate_report ape_estimator_nodes)
+  list(APPEND APE_INSTALL_TARGETS ape_estimator_nodes search_node pose_estimation_node
+    estimate_report)
+else()
+  message(WARNING "ape_perception is not defined: search_node and pose_estimation_node are not built")
+endif()

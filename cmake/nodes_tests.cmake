@@ -1,11 +1,14 @@
 # Tests of the ROS layer. Included by the top-level CMakeLists.txt inside
 # if(CATKIN_ENABLE_TESTING); APE_SOURCE_DIR is defined there.
 #
-# test_nodes: gtest without a roscore (conversions, scene -> world).
+# test_nodes: gtest without a roscore (conversions, belief hand-off <-> BeliefArray,
+# scene -> world).
 # test_sim_node: rostest of sim_node + robot_state_publisher (test/ros/sim_node.test).
+# test_node_io, test_pipeline: the estimators alone and the whole pipeline (below).
 
 catkin_add_gtest(test_nodes
   test/ros/test_conversions.cpp
+  test/ros/test_belief_conversions.cpp
   test/ros/test_scene_world.cpp)
 if(TARGET test_nodes)
   target_link_libraries(test_nodes ape_nodes gtest_main)
@@ -17,4 +20,30 @@ if(TARGET test_sim_node)
   target_include_directories(test_sim_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_sim_node ape_nodes ${catkin_LIBRARIES} gtest_main)
   add_dependencies(test_sim_node ${PROJECT_NAME}_generate_messages_cpp sim_node)
+endif()
+
+# The estimators (they need ape_perception, see cmake/nodes.cmake).
+if(TARGET search_node AND TARGET pose_estimation_node)
+  # test_node_io: each estimator alone against a fake move service and synthetic images /
+  # clouds (test/ros/search_node_io.test, test/ros/pose_node_io.test).
+  add_rostest_gtest(test_node_io test/ros/search_node_io.test test/ros/test_node_io.cpp)
+  if(TARGET test_node_io)
+    target_include_directories(test_node_io SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_node_io ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+    add_dependencies(test_node_io ${PROJECT_NAME}_generate_messages_cpp search_node
+      pose_estimation_node)
+    add_rostest(test/ros/pose_node_io.test DEPENDENCIES test_node_io)
+  endif()
+
+  # test_pipeline: sim + both estimators on three scenes, the estimate against the ground
+  # truth (test/ros/pipeline_*.test).
+  add_rostest_gtest(test_pipeline test/ros/pipeline_flat_l.test test/ros/test_pipeline.cpp)
+  if(TARGET test_pipeline)
+    target_include_directories(test_pipeline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_pipeline ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+    add_dependencies(test_pipeline ${PROJECT_NAME}_generate_messages_cpp sim_node search_node
+      pose_estimation_node)
+    add_rostest(test/ros/pipeline_upright_t.test DEPENDENCIES test_pipeline)
+    add_rostest(test/ros/pipeline_distractors.test DEPENDENCIES test_pipeline)
+  endif()
 endif()

@@ -1,0 +1,43 @@
+<!-- The whole hierarchy on the simulated Panda: sim_node + robot_state_publisher (sim.launch),
+     search_node, pose_estimation_node and, optionally, rviz with rviz/belief.rviz.
+
+     roslaunch active_pose_estimation demo.launch [scene:=flat_l] [object:=L] [rviz:=true]
+     rostopic echo /pose/estimate ; rostopic echo /search_node/status
+
+     `object` is what the search looks for; it should be the scene's target (flat_l: L,
+     upright_t: T, distractors: Z). -->
+<launch>
+  <arg name="scene" default="flat_l" doc="scene YAML path, or a name in config/scenes/"/>
+  <arg name="object" default="L" doc="the letter the search looks for"/>
+  <arg name="observation" default="grid" doc="grid | binary"/>
+  <arg name="n_sim" default="200" doc="POMCP simulations per step (both phases)"/>
+  <arg name="particles" default="200" doc="particles (both phases)"/>
+  <arg name="seed" default="1" doc="planner seed (both phases); the scene keeps its own seed"/>
+  <arg name="sim_seed" default="0" doc="0: the scene's own seed; else redraws it and the noise"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/belief.rviz"/>
+  <arg name="min_step_period_s" default="0.0" doc="> 0: slow the search down to watch it"/>
+  <arg name="publish_rate_hz" default="2.0" doc="the sim's re-publication rate"/>
+
+  <include file="$(find active_pose_estimation)/launch/sim.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="seed" value="$(arg sim_seed)"/>
+    <arg name="rviz" value="false"/>
+    <arg name="publish_rate_hz" value="$(arg publish_rate_hz)"/>
+  </include>
+  <include file="$(find active_pose_estimation)/launch/search.launch">
+    <arg name="object" value="$(arg object)"/>
+    <arg name="observation" value="$(arg observation)"/>
+    <arg name="n_sim" value="$(arg n_sim)"/>
+    <arg name="particles" value="$(arg particles)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="min_step_period_s" value="$(arg min_step_period_s)"/>
+  </include>
+  <include file="$(find active_pose_estimation)/launch/pose_estimation.launch">
+    <arg name="n_sim" value="$(arg n_sim)"/>
+    <arg name="particles" value="$(arg particles)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find active_pose_estimation)/rviz/belief.rviz"/>
+</launch>

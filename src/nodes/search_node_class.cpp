@@ -1,0 +1,279 @@
+#include "active_pose_estimation/nodes/search_node.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "active_pose_estimation/BeliefArray.h"
+#include "active_pose_estimation/Move.h"
+#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/node_params.h"
+#include "active_pose_estimation/pose/hand_off.h"
+
+namespace ape_nodes {
+
+// ------------------------------------------------------------------------------ options
+
+SearchNodeOptions SearchNodeOptions::load(const ros::NodeHandle& nh) {
+  SearchNodeOptions o;
+  readParam(nh, "search_config", &o.search_config);
+  readParam(nh, "perception_config", &o.perception_config);
+  readParam(nh, "objects", &o.objects_path);
+  readParam(nh, "object", &o.object);
+  readParam(nh, "observation", &o.observation);
+  readParam(nh, "n_sim", &o.n_sim);
+  readParam(nh, "particles", &o.particles);
+  readParam(nh, "seed", &o.seed);
+  readParam(nh, "max_steps", &o.max_steps);
+  readParam(nh, "move_service", &o.move_service);
+  readParam(nh, "table_frame", &o.table_frame);
+  readParam(nh, "tf_timeout_s", &o.tf_timeout_s);
+  readParam(nh, "min_step_period_s", &o.min_step_period_s);
+  o.search_config = resolveConfigPath("search_config", o.search_config, "config/search.yaml");
+  o.perception_config =
+      resolveConfigPath("perception_config", o.perception_config, "config/perception.yaml");
+  o.objects_path = resolveConfigPath("objects", o.objects_path, "config/objects.yaml");
+  o.validate();
+  return o;
+}
+
+void SearchNodeOptions::validate() const {
+  auto fail = [](const std::string& name, const std::string& why) {
+    throw std::invalid_argument("~" + name + ": " + why);
+  };
+  if (object.empty()) fail("object", "must be set: the name of the target in ~objects");
+  if (observation != "grid" && observation != "binary")
+    fail("observation", "'" + observation + "' is not grid or binary");
+  if (n_sim < 1) fail("n_sim", "must be >= 1");
+  if (particles < 1) fail("particles", "must be >= 1");
+  if (seed < 0) fail("seed", "must be >= 0");
+  if (max_steps < 0) fail("max_steps", "must be >= 0 (0: the search options' budget)");
+  if (move_service.empty()) fail("move_service", "must not be empty");
+  if (table_frame.empty()) fail("table_frame", "must not be empty");
+  if (!(tf_timeout_s > 0.0) || !std::isfinite(tf_timeout_s)) fail("tf_timeout_s", "must be > 0");
+  if (!(min_step_period_s >= 0.0) || !std::isfinite(min_step_period_s))
+    fail("min_step_period_s", "must be >= 0");
+}
+
+// ------------------------------------------------------------------------------ node
+
+SearchNode::SearchNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : options_(SearchNodeOptions::load(private_nh)),
+      nh_(nh),
+      private_nh_(private_nh),
+      tf_listener_(tf_buffer_),
+      it_(nh) {
+  library_ = ape::ObjectLibrary::loadFile(options_.objects_path);
+  if (!library_.contains(options_.object))
+    throw std::invalid_argument("~object: '" + options_.object + "' is not in " +
+                                options_.objects_path);
+  search_options_ = ape::loadSearchOptionsFile(options_.search_config);
+  search_options_.observation = ape::observationKindFromString(options_.observation);
+  search_options_.planner.num_simulations = options_.n_sim;
+  search_options_.planner.num_particles = options_.particles;
+  search_options_.planner.seed = static_cast<uint64_t>(options_.seed);
+  if (options_.max_steps > 0) search_options_.max_steps = options_.max_steps;
+  search_options_.validate();
+  max_steps_ = search_options_.max_steps;
+  perception_options_ = ape::perception::loadPerceptionOptionsFile(options_.perception_config);
+  poses_ = std::make_unique<ape::PoseSpace>(library_.get(options_.object),
+                                            search_options_.placement, search_options_.grid,
+                                            std::vector<ape::Cell2>{});
+
+  belief_pub_ = nh_.advertise<active_pose_estimation::BeliefArray>("search/belief", 1, true);
+  markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  status_pub_ = private_nh_.advertise<std_msgs::String>("status", 10, true);
+  move_client_ = nh_.serviceClient<active_pose_estimation::Move>(options_.move_service);
+  info_sub_ = nh_.subscribe("camera/rgb/camera_info", 1, &SearchNode::onCameraInfo, this);
+  // A queue of 2: the fresh view and one re-publication may arrive during a move call.
+  image_sub_ = it_.subscribe("camera/rgb/image_raw", 2, &SearchNode::onImage, this);
+  ROS_INFO("search_node: looking for '%s' (%s observations, N_sim %d, K %d, seed %d, budget %d)",
+           options_.object.c_str(), options_.observation.c_str(), options_.n_sim,
+           options_.particles, options_.seed, max_steps_);
+}
+
+void SearchNode::onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info) {
+  try {
+    intrinsics_ = intrinsicsFromCameraInfo(*info);
+    have_intrinsics_ = true;
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(5.0, "search_node: camera_info rejected: %s", e.what());
+  }
+}
+
+void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
+  if (done_) return;
+  const ros::WallTime arrival = ros::WallTime::now();
+  if (!have_intrinsics_) {
+    ROS_WARN_THROTTLE(5.0, "search_node: no camera_info yet, image skipped");
+    return;
+  }
+  if (image->header.stamp < min_stamp_) {
+    ROS_DEBUG("search_node: image stamped before the last move request, skipped");
+    return;
+  }
+  std::vector<uint8_t> rgb;
+  try {
+    rgb = packedRgb(*image);
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(5.0, "search_node: image rejected: %s", e.what());
+    return;
+  }
+  Eigen::Isometry3d camera_pose;
+  std::string tf_error;
+  if (!waitForPose(tf_buffer_, options_.table_frame, image->header.frame_id, image->header.stamp,
+                   options_.tf_timeout_s, &camera_pose, &tf_error)) {
+    ROS_WARN_THROTTLE(5.0, "search_node: no TF %s -> '%s' at the image stamp, image skipped: %s",
+                      options_.table_frame.c_str(), image->header.frame_id.c_str(),
+                      tf_error.c_str());
+    return;
+  }
+  ape::Cell2 cell;
+  if (!cameraCell(search_options_.grid, camera_pose, &cell)) {
+    ROS_WARN_THROTTLE(5.0, "search_node: the camera is not over the grid, image skipped");
+    return;
+  }
+  if (have_expected_cell_ && cell != expected_cell_) {
+    ROS_DEBUG("search_node: image of cell (%d, %d), waiting for (%d, %d)", cell.x, cell.y,
+              expected_cell_.x, expected_cell_.y);
+    return;
+  }
+  if (pending_action_ >= 0) {  // the last move call failed: retry before observing again
+    const int a = pending_action_;
+    pending_action_ = -1;
+    if (!callMove(a) && pending_action_ < 0) done_ = true;
+    return;
+  }
+
+  ape::SearchObservation obs;
+  try {
+    obs = ape::perception::gridObservation(
+        ape::perception::RgbImageView{static_cast<int>(image->width),
+                                      static_cast<int>(image->height), rgb.data()},
+        camera_pose, intrinsics_, search_options_.grid, perception_options_,
+        search_options_.observation);
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(5.0, "search_node: perception failed, image skipped: %s", e.what());
+    return;
+  }
+
+  if (!model_) {
+    model_ = std::make_unique<ape::SearchModel>(search_options_, poses_.get(), cell);
+    planner_ = std::make_unique<ape::SearchPlanner>(model_.get(), search_options_.planner);
+    planner_->initialiseBelief();
+    ROS_INFO("search_node: start over cell (%d, %d)", cell.x, cell.y);
+  }
+  planner_->update(last_action_, obs);
+  last_action_ = -1;
+  const auto summary = model_->summarise(planner_->belief());
+  if (summary.terminal || steps_ >= max_steps_) {
+    publishProgress(summary, 0.0, 0.0);
+    finish(summary);
+    return;
+  }
+  const int action = planner_->plan();
+  const double planning_ms = planner_->lastPlanStats().elapsed_ms;
+  const double latency_ms = (ros::WallTime::now() - arrival).toSec() * 1e3 - planning_ms;
+  latencies_ms_.push_back(latency_ms);
+  ROS_DEBUG("search_node: step %d latency %.3f ms (planning %.3f ms excluded)", steps_ + 1,
+            latency_ms, planning_ms);
+  if (options_.min_step_period_s > 0.0) {
+    const double wait_s = options_.min_step_period_s - (ros::WallTime::now() - last_move_).toSec();
+    if (wait_s > 0.0) ros::WallDuration(wait_s).sleep();
+  }
+  if (!callMove(action)) {
+    if (pending_action_ < 0) finish(summary);  // refused: stop with the belief as it is
+    return;
+  }
+  publishProgress(summary, planning_ms, latency_ms);
+}
+
+bool SearchNode::callMove(int action) {
+  active_pose_estimation::Move srv;
+  srv.request.direction = static_cast<uint8_t>(action);
+  min_stamp_ = ros::Time::now();
+  if (!move_client_.call(srv)) {
+    ROS_ERROR_THROTTLE(5.0, "search_node: %s call failed (no server?), retrying on next image",
+                       move_client_.getService().c_str());
+    pending_action_ = action;
+    return false;
+  }
+  if (!srv.response.success) {
+    ROS_ERROR("search_node: move %s refused: %s; the search stops", ape::actionName(action),
+              srv.response.message.c_str());
+    return false;
+  }
+  ++steps_;
+  last_move_ = ros::WallTime::now();
+  last_action_ = action;
+  expected_cell_ = ape::Cell2{srv.response.cell_x, srv.response.cell_y};
+  have_expected_cell_ = true;
+  const ape::Cell2 predicted = ape::moveCell(model_->agentCell(), action);
+  if (predicted != expected_cell_)
+    ROS_WARN("search_node: moved %s to (%d, %d), the model expected (%d, %d)",
+             ape::actionName(action), expected_cell_.x, expected_cell_.y, predicted.x,
+             predicted.y);
+  return true;
+}
+
+void SearchNode::publishProgress(const ape::SearchModel::BeliefSummary& summary,
+                                 double planning_ms, double latency_ms) {
+  const ape::GridSpec& grid = search_options_.grid;
+  std_msgs::Header header;
+  header.frame_id = options_.table_frame;
+  header.stamp = ros::Time::now();
+
+  std::vector<double> cell_weight(grid.numCells(), 0.0);
+  const auto& belief = planner_->belief();
+  for (size_t i = 0; i < belief.particles.size(); ++i) {
+    const double w = belief.weights[i];
+    (*poses_)[belief.particles[i].hypothesis].footprint.forEach([&](int c) {
+      if (c < grid.numCells()) cell_weight[c] += w;
+    });
+  }
+  visualization_msgs::MarkerArray markers;
+  markers.markers.push_back(mapMarker(model_->map(), grid, header, "search_map", 0));
+  markers.markers.push_back(densityMarker(cell_weight, grid, header, 1));
+  markers.markers.push_back(
+      footprintMarker(model_->footprintCells(model_->agentIndex()), grid, header, 2));
+  markers_pub_.publish(markers);
+
+  const ape::Cell2 c = model_->agentCell();
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(3);
+  s << "phase=search step=" << steps_ << " cell=(" << c.x << "," << c.y
+    << ") particles=" << belief.particles.size() << " entropy_bits=" << summary.entropy_bits
+    << " top_share=" << summary.top_share << " planning_ms=" << planning_ms
+    << " latency_ms=" << latency_ms << (summary.terminal ? " terminal=1" : "");
+  std_msgs::String status;
+  status.data = s.str();
+  status_pub_.publish(status);
+  ROS_INFO_STREAM("search_node: " << status.data);
+}
+
+void SearchNode::finish(const ape::SearchModel::BeliefSummary& summary) {
+  done_ = true;
+  std_msgs::Header header;
+  header.frame_id = options_.table_frame;
+  header.stamp = ros::Time::now();
+  belief_pub_.publish(toBeliefArray(ape::makeHandOff(*model_, planner_->belief()), header));
+  std::ostringstream fp;
+  for (const ape::Cell2& c : ape::maskCells(summary.top_footprint, search_options_.grid))
+    fp << " (" << c.x << "," << c.y << ")";
+  ROS_INFO("search_node: %s after %d steps, top footprint share %.3f:%s; latency median %.3f ms "
+           "over %zu steps; search/belief published",
+           summary.terminal ? "terminal" : "budget spent", steps_, summary.top_share,
+           fp.str().c_str(), median(latencies_ms_), latencies_ms_.size());
+  std_msgs::String status;
+  status.data = std::string("phase=search_done steps=") + std::to_string(steps_) +
+                " terminal=" + (summary.terminal ? "1" : "0") +
+                " latency_median_ms=" + std::to_string(median(latencies_ms_));
+  status_pub_.publish(status);
+}
+
+}  // namespace ape_nodes
