@@ -5,6 +5,7 @@ search_config: ""          # search options YAML; "": the package's config/searc
 perception_config: ""      # colour classes etc.; "": the package's config/perception.yaml
 objects: ""                # object library; "": the package's config/objects.yaml
 observation: grid          # grid (cells classified by colour) | binary ("target seen")
+placement: any             # pose hypotheses of the belief: flat | upright | any
 n_sim: 200                 # N_sim, POMCP simulations per step
 particles: 200             # K, particles of the belief
 seed: 1                    # planner seed (>= 0): a run is repeatable from it

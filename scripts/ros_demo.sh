@@ -25,10 +25,15 @@ scene="${1:-flat_l}"
 object="${2:-}"
 shift $(( $# > 2 ? 2 : $# ))
 if [ -z "$object" ]; then
-  case "$scene" in
-    flat_l*) object=L ;; upright_t*) object=T ;; distractors*) object=Z ;;
-    *) echo "ros_demo: give the object for scene '$scene'" >&2; exit 3 ;;
-  esac
+  # The letter to look for, as a user would name it: the scene's target (the estimator
+  # nodes themselves never read the scene or the ground truth).
+  scene_file="$scene"
+  [ -f "$scene_file" ] || scene_file="$here/config/scenes/${scene%.yaml}.yaml"
+  object="$(/usr/bin/python3 -c 'import sys, yaml; print(yaml.safe_load(open(sys.argv[1]))["target"]["object"])' "$scene_file" 2>/dev/null)"
+  if [ -z "$object" ]; then
+    echo "ros_demo: cannot read the target of scene '$scene'; give the object" >&2
+    exit 3
+  fi
 fi
 timeout_s="${APE_DEMO_TIMEOUT_S:-180}"
 

@@ -25,6 +25,7 @@ SearchNodeOptions SearchNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "objects", &o.objects_path);
   readParam(nh, "object", &o.object);
   readParam(nh, "observation", &o.observation);
+  readParam(nh, "placement", &o.placement);
   readParam(nh, "n_sim", &o.n_sim);
   readParam(nh, "particles", &o.particles);
   readParam(nh, "seed", &o.seed);
@@ -48,6 +49,8 @@ void SearchNodeOptions::validate() const {
   if (object.empty()) fail("object", "must be set: the name of the target in ~objects");
   if (observation != "grid" && observation != "binary")
     fail("observation", "'" + observation + "' is not grid or binary");
+  if (placement != "flat" && placement != "upright" && placement != "any")
+    fail("placement", "'" + placement + "' is not flat, upright or any");
   if (n_sim < 1) fail("n_sim", "must be >= 1");
   if (particles < 1) fail("particles", "must be >= 1");
   if (seed < 0) fail("seed", "must be >= 0");
@@ -73,6 +76,7 @@ SearchNode::SearchNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
                                 options_.objects_path);
   search_options_ = ape::loadSearchOptionsFile(options_.search_config);
   search_options_.observation = ape::observationKindFromString(options_.observation);
+  search_options_.placement = ape::placementSetFromString(options_.placement);
   search_options_.planner.num_simulations = options_.n_sim;
   search_options_.planner.num_particles = options_.particles;
   search_options_.planner.seed = static_cast<uint64_t>(options_.seed);

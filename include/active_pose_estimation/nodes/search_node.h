@@ -32,6 +32,7 @@
 //   ~objects (string, <pkg>/config/objects.yaml)
 //   ~object (string, required)         the target's name in the object library
 //   ~observation ("grid" | "binary", grid)
+//   ~placement ("flat" | "upright" | "any", any): the poses the belief admits
 //   ~n_sim (int >= 1, 200), ~particles (int >= 1, 200), ~seed (int >= 0, 1)
 //   ~max_steps (int >= 0, 0: the search options' budget)
 //   ~move_service (string, "sim/move"), ~table_frame (string, "table")
@@ -66,6 +67,7 @@ struct SearchNodeOptions {
   std::string objects_path;       ///< empty: <package>/config/objects.yaml
   std::string object;             ///< required
   std::string observation = "grid";
+  std::string placement = "any";  ///< pose hypotheses of the belief: flat | upright | any
   int n_sim = 200;
   int particles = 200;
   int seed = 1;
