@@ -1,0 +1,57 @@
+# The study's default sweep (issue 6), run by scripts/sweep.py with ape_experiment.
+#
+# Every group below expands to the cartesian product of its list-valued keys; each element
+# of that product is one *setting* and gets one CSV (<out>/<group>/<setting>.csv).
+# Keys of a group (any key left out takes the value under `defaults`):
+#   objects      list of object names from config/objects.yaml; [] = every object
+#   phase        search | search+pose
+#   observation  grid | binary                (list allowed)
+#   placement    flat | upright | any
+#   distractors  random distractor objects per scene   (list allowed)
+#   n_sim        simulations per planning step (N_sim) (list allowed)
+#   particles    particles K                             (list allowed)
+#   episodes     episodes per object and setting
+#   seed         master seed. The same seed in every setting of a group means every
+#                setting sees the same scenes (common random numbers), so differences
+#                between settings are not differences between scenes.
+#   shards       split each setting into this many --shard i/n runs (for parallelism on
+#                few, long settings; the shards' CSVs are concatenated)
+# `world` (grid | bullet) is taken from the command line of sweep.py (default bullet).
+#
+# Measured wall time of this default sweep in the Bullet world on the 2-core
+# development machine: see doc/results.md.
+
+defaults:
+  objects: []
+  phase: search
+  observation: [grid, binary]
+  placement: flat
+  distractors: 0
+  n_sim: 200
+  particles: 200
+  episodes: 20
+  seed: 1
+  shards: 1
+
+groups:
+  # (a) The paper's panel for the L: steps and success rate against N_sim and K,
+  #     grid vs binary observation, search only.  6 x 5 x 2 = 60 settings.
+  - name: L_nsim_k
+    objects: [L]
+    n_sim: [25, 50, 100, 200, 400, 800]
+    particles: [25, 50, 100, 200, 400]
+    episodes: 10
+
+  # (b) Every letter at N_sim = K = 200, grid vs binary, search only, alone on the table
+  #     and with 2 random distractor objects.  2 x 2 = 4 settings x 7 letters.
+  - name: letters
+    distractors: [0, 2]
+    episodes: 20
+
+  # (c) Every letter, search + pose (the hand-off from the 2D belief to the 3D prior),
+  #     any placement (flat or upright, 8 orientations), N_sim = K = 200.
+  - name: letters_pose
+    phase: search+pose
+    placement: any
+    episodes: 20
+    shards: 2

@@ -1,0 +1,362 @@
+#!/usr/bin/python3
+"""Turn the sweep's CSVs (scripts/sweep.py) into the study's figures and tables.
+
+  scripts/plot_results.py                          # doc/results/csv -> doc/results/*.png
+  scripts/plot_results.py --csv doc/results/csv_grid --out /tmp/grid_plots --prefix grid_
+
+Figures (each only if its group's CSVs are there):
+  fig1_L_steps_vs_success.png   the L: mean steps vs success rate, one point per (N_sim, K)
+  fig2_letters_search.png       every letter at N_sim = K = 200: steps, success; grid/binary,
+                                0 and 2 distractors
+  fig3_letters_search_pose.png  search + pose per letter: search steps, pose steps, pose success
+  fig4_planning_time.png        planning time per step against N_sim
+  fig5_pose_error.png           refined pose error (mm, deg) per letter
+and tables.md (markdown tables of the same figures). matplotlib (Agg), stdlib otherwise.
+"""
+import argparse
+import csv
+import glob
+import math
+import os
+import re
+import statistics
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LETTERS = ["I", "O", "L", "T", "U", "Z", "H"]
+OBS_COLOUR = {"grid": "#1f77b4", "binary": "#d62728"}
+
+
+def load(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def load_group(csvdir, group):
+    rows = []
+    for p in sorted(glob.glob(os.path.join(csvdir, group, "*.csv"))):
+        part = load(p)
+        # The CSV has no distractor column: take it from the setting's name (..._d<N>.csv).
+        m = re.search(r"_d(\d+)\.csv$", p)
+        for r in part:
+            r.setdefault("distractors", m.group(1) if m else "0")
+        rows += part
+    return rows
+
+
+def num(r, k):
+    v = r.get(k, "")
+    try:
+        return float(v)
+    except ValueError:
+        return float("nan")
+
+
+def mean(xs):
+    xs = [x for x in xs if not math.isnan(x)]
+    return sum(xs) / len(xs) if xs else float("nan")
+
+
+def sem(xs):
+    xs = [x for x in xs if not math.isnan(x)]
+    return statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else 0.0
+
+
+def pct(xs, q):
+    xs = sorted(x for x in xs if not math.isnan(x))
+    if not xs:
+        return float("nan")
+    i = q * (len(xs) - 1)
+    lo, hi = int(math.floor(i)), int(math.ceil(i))
+    return xs[lo] + (xs[hi] - xs[lo]) * (i - lo)
+
+
+def letters_of(rows):
+    seen = {r["object"] for r in rows}
+    return [l for l in LETTERS if l in seen] + sorted(seen - set(LETTERS))
+
+
+def select(rows, **kw):
+    return [r for r in rows if all(str(r.get(k)) == str(v) for k, v in kw.items())]
+
+
+def stats(rows):
+    """n, success rate, mean steps (all episodes; a failure counts its budget), sem."""
+    st = [num(r, "steps") for r in rows]
+    return {"n": len(rows), "success": mean([num(r, "success") for r in rows]),
+            "steps": mean(st), "steps_sem": sem(st)}
+
+
+# ------------------------------------------------------------------------------ figures
+
+def fig_L(rows, out, tables):
+    obs_list = [o for o in ("grid", "binary") if select(rows, observation=o)]
+    nsims = sorted({int(r["n_sim"]) for r in rows})
+    ks = sorted({int(r["particles"]) for r in rows})
+    cmap = plt.get_cmap("viridis")
+    colour = {n: cmap(i / max(1, len(nsims) - 1)) for i, n in enumerate(nsims)}
+    size = {k: 30 + 200 * i / max(1, len(ks) - 1) for i, k in enumerate(ks)}
+    fig, axes = plt.subplots(1, len(obs_list), figsize=(6.2 * len(obs_list), 5.2), sharex=True, sharey=True,
+                             squeeze=False)
+    lines = ["| obs | N_sim | K | episodes | success | mean steps |", "|---|---|---|---|---|---|"]
+    for ax, o in zip(axes[0], obs_list):
+        for n in nsims:
+            for k in ks:
+                s = stats(select(rows, observation=o, n_sim=n, particles=k))
+                if not s["n"]:
+                    continue
+                ax.scatter(s["steps"], s["success"], s=size[k], color=colour[n], alpha=0.8,
+                           edgecolors="black", linewidths=0.5)
+                lines.append("| %s | %d | %d | %d | %.2f | %.1f |" % (o, n, k, s["n"], s["success"], s["steps"]))
+        ax.set_title("L, %s observation (search only)" % o)
+        ax.set_xlabel("mean steps per episode")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("success rate")
+    axes[0][0].set_ylim(-0.05, 1.08)
+    h_n = [plt.Line2D([], [], marker="o", ls="", color=colour[n], markersize=8, label="N_sim %d" % n) for n in nsims]
+    h_k = [plt.scatter([], [], s=size[k], color="white", edgecolors="black", label="K %d" % k) for k in ks]
+    fig.legend(handles=h_n + h_k, loc="center right", frameon=False, labelspacing=1.2)
+    fig.tight_layout(rect=(0, 0, 0.86, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    tables.append(("The L: every (N_sim, K)", lines))
+
+
+def bars(ax, letters, series, key, err=None):
+    """Grouped bars: series = [(label, colour, hatch, {letter: stats})]."""
+    w = 0.8 / len(series)
+    for i, (label, col, hatch, per) in enumerate(series):
+        xs = [j + (i - (len(series) - 1) / 2) * w for j in range(len(letters))]
+        ys = [per.get(l, {}).get(key, float("nan")) for l in letters]
+        es = [per.get(l, {}).get(err, 0) for l in letters] if err else None
+        ax.bar(xs, ys, w, yerr=es, color=col, hatch=hatch, edgecolor="black", linewidth=0.5,
+               label=label, capsize=2, alpha=0.9 if not hatch else 0.6)
+    ax.set_xticks(range(len(letters)))
+    ax.set_xticklabels(letters)
+    ax.grid(axis="y", alpha=0.3)
+
+
+def fig_letters(rows, out, tables):
+    letters = letters_of(rows)
+    series = []
+    for d in sorted({int(r["distractors"]) for r in rows}):
+        for o in ("grid", "binary"):
+            sel = select(rows, observation=o, distractors=d)
+            if not sel:
+                continue
+            per = {l: stats(select(sel, object=l)) for l in letters}
+            per["all"] = stats(sel)
+            series.append(("%s, %d distractors" % (o, d), OBS_COLOUR[o], "//" if d else "", per))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
+    bars(a1, letters, series, "steps", "steps_sem")
+    a1.set_ylabel("mean steps (± s.e.)")
+    a1.set_title("Search, every letter, N_sim = K = 200 (flat placement)")
+    bars(a2, letters, series, "success")
+    a2.set_ylabel("success rate")
+    a2.set_ylim(0, 1.05)
+    a2.set_xlabel("letter (number of cubes: I 3, O 4, L 4, T 5, U 5, Z 5, H 7)")
+    a1.set_ylim(0, 112)
+    a1.legend(ncol=4, fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.02), frameon=False)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    head = "| letter | " + " | ".join("%s: success / steps" % s[0] for s in series) + " |"
+    lines = [head, "|---" * (len(series) + 1) + "|"]
+    for l in letters + ["all"]:
+        cells = []
+        for s in series:
+            st = s[3][l]
+            cells.append("%.2f / %.1f" % (st["success"], st["steps"]))
+        lines.append("| %s | %s |" % (l, " | ".join(cells)))
+    tables.append(("Every letter, search only, N_sim = K = 200 (n = %d episodes per cell)" %
+                   series[0][3][letters[0]]["n"], lines))
+
+
+def pose_stats(rows):
+    st = stats(rows)
+    ran = [r for r in rows if num(r, "pose_ran") == 1]
+    st["pose_ran"] = len(ran) / len(rows) if rows else float("nan")
+    st["pose_success"] = mean([num(r, "pose_success") for r in rows])
+    st["pose_success_given_ran"] = mean([num(r, "pose_success") for r in ran]) if ran else float("nan")
+    ps = [num(r, "pose_steps") for r in ran]
+    st["pose_steps"], st["pose_steps_sem"] = mean(ps), sem(ps)
+    st["search_steps"], st["search_steps_sem"] = st["steps"], st["steps_sem"]
+    st["both"] = mean([1.0 if num(r, "success") == 1 and num(r, "pose_success") == 1 else 0.0 for r in rows])
+    mm = [num(r, "pose_error_mm") for r in ran]
+    deg = [num(r, "pose_error_deg") for r in ran]
+    st["mm_med"], st["mm_p95"] = pct(mm, 0.5), pct(mm, 0.95)
+    st["deg_med"], st["deg_p95"] = pct(deg, 0.5), pct(deg, 0.95)
+    st["pose_ms"] = mean([num(r, "pose_mean_planning_ms") for r in ran])
+    return st
+
+
+def fig_pose(rows, out, tables):
+    letters = letters_of(rows)
+    series = []
+    for o in ("grid", "binary"):
+        sel = select(rows, observation=o)
+        if not sel:
+            continue
+        per = {l: pose_stats(select(sel, object=l)) for l in letters}
+        per["all"] = pose_stats(sel)
+        series.append(("%s search, hand-off" % o, OBS_COLOUR[o], "", per))
+    fig, ax = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
+    bars(ax[0], letters, series, "search_steps", "search_steps_sem")
+    ax[0].set_ylabel("search steps")
+    ax[0].set_title("Search + pose, every letter, any placement, N_sim = K = 200")
+    bars(ax[1], letters, series, "pose_steps", "pose_steps_sem")
+    ax[1].set_ylabel("pose steps\n(episodes that ran it)")
+    bars(ax[2], letters, series, "success")
+    ax[2].set_ylabel("search success")
+    ax[2].set_ylim(0, 1.05)
+    bars(ax[3], letters, series, "pose_success")
+    ax[3].set_ylabel("pose success\n(of all episodes)")
+    ax[3].set_ylim(0, 1.05)
+    ax[3].set_xlabel("letter")
+    ax[0].set_ylim(0, 112)
+    ax[0].legend(fontsize=9, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.02), frameon=False)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    lines = ["| obs | letter | n | search success | search steps | pose ran | pose steps | pose success | "
+             "pose success given ran | search and pose success |", "|---" * 10 + "|"]
+    for s in series:
+        for l in letters + ["all"]:
+            st = s[3][l]
+            lines.append("| %s | %s | %d | %.2f | %.1f | %.2f | %.1f | %.2f | %.2f | %.2f |" % (
+                s[0].split()[0], l, st["n"], st["success"], st["search_steps"], st["pose_ran"],
+                st["pose_steps"], st["pose_success"], st["pose_success_given_ran"], st["both"]))
+    tables.append(("Search + pose, any placement, N_sim = K = 200", lines))
+    return series, letters
+
+
+def fig_pose_error(rows, out, tables):
+    letters = letters_of(rows)
+    obs_list = [o for o in ("grid", "binary") if select(rows, observation=o)]
+    fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    w = 0.8 / len(obs_list)
+    lines = ["| obs | letter | refined | mm median | mm p95 | deg median | deg p95 |", "|---" * 7 + "|"]
+    for i, o in enumerate(obs_list):
+        for ax, key in zip(axes, ("pose_error_mm", "pose_error_deg")):
+            data, pos = [], []
+            for j, l in enumerate(letters):
+                v = [num(r, key) for r in select(rows, observation=o, object=l) if num(r, "pose_ran") == 1]
+                v = [x for x in v if not math.isnan(x)]
+                data.append(v if v else [float("nan")])
+                pos.append(j + (i - (len(obs_list) - 1) / 2) * w)
+            bp = ax.boxplot(data, positions=pos, widths=w * 0.85, patch_artist=True, manage_ticks=False,
+                            showfliers=True, flierprops={"markersize": 3})
+            for b in bp["boxes"]:
+                b.set_facecolor(OBS_COLOUR[o])
+                b.set_alpha(0.6)
+        for l in letters + ["all"]:
+            sel = select(rows, observation=o) if l == "all" else select(rows, observation=o, object=l)
+            ran = [r for r in sel if num(r, "pose_ran") == 1]
+            mm = [num(r, "pose_error_mm") for r in ran]
+            dg = [num(r, "pose_error_deg") for r in ran]
+            lines.append("| %s | %s | %d | %.2f | %.2f | %.2f | %.2f |" % (
+                o, l, len(ran), pct(mm, .5), pct(mm, .95), pct(dg, .5), pct(dg, .95)))
+    axes[0].set_ylabel("position error (mm)")
+    axes[1].set_ylabel("orientation error (deg)")
+    axes[0].set_title("Refined pose error per letter (Bullet, search + pose, episodes whose pose phase ran)")
+    counts = {l: [len([r for r in select(rows, observation=o, object=l) if num(r, "pose_ran") == 1])
+                  for o in obs_list] for l in letters}
+    axes[1].set_xticks(range(len(letters)))
+    axes[1].set_xticklabels(["%s\nn=%s" % (l, "/".join(str(c) for c in counts[l])) for l in letters])
+    axes[1].set_xlabel("letter (n = refined episodes, %s)" % " / ".join(obs_list))
+    for ax in axes:
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(handles=[plt.Rectangle((0, 0), 1, 1, color=OBS_COLOUR[o], alpha=0.6, label="%s search" % o)
+                            for o in obs_list], fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    tables.append(("Refined pose error (Bullet, search + pose)", lines))
+
+
+def fig_planning(rows, out, tables):
+    obs_list = [o for o in ("grid", "binary") if select(rows, observation=o)]
+    nsims = sorted({int(r["n_sim"]) for r in rows})
+    ks = sorted({int(r["particles"]) for r in rows})
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
+    lines = ["| obs | N_sim | episodes | median of per-episode mean ms | p95 of per-episode mean ms | "
+             "median of per-episode p95 ms |", "|---" * 6 + "|"]
+    for o in obs_list:
+        med, p95, p95p95 = [], [], []
+        for n in nsims:
+            sel = select(rows, observation=o, n_sim=n)
+            m = [num(r, "mean_planning_ms") for r in sel]
+            p = [num(r, "p95_planning_ms") for r in sel]
+            med.append(pct(m, .5))
+            p95.append(pct(m, .95))
+            p95p95.append(pct(p, .5))
+            lines.append("| %s | %d | %d | %.3f | %.3f | %.3f |" % (o, n, len(sel), med[-1], p95[-1], p95p95[-1]))
+        axes[0].plot(nsims, med, "o-", color=OBS_COLOUR[o], label="%s: median of per-episode mean" % o)
+        axes[0].plot(nsims, p95, "s--", color=OBS_COLOUR[o], label="%s: p95 of per-episode mean" % o)
+        axes[0].plot(nsims, p95p95, "^:", color=OBS_COLOUR[o], label="%s: median of per-episode p95" % o)
+    axes[0].set_title("Planning time per step, L, all K pooled")
+    cmap = plt.get_cmap("plasma")
+    for i, k in enumerate(ks):
+        for o, ls in zip(obs_list, ("-", "--")):
+            med = [pct([num(r, "mean_planning_ms") for r in select(rows, observation=o, n_sim=n, particles=k)], .5)
+                   for n in nsims]
+            axes[1].plot(nsims, med, ls, marker="o", markersize=4, color=cmap(i / max(1, len(ks) - 0.5)),
+                         label="K %d, %s" % (k, o))
+    axes[1].set_title("Median of per-episode mean planning ms, per K")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xticks(nsims)
+        ax.set_xticklabels([str(n) for n in nsims])
+        ax.set_xlabel("N_sim (simulations per step)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7.5, ncol=2 if ax is axes[1] else 1)
+    axes[0].set_ylabel("planning time per step (ms)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    tables.append(("Planning time per step (search, the L)", lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--csv", default=os.path.join(ROOT, "doc/results/csv"), help="sweep output dir")
+    ap.add_argument("--out", default=os.path.join(ROOT, "doc/results"), help="where the PNGs go")
+    ap.add_argument("--prefix", default="", help="prefix of the PNG names")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    plt.rcParams.update({"font.size": 10})
+    tables, made = [], []
+
+    def path(name):
+        made.append(os.path.join(a.out, a.prefix + name))
+        return made[-1]
+
+    L = load_group(a.csv, "L_nsim_k")
+    if L:
+        fig_L(L, path("fig1_L_steps_vs_success.png"), tables)
+        fig_planning(L, path("fig4_planning_time.png"), tables)
+    letters = load_group(a.csv, "letters")
+    if letters:
+        fig_letters(letters, path("fig2_letters_search.png"), tables)
+    pose = load_group(a.csv, "letters_pose")
+    if pose:
+        fig_pose(pose, path("fig3_letters_search_pose.png"), tables)
+        if any(not math.isnan(num(r, "pose_error_mm")) for r in pose):
+            fig_pose_error(pose, path("fig5_pose_error.png"), tables)
+    errors = [r for r in L + letters + pose if r.get("error")]
+    with open(os.path.join(a.out, a.prefix + "tables.md"), "w") as f:
+        f.write("<!-- written by scripts/plot_results.py from %s -->\n" % os.path.relpath(a.csv, a.out))
+        for title, lines in tables:
+            f.write("\n### %s\n\n%s\n" % (title, "\n".join(lines)))
+        f.write("\nEpisodes with an error message: %d\n" % len(errors))
+    for m in made:
+        print("wrote", m)
+    print("wrote", os.path.join(a.out, a.prefix + "tables.md"))
+
+
+if __name__ == "__main__":
+    main()
