@@ -1,5 +1,7 @@
 #include "active_pose_estimation/nodes/node_params.h"
 
+#include "active_pose_estimation/nodes/belief_conversions.h"
+
 #include <algorithm>
 #include <fstream>
 #include <stdexcept>
@@ -79,6 +81,22 @@ bool waitForPose(const tf2_ros::Buffer& buffer, const std::string& target,
     *pose = tf2::transformToEigen(buffer.lookupTransform(target, source, stamp));
   } catch (const tf2::TransformException& e) {
     if (error) *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+bool cameraViewAt(const tf2_ros::Buffer& buffer, const std::string& table_frame,
+                  const std_msgs::Header& header, double timeout_s, const ape::GridSpec& grid,
+                  const char* who, Eigen::Isometry3d* pose, ape::Cell2* cell) {
+  std::string error;
+  if (!waitForPose(buffer, table_frame, header.frame_id, header.stamp, timeout_s, pose, &error)) {
+    ROS_WARN_THROTTLE(5.0, "%s: no TF %s -> '%s' at the message's stamp, skipped: %s", who,
+                      table_frame.c_str(), header.frame_id.c_str(), error.c_str());
+    return false;
+  }
+  if (!cameraCell(grid, *pose, cell)) {
+    ROS_WARN_THROTTLE(5.0, "%s: the camera is not over the grid, skipped", who);
     return false;
   }
   return true;

@@ -166,19 +166,10 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
     return;
   }
   Eigen::Isometry3d camera_pose;
-  std::string tf_error;
-  if (!waitForPose(tf_buffer_, options_.table_frame, cloud->header.frame_id, cloud->header.stamp,
-                   options_.tf_timeout_s, &camera_pose, &tf_error)) {
-    ROS_WARN_THROTTLE(5.0, "pose_estimation_node: no TF %s -> '%s' at the cloud stamp, cloud skipped: %s",
-                      options_.table_frame.c_str(), cloud->header.frame_id.c_str(),
-                      tf_error.c_str());
-    return;
-  }
   ape::Cell2 cell;
-  if (!cameraCell(pose_options_.grid, camera_pose, &cell)) {
-    ROS_WARN_THROTTLE(5.0, "pose_estimation_node: the camera is not over the grid, cloud skipped");
+  if (!cameraViewAt(tf_buffer_, options_.table_frame, cloud->header, options_.tf_timeout_s,
+                    pose_options_.grid, "pose_estimation_node", &camera_pose, &cell))
     return;
-  }
   if (have_expected_cell_ && cell != expected_cell_) return;  // an old view, re-published
   if (pending_action_ >= 0) {
     const int a = pending_action_;

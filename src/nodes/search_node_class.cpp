@@ -128,19 +128,10 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
     return;
   }
   Eigen::Isometry3d camera_pose;
-  std::string tf_error;
-  if (!waitForPose(tf_buffer_, options_.table_frame, image->header.frame_id, image->header.stamp,
-                   options_.tf_timeout_s, &camera_pose, &tf_error)) {
-    ROS_WARN_THROTTLE(5.0, "search_node: no TF %s -> '%s' at the image stamp, image skipped: %s",
-                      options_.table_frame.c_str(), image->header.frame_id.c_str(),
-                      tf_error.c_str());
-    return;
-  }
   ape::Cell2 cell;
-  if (!cameraCell(search_options_.grid, camera_pose, &cell)) {
-    ROS_WARN_THROTTLE(5.0, "search_node: the camera is not over the grid, image skipped");
+  if (!cameraViewAt(tf_buffer_, options_.table_frame, image->header, options_.tf_timeout_s,
+                    search_options_.grid, "search_node", &camera_pose, &cell))
     return;
-  }
   if (have_expected_cell_ && cell != expected_cell_) {
     ROS_DEBUG("search_node: image of cell (%d, %d), waiting for (%d, %d)", cell.x, cell.y,
               expected_cell_.x, expected_cell_.y);

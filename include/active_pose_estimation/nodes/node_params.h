@@ -8,7 +8,10 @@
 
 #include <Eigen/Geometry>
 #include <ros/node_handle.h>
+#include <std_msgs/Header.h>
 #include <tf2_ros/buffer.h>
+
+#include "active_pose_estimation/core/grid.h"
 
 namespace ape_nodes {
 
@@ -36,6 +39,13 @@ std::string resolveConfigPath(const std::string& param, const std::string& path,
 bool waitForPose(const tf2_ros::Buffer& buffer, const std::string& target,
                  const std::string& source, const ros::Time& stamp, double timeout_s,
                  Eigen::Isometry3d* pose, std::string* error);
+
+/// Where the camera was for a message from it: its pose in `table_frame` at the header's
+/// stamp and the grid cell under it. False, after a throttled warning naming `who`, when TF
+/// does not arrive within `timeout_s` or the camera is not over the grid.
+bool cameraViewAt(const tf2_ros::Buffer& buffer, const std::string& table_frame,
+                  const std_msgs::Header& header, double timeout_s, const ape::GridSpec& grid,
+                  const char* who, Eigen::Isometry3d* pose, ape::Cell2* cell);
 
 /// The median of `values` (0 when empty).
 double median(std::vector<double> values);
