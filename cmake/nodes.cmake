@@ -19,7 +19,7 @@ target_include_directories(ape_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_include_directories(ape_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${roslib_INCLUDE_DIRS})
-target_link_libraries(ape_nodes PUBLIC ape_sim ape_pose ${catkin_LIBRARIES} ${roslib_LIBRARIES}
+target_link_libraries(ape_nodes PUBLIC ape_sim ape_pose ape_perception ${catkin_LIBRARIES} ${roslib_LIBRARIES}
   yaml-cpp)
 add_dependencies(ape_nodes ${PROJECT_NAME}_generate_messages_cpp)
 

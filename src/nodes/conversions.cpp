@@ -1,5 +1,7 @@
 #include "active_pose_estimation/nodes/conversions.h"
 
+#include "active_pose_estimation/perception/perception.h"
+
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -145,19 +147,6 @@ geometry_msgs::TransformStamped toTransform(const Eigen::Isometry3d& parent_T_ch
   return t;
 }
 
-geometry_msgs::Pose orientationPose(int orientation, const Eigen::Vector3d& origin_m) {
-  if (orientation < 0 || orientation > 7)
-    throw std::invalid_argument("orientation: " + std::to_string(orientation) +
-                                " is not in 0..7");
-  const double yaw = (orientation % 4) * M_PI / 2.0;
-  Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-  if (orientation >= 4) q = q * Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitX());
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = origin_m;
-  return tf2::toMsg(T);
-}
-
 active_pose_estimation::GroundTruth toGroundTruth(const ape::Scene& scene,
                                                   const ape::ObjectLibrary& library,
                                                   const std_msgs::Header& header) {
@@ -167,9 +156,8 @@ active_pose_estimation::GroundTruth toGroundTruth(const ape::Scene& scene,
   gt.anchor_x = scene.target.anchor.x;
   gt.anchor_y = scene.target.anchor.y;
   gt.orientation = static_cast<uint8_t>(scene.target.orientation);
-  const double c = scene.grid.cell_size_m;
-  gt.pose = orientationPose(scene.target.orientation,
-                            Eigen::Vector3d(scene.target.anchor.x * c, scene.target.anchor.y * c, 0.0));
+  // The object frame the estimator reports too (perception::objectPose).
+  gt.pose = tf2::toMsg(ape::perception::objectPose(scene.target, library, scene.grid.cell_size_m));
   for (const ape::Cell3& v : scene.target.voxels(library)) {
     gt.voxel_x.push_back(v.x);
     gt.voxel_y.push_back(v.y);

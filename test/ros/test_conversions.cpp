@@ -147,17 +147,6 @@ TEST(Conversions, JointStateAndTransform) {
   EXPECT_TRUE(tf2::transformToEigen(t).isApprox(T, 1e-12));
 }
 
-TEST(Conversions, OrientationPose) {
-  Eigen::Isometry3d T;
-  tf2::fromMsg(orientationPose(1, Eigen::Vector3d(0.1, 0.2, 0.0)), T);
-  EXPECT_TRUE((T.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
-  EXPECT_TRUE(T.translation().isApprox(Eigen::Vector3d(0.1, 0.2, 0.0)));
-  tf2::fromMsg(orientationPose(4, Eigen::Vector3d::Zero()), T);  // upright: glyph up = table z
-  EXPECT_TRUE((T.linear() * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
-  EXPECT_THROW(orientationPose(8, Eigen::Vector3d::Zero()), std::invalid_argument);
-  EXPECT_THROW(orientationPose(-1, Eigen::Vector3d::Zero()), std::invalid_argument);
-}
-
 TEST(Conversions, WorldMarkers) {
   ape::sim::WorldDescription w;
   w.boxes.push_back(ape::sim::cellCube(1, 2, 0, 0.02, Eigen::Vector3f(1, 0, 0), 1));

@@ -2,6 +2,9 @@
 #include <algorithm>
 
 #include <gtest/gtest.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include <cmath>
 
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/sim_node.h"
@@ -72,7 +75,19 @@ TEST(SceneWorld, GroundTruthMatchesScene) {
   ASSERT_EQ(gt.voxel_x.size(), scene.target.voxels(lib).size());
   EXPECT_EQ(gt.voxel_y.size(), gt.voxel_x.size());
   EXPECT_EQ(gt.voxel_z.size(), gt.voxel_x.size());
-  EXPECT_NEAR(gt.pose.position.x, scene.target.anchor.x * 0.02, 1e-12);
+  // The pose is the object frame: every glyph cube's centre, placed through it, lands in a
+  // true voxel (flat_l's L is turned by 90 deg, so the frame is not at the anchor corner).
+  Eigen::Isometry3d T;
+  tf2::fromMsg(gt.pose, T);
+  const double c = scene.grid.cell_size_m;
+  for (const ape::Cell2& g : lib.get("L").glyphCells()) {
+    const Eigen::Vector3d p = T * Eigen::Vector3d((g.x + 0.5) * c, (g.y + 0.5) * c, 0.5 * c);
+    bool inside = false;
+    for (size_t i = 0; i < gt.voxel_x.size(); ++i)
+      inside |= std::floor(p.x() / c) == gt.voxel_x[i] && std::floor(p.y() / c) == gt.voxel_y[i] &&
+                std::floor(p.z() / c) == gt.voxel_z[i];
+    EXPECT_TRUE(inside) << "glyph cell (" << g.x << ", " << g.y << ")";
+  }
 }
 
 TEST(SceneWorld, ScenePathsAndSeedOverride) {

@@ -61,13 +61,9 @@ geometry_msgs::TransformStamped toTransform(const Eigen::Isometry3d& parent_T_ch
                                             const std::string& parent_frame,
                                             const std::string& child_frame, const ros::Time& stamp);
 
-/// The rotation of an orientation index (0..3: flat, yaw k * 90 deg; 4..7: upright, the glyph
-/// turned into the x-z plane by +90 deg about x, then yaw (k - 4) * 90 deg), as a table-frame
-/// pose whose origin is `origin_m`. Throws std::invalid_argument for an index outside 0..7.
-geometry_msgs::Pose orientationPose(int orientation, const Eigen::Vector3d& origin_m);
-
-/// The target's true pose and voxels (header.frame_id should be `table`). The pose's origin is
-/// the anchor corner (anchor.x c, anchor.y c, 0); the voxels are the authoritative cells.
+/// The target's true pose and voxels (header.frame_id should be `table`). The pose is the
+/// object frame of perception::objectPose, the one pose/estimate uses; for a symmetric letter
+/// several frames fit the same voxels, which are the authoritative cells.
 active_pose_estimation::GroundTruth toGroundTruth(const ape::Scene& scene,
                                                   const ape::ObjectLibrary& library,
                                                   const std_msgs::Header& header);
