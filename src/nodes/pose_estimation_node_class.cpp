@@ -22,46 +22,24 @@ namespace ape_nodes {
 
 PoseNodeOptions PoseNodeOptions::load(const ros::NodeHandle& nh) {
   PoseNodeOptions o;
-  readParam(nh, "search_config", &o.search_config);
-  readParam(nh, "perception_config", &o.perception_config);
-  readParam(nh, "objects", &o.objects_path);
-  readParam(nh, "placement", &o.placement);
-  readParam(nh, "n_sim", &o.n_sim);
-  readParam(nh, "particles", &o.particles);
-  readParam(nh, "seed", &o.seed);
-  readParam(nh, "max_steps", &o.max_steps);
+  o.loadShared(nh);
   readParam(nh, "icp_max_iterations", &o.icp_max_iterations);
   readParam(nh, "icp_max_correspondence_m", &o.icp_max_correspondence_m);
   readParam(nh, "icp_max_correction_m", &o.icp_max_correction_m);
-  readParam(nh, "move_service", &o.move_service);
-  readParam(nh, "table_frame", &o.table_frame);
-  readParam(nh, "tf_timeout_s", &o.tf_timeout_s);
-  o.search_config = resolveConfigPath("search_config", o.search_config, "config/search.yaml");
-  o.perception_config =
-      resolveConfigPath("perception_config", o.perception_config, "config/perception.yaml");
-  o.objects_path = resolveConfigPath("objects", o.objects_path, "config/objects.yaml");
   o.validate();
   return o;
 }
 
 void PoseNodeOptions::validate() const {
+  validateShared();
   auto fail = [](const std::string& name, const std::string& why) {
     throw std::invalid_argument("~" + name + ": " + why);
   };
-  if (placement != "any" && placement != "flat" && placement != "upright")
-    fail("placement", "'" + placement + "' is not any, flat or upright");
-  if (n_sim < 1) fail("n_sim", "must be >= 1");
-  if (particles < 1) fail("particles", "must be >= 1");
-  if (seed < 0) fail("seed", "must be >= 0");
-  if (max_steps < 0) fail("max_steps", "must be >= 0 (0: 50)");
   if (icp_max_iterations < 1) fail("icp_max_iterations", "must be >= 1");
   if (!(icp_max_correspondence_m > 0.0) || !std::isfinite(icp_max_correspondence_m))
     fail("icp_max_correspondence_m", "must be > 0");
   if (!(icp_max_correction_m > 0.0) || !std::isfinite(icp_max_correction_m))
     fail("icp_max_correction_m", "must be > 0");
-  if (move_service.empty()) fail("move_service", "must not be empty");
-  if (table_frame.empty()) fail("table_frame", "must not be empty");
-  if (!(tf_timeout_s > 0.0) || !std::isfinite(tf_timeout_s)) fail("tf_timeout_s", "must be > 0");
 }
 
 // ------------------------------------------------------------------------------ node

@@ -20,44 +20,22 @@ namespace ape_nodes {
 
 SearchNodeOptions SearchNodeOptions::load(const ros::NodeHandle& nh) {
   SearchNodeOptions o;
-  readParam(nh, "search_config", &o.search_config);
-  readParam(nh, "perception_config", &o.perception_config);
-  readParam(nh, "objects", &o.objects_path);
+  o.loadShared(nh);
   readParam(nh, "object", &o.object);
   readParam(nh, "observation", &o.observation);
-  readParam(nh, "placement", &o.placement);
-  readParam(nh, "n_sim", &o.n_sim);
-  readParam(nh, "particles", &o.particles);
-  readParam(nh, "seed", &o.seed);
-  readParam(nh, "max_steps", &o.max_steps);
-  readParam(nh, "move_service", &o.move_service);
-  readParam(nh, "table_frame", &o.table_frame);
-  readParam(nh, "tf_timeout_s", &o.tf_timeout_s);
   readParam(nh, "min_step_period_s", &o.min_step_period_s);
-  o.search_config = resolveConfigPath("search_config", o.search_config, "config/search.yaml");
-  o.perception_config =
-      resolveConfigPath("perception_config", o.perception_config, "config/perception.yaml");
-  o.objects_path = resolveConfigPath("objects", o.objects_path, "config/objects.yaml");
   o.validate();
   return o;
 }
 
 void SearchNodeOptions::validate() const {
+  validateShared();
   auto fail = [](const std::string& name, const std::string& why) {
     throw std::invalid_argument("~" + name + ": " + why);
   };
   if (object.empty()) fail("object", "must be set: the name of the target in ~objects");
   if (observation != "grid" && observation != "binary")
     fail("observation", "'" + observation + "' is not grid or binary");
-  if (placement != "flat" && placement != "upright" && placement != "any")
-    fail("placement", "'" + placement + "' is not flat, upright or any");
-  if (n_sim < 1) fail("n_sim", "must be >= 1");
-  if (particles < 1) fail("particles", "must be >= 1");
-  if (seed < 0) fail("seed", "must be >= 0");
-  if (max_steps < 0) fail("max_steps", "must be >= 0 (0: the search options' budget)");
-  if (move_service.empty()) fail("move_service", "must not be empty");
-  if (table_frame.empty()) fail("table_frame", "must not be empty");
-  if (!(tf_timeout_s > 0.0) || !std::isfinite(tf_timeout_s)) fail("tf_timeout_s", "must be > 0");
   if (!(min_step_period_s >= 0.0) || !std::isfinite(min_step_period_s))
     fail("min_step_period_s", "must be >= 0");
 }

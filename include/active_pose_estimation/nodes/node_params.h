@@ -32,6 +32,26 @@ std::string packageDirectory();
 std::string resolveConfigPath(const std::string& param, const std::string& path,
                               const std::string& relative_default);
 
+/// The parameters both estimator nodes share (search_node, pose_estimation_node).
+struct PlannerNodeOptions {
+  std::string search_config;      ///< empty: <package>/config/search.yaml
+  std::string perception_config;  ///< empty: <package>/config/perception.yaml
+  std::string objects_path;       ///< ~objects; empty: <package>/config/objects.yaml
+  std::string placement = "any";  ///< pose hypotheses of the belief: flat | upright | any
+  int n_sim = 200;                ///< N_sim
+  int particles = 200;            ///< K
+  int seed = 1;                   ///< planner seed, >= 0
+  int max_steps = 0;              ///< real-step budget; 0: the options' own
+  std::string move_service = "sim/move";
+  std::string table_frame = "table";
+  double tf_timeout_s = 0.5;
+
+  /// Reads the shared private parameters over the defaults and resolves the package paths.
+  void loadShared(const ros::NodeHandle& private_nh);
+  /// Throws std::invalid_argument "~name: why".
+  void validateShared() const;
+};
+
 /// `source` in `target` at `stamp` (e.g. the camera pose in the table frame at an image's
 /// stamp), polling the buffer every 0.5 ms up to `timeout_s` (tf2's own wait polls coarser,
 /// which would add ~5 ms to every step). False, with the reason in *error, when it does not

@@ -46,27 +46,17 @@
 
 #include "active_pose_estimation/BeliefArray.h"
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/pose/hand_off.h"
 #include "active_pose_estimation/pose/pose_model.h"
 
 namespace ape_nodes {
 
-struct PoseNodeOptions {
-  std::string search_config;      ///< empty: <package>/config/search.yaml
-  std::string perception_config;  ///< empty: <package>/config/perception.yaml
-  std::string objects_path;       ///< empty: <package>/config/objects.yaml
-  std::string placement = "any";
-  int n_sim = 200;
-  int particles = 200;
-  int seed = 1;
-  int max_steps = 0;  ///< 0: 50
+struct PoseNodeOptions : PlannerNodeOptions {
   int icp_max_iterations = 50;
   double icp_max_correspondence_m = 0.01;
   double icp_max_correction_m = 0.01;
-  std::string move_service = "sim/move";
-  std::string table_frame = "table";
-  double tf_timeout_s = 0.5;
 
   /// Throws std::invalid_argument naming the parameter.
   static PoseNodeOptions load(const ros::NodeHandle& private_nh);

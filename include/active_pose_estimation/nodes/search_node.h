@@ -55,26 +55,16 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/search/search_episode.h"
 #include "active_pose_estimation/search/search_options.h"
 
 namespace ape_nodes {
 
-struct SearchNodeOptions {
-  std::string search_config;      ///< empty: <package>/config/search.yaml
-  std::string perception_config;  ///< empty: <package>/config/perception.yaml
-  std::string objects_path;       ///< empty: <package>/config/objects.yaml
-  std::string object;             ///< required
+struct SearchNodeOptions : PlannerNodeOptions {
+  std::string object;  ///< required: the letter to look for
   std::string observation = "grid";
-  std::string placement = "any";  ///< pose hypotheses of the belief: flat | upright | any
-  int n_sim = 200;
-  int particles = 200;
-  int seed = 1;
-  int max_steps = 0;  ///< 0: search options' max_steps
-  std::string move_service = "sim/move";
-  std::string table_frame = "table";
-  double tf_timeout_s = 0.5;
   double min_step_period_s = 0.0;  ///< > 0: at least this long between moves (for watching)
 
   /// Reads the private parameters over the defaults, resolves the package paths, validates.
