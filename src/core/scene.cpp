@@ -90,9 +90,10 @@ Grid2D Scene::groundTruth2D(const ObjectLibrary& lib) const {
   return g;
 }
 
-bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
-                     const std::vector<bool>& occupied, Rng& rng, PlacedObject* out) {
-  std::vector<PlacedObject> options;
+std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet placement,
+                                              const GridSpec& grid,
+                                              const std::vector<bool>& occupied) {
+  std::vector<PlacedObject> out;
   for (int o : Shape::orientationIndices(placement)) {
     const Orientation& ori = shape.orientation(o);
     if (ori.extent.z > grid.levels) continue;
@@ -104,9 +105,15 @@ bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec&
             free = false;
             break;
           }
-        if (free) options.push_back(PlacedObject{shape.name(), o, Cell2{x, y}});
+        if (free) out.push_back(PlacedObject{shape.name(), o, Cell2{x, y}});
       }
   }
+  return out;
+}
+
+bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
+                     const std::vector<bool>& occupied, Rng& rng, PlacedObject* out) {
+  const std::vector<PlacedObject> options = enumeratePlacements(shape, placement, grid, occupied);
   if (options.empty()) return false;
   *out = options[rng.uniformInt(static_cast<uint32_t>(options.size()))];
   return true;

@@ -19,23 +19,16 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
   std::vector<bool> blocked(grid.numCells(), false);
   for (const Cell2& c : blocked_cells)
     if (grid.contains(c)) blocked[grid.index(c)] = true;
-  for (int o : Shape::orientationIndices(placement)) {
-    const Orientation& ori = shape.orientation(o);
-    if (ori.extent.z > grid.levels) continue;
-    for (int y = 0; y + ori.extent.y <= grid.height; ++y)
-      for (int x = 0; x + ori.extent.x <= grid.width; ++x) {
-        PoseHypothesis3D h;
-        h.pose = PlacedObject{shape.name(), o, Cell2{x, y}};
-        bool ok = true;
-        for (const Cell3& c : ori.cells) {
-          const Cell3 v{x + c.x, y + c.y, c.z};
-          if (blocked[grid.index(Cell2{v.x, v.y})]) ok = false;
-          h.voxels.set(grid.index(v));
-          h.voxel_list.push_back(grid.index(v));
-          h.footprint.set(grid.index(Cell2{v.x, v.y}));
-        }
-        if (ok) poses_.push_back(std::move(h));
-      }
+  for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked)) {
+    PoseHypothesis3D h;
+    h.pose = p;
+    for (const Cell3& c : shape.orientation(p.orientation).cells) {
+      const Cell3 v{p.anchor.x + c.x, p.anchor.y + c.y, c.z};
+      h.voxels.set(grid.index(v));
+      h.voxel_list.push_back(grid.index(v));
+      h.footprint.set(grid.index(Cell2{v.x, v.y}));
+    }
+    poses_.push_back(std::move(h));
   }
   if (poses_.empty())
     throw std::invalid_argument("pose space: object '" + shape.name() + "' fits nowhere");

@@ -70,6 +70,12 @@ struct RandomSceneSpec {
 // Draws a valid random scene (no overlaps) from the seed; throws when nothing fits.
 Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_t seed);
 
+// Every pose of `shape` with a placement of `placement` that lies on the grid and covers no
+// cell marked in `occupied` (one flag per cell, e.g. obstacles), in a fixed order.
+std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet placement,
+                                              const GridSpec& grid,
+                                              const std::vector<bool>& occupied);
+
 // Draws a random non-overlapping pose for `object` given the occupied cells; false if none.
 bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
                      const std::vector<bool>& occupied, Rng& rng, PlacedObject* out);
