@@ -1,5 +1,6 @@
 # The reference planner of SPEC §1 as the paper describes it: uniformly random rollouts and
-# discount 0.95. config/search.yaml differs in those two keys (see its comments).
+# discount 0.95, R_exploration 1. config/search.yaml differs in those three keys (see its
+# comments).
 # Every other key as config/search.yaml.
 
 grid:

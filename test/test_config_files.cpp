@@ -48,6 +48,8 @@ TEST(ConfigFiles, SearchOptionsMatchTheReferenceScenario) {
   EXPECT_DOUBLE_EQ(o.planner.exploration_constant, 10.0);
   EXPECT_NEAR(o.camera.intrinsics.fx, 128.0, 1e-3);
   EXPECT_DOUBLE_EQ(o.rewards.discovery, 5.0);
+  EXPECT_DOUBLE_EQ(o.rewards.exploration, 2.0);
+  EXPECT_DOUBLE_EQ(paper.rewards.exploration, 1.0);  // SPEC §1
   EXPECT_EQ(o.max_steps, 100);
 }
 

@@ -61,6 +61,8 @@ TEST(SearchModel, FootprintsAndLegalMoves) {
 
 TEST(SearchModel, GenerativeStepRewardsAndTerminal) {
   World2D s;
+  s.options.rewards = SearchRewards{-1.0, 1.0, 5.0, -2.0, 100.0};  // the values below assume these
+  s.model = std::make_unique<SearchModel>(s.options, &s.poses, Cell2{0, 0});
   const GridSpec& g = s.options.grid;
   Rng rng(1);
   // After the first real view from (0, 0) (cells x, y in 0..2, nothing there) ...
