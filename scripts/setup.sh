@@ -13,7 +13,7 @@ APE_DEBIAN_PACKAGES=(
   # build tools
   cmake g++ catkin python3-catkin-pkg catkin-lint colcon python3-colcon-ros python3-colcon-cmake
   # ROS 1 (Debian's packages)
-  ros-core-dev ros-message-generation libroscpp-dev libroslib-dev libstd-msgs-dev libgeometry-msgs-dev
+  ros-core-dev ros-base-dev ros-message-generation libroscpp-dev libroslib-dev libstd-msgs-dev libgeometry-msgs-dev
   libsensor-msgs-dev libvisualization-msgs-dev libstd-srvs-dev libtf2-dev libtf2-ros-dev
   libtf2-eigen-dev libtf2-geometry-msgs-dev libimage-transport-dev libcv-bridge-dev
   libpcl-ros-dev liburdf-dev libkdl-parser-dev ros-robot-state-publisher
