@@ -33,6 +33,7 @@ if(TARGET ape_perception)
   # ape_estimator_nodes: the SearchNode and PoseEstimationNode classes, the evaluation of an
   # estimate against the ground truth and the demo's reporter.
   add_library(ape_estimator_nodes
+    src/nodes/move_caller.cpp
     src/nodes/search_node_class.cpp
     src/nodes/pose_estimation_node_class.cpp
     src/nodes/estimate_check.cpp

@@ -63,7 +63,7 @@ PoseEstimationNode::PoseEstimationNode(ros::NodeHandle nh, ros::NodeHandle priva
   cells_pub_ = nh_.advertise<active_pose_estimation::GroundTruth>("pose/estimate_cells", 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   status_pub_ = private_nh_.advertise<std_msgs::String>("status", 10, true);
-  move_client_ = nh_.serviceClient<active_pose_estimation::Move>(options_.move_service);
+  mover_ = MoveCaller(nh_, options_.move_service, "pose_estimation_node");
   belief_sub_ = nh_.subscribe("search/belief", 1, &PoseEstimationNode::onBelief, this);
   info_sub_ = nh_.subscribe("camera/rgb/camera_info", 1, &PoseEstimationNode::onCameraInfo, this);
   cloud_sub_ = nh_.subscribe("camera/depth/points", 2, &PoseEstimationNode::onCloud, this);
@@ -135,7 +135,7 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
     ROS_WARN_THROTTLE(5.0, "pose_estimation_node: no camera_info yet, cloud skipped");
     return;
   }
-  if (cloud->header.stamp < min_stamp_) return;  // an old view
+  if (!mover_.isFresh(cloud->header.stamp)) return;  // an old view
   CloudArrays arrays;
   try {
     arrays = cloudArrays(*cloud);
@@ -148,11 +148,9 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
   if (!cameraViewAt(tf_buffer_, options_.table_frame, cloud->header, options_.tf_timeout_s,
                     pose_options_.grid, "pose_estimation_node", &camera_pose, &cell))
     return;
-  if (have_expected_cell_ && cell != expected_cell_) return;  // an old view, re-published
-  if (pending_action_ >= 0) {
-    const int a = pending_action_;
-    pending_action_ = -1;
-    if (!callMove(a) && pending_action_ < 0) done_ = true;
+  if (!mover_.showsExpectedCell(cell)) return;  // an old view, re-published
+  if (mover_.hasPending()) {
+    if (!mover_.call(mover_.pending()) && !mover_.hasPending()) done_ = true;
     return;
   }
 
@@ -172,10 +170,9 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
       ape::perception::targetPoints(view, camera_pose, perception_options_.colours);
   target_points_.insert(target_points_.end(), points.begin(), points.end());
 
-  planner_->update(last_action_, obs);
-  last_action_ = -1;
+  planner_->update(mover_.takeLastAction(), obs);
   const auto summary = model_->summarise(planner_->belief());
-  if (summary.terminal || steps_ >= pose_options_.max_steps) {
+  if (summary.terminal || mover_.steps() >= pose_options_.max_steps) {
     publishProgress(summary, 0.0, 0.0);
     finish(summary);
     return;
@@ -185,34 +182,12 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
   const double latency_ms = (ros::WallTime::now() - arrival).toSec() * 1e3 - planning_ms;
   latencies_ms_.push_back(latency_ms);
   ROS_DEBUG("pose_estimation_node: step %d latency %.3f ms (planning %.3f ms excluded)",
-            steps_ + 1, latency_ms, planning_ms);
-  if (!callMove(action)) {
-    if (pending_action_ < 0) finish(summary);
+            mover_.steps() + 1, latency_ms, planning_ms);
+  if (!mover_.call(action)) {
+    if (!mover_.hasPending()) finish(summary);
     return;
   }
   publishProgress(summary, planning_ms, latency_ms);
-}
-
-bool PoseEstimationNode::callMove(int action) {
-  active_pose_estimation::Move srv;
-  srv.request.direction = static_cast<uint8_t>(action);
-  min_stamp_ = ros::Time::now();
-  if (!move_client_.call(srv)) {
-    ROS_ERROR_THROTTLE(5.0, "pose_estimation_node: %s call failed, retrying on next cloud",
-                       move_client_.getService().c_str());
-    pending_action_ = action;
-    return false;
-  }
-  if (!srv.response.success) {
-    ROS_ERROR("pose_estimation_node: move %s refused: %s; the estimation stops",
-              ape::actionName(action), srv.response.message.c_str());
-    return false;
-  }
-  ++steps_;
-  last_action_ = action;
-  expected_cell_ = ape::Cell2{srv.response.cell_x, srv.response.cell_y};
-  have_expected_cell_ = true;
-  return true;
 }
 
 void PoseEstimationNode::publishProgress(const ape::PoseModel::BeliefSummary& summary,
@@ -244,7 +219,7 @@ void PoseEstimationNode::publishProgress(const ape::PoseModel::BeliefSummary& su
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(3);
-  s << "phase=pose step=" << steps_ << " cell=(" << c.x << "," << c.y
+  s << "phase=pose step=" << mover_.steps() << " cell=(" << c.x << "," << c.y
     << ") particles=" << belief.particles.size() << " entropy_bits=" << summary.entropy_bits
     << " top_share=" << summary.top_share << " voxel_sets=" << summary.distinct_voxel_sets
     << " planning_ms=" << planning_ms << " latency_ms=" << latency_ms
@@ -299,7 +274,7 @@ void PoseEstimationNode::finish(const ape::PoseModel::BeliefSummary& summary) {
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(4);
-  s << "phase=pose_done steps=" << steps_ << " terminal=" << (summary.terminal ? 1 : 0)
+  s << "phase=pose_done steps=" << mover_.steps() << " terminal=" << (summary.terminal ? 1 : 0)
     << " object=" << estimate.object << " anchor=(" << estimate.anchor.x << ","
     << estimate.anchor.y << ") orientation=" << estimate.orientation
     << " position=(" << refined.translation().x() << "," << refined.translation().y() << ","

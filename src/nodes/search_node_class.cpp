@@ -69,7 +69,7 @@ SearchNode::SearchNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   belief_pub_ = nh_.advertise<active_pose_estimation::BeliefArray>("search/belief", 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   status_pub_ = private_nh_.advertise<std_msgs::String>("status", 10, true);
-  move_client_ = nh_.serviceClient<active_pose_estimation::Move>(options_.move_service);
+  mover_ = MoveCaller(nh_, options_.move_service, "search_node");
   info_sub_ = nh_.subscribe("camera/rgb/camera_info", 1, &SearchNode::onCameraInfo, this);
   // A queue of 2: the fresh view and one re-publication may arrive during a move call.
   image_sub_ = it_.subscribe("camera/rgb/image_raw", 2, &SearchNode::onImage, this);
@@ -94,7 +94,7 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
     ROS_WARN_THROTTLE(5.0, "search_node: no camera_info yet, image skipped");
     return;
   }
-  if (image->header.stamp < min_stamp_) {
+  if (!mover_.isFresh(image->header.stamp)) {
     ROS_DEBUG("search_node: image stamped before the last move request, skipped");
     return;
   }
@@ -110,15 +110,13 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
   if (!cameraViewAt(tf_buffer_, options_.table_frame, image->header, options_.tf_timeout_s,
                     search_options_.grid, "search_node", &camera_pose, &cell))
     return;
-  if (have_expected_cell_ && cell != expected_cell_) {
+  if (!mover_.showsExpectedCell(cell)) {
     ROS_DEBUG("search_node: image of cell (%d, %d), waiting for (%d, %d)", cell.x, cell.y,
-              expected_cell_.x, expected_cell_.y);
+              mover_.expectedCell().x, mover_.expectedCell().y);
     return;
   }
-  if (pending_action_ >= 0) {  // the last move call failed: retry before observing again
-    const int a = pending_action_;
-    pending_action_ = -1;
-    if (!callMove(a) && pending_action_ < 0) done_ = true;
+  if (mover_.hasPending()) {  // the last move call failed: retry before observing again
+    if (!callMove(mover_.pending()) && !mover_.hasPending()) done_ = true;
     return;
   }
 
@@ -140,10 +138,9 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
     planner_->initialiseBelief();
     ROS_INFO("search_node: start over cell (%d, %d)", cell.x, cell.y);
   }
-  planner_->update(last_action_, obs);
-  last_action_ = -1;
+  planner_->update(mover_.takeLastAction(), obs);
   const auto summary = model_->summarise(planner_->belief());
-  if (summary.terminal || steps_ >= max_steps_) {
+  if (summary.terminal || mover_.steps() >= max_steps_) {
     publishProgress(summary, 0.0, 0.0);
     finish(summary);
     return;
@@ -152,44 +149,27 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
   const double planning_ms = planner_->lastPlanStats().elapsed_ms;
   const double latency_ms = (ros::WallTime::now() - arrival).toSec() * 1e3 - planning_ms;
   latencies_ms_.push_back(latency_ms);
-  ROS_DEBUG("search_node: step %d latency %.3f ms (planning %.3f ms excluded)", steps_ + 1,
+  ROS_DEBUG("search_node: step %d latency %.3f ms (planning %.3f ms excluded)", mover_.steps() + 1,
             latency_ms, planning_ms);
   if (options_.min_step_period_s > 0.0) {
     const double wait_s = options_.min_step_period_s - (ros::WallTime::now() - last_move_).toSec();
     if (wait_s > 0.0) ros::WallDuration(wait_s).sleep();
   }
   if (!callMove(action)) {
-    if (pending_action_ < 0) finish(summary);  // refused: stop with the belief as it is
+    if (!mover_.hasPending()) finish(summary);  // refused: stop with the belief as it is
     return;
   }
   publishProgress(summary, planning_ms, latency_ms);
 }
 
 bool SearchNode::callMove(int action) {
-  active_pose_estimation::Move srv;
-  srv.request.direction = static_cast<uint8_t>(action);
-  min_stamp_ = ros::Time::now();
-  if (!move_client_.call(srv)) {
-    ROS_ERROR_THROTTLE(5.0, "search_node: %s call failed (no server?), retrying on next image",
-                       move_client_.getService().c_str());
-    pending_action_ = action;
-    return false;
-  }
-  if (!srv.response.success) {
-    ROS_ERROR("search_node: move %s refused: %s; the search stops", ape::actionName(action),
-              srv.response.message.c_str());
-    return false;
-  }
-  ++steps_;
+  if (!mover_.call(action)) return false;
   last_move_ = ros::WallTime::now();
-  last_action_ = action;
-  expected_cell_ = ape::Cell2{srv.response.cell_x, srv.response.cell_y};
-  have_expected_cell_ = true;
   const ape::Cell2 predicted = ape::moveCell(model_->agentCell(), action);
-  if (predicted != expected_cell_)
+  if (predicted != mover_.expectedCell())
     ROS_WARN("search_node: moved %s to (%d, %d), the model expected (%d, %d)",
-             ape::actionName(action), expected_cell_.x, expected_cell_.y, predicted.x,
-             predicted.y);
+             ape::actionName(action), mover_.expectedCell().x, mover_.expectedCell().y,
+             predicted.x, predicted.y);
   return true;
 }
 
@@ -219,7 +199,7 @@ void SearchNode::publishProgress(const ape::SearchModel::BeliefSummary& summary,
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(3);
-  s << "phase=search step=" << steps_ << " cell=(" << c.x << "," << c.y
+  s << "phase=search step=" << mover_.steps() << " cell=(" << c.x << "," << c.y
     << ") particles=" << belief.particles.size() << " entropy_bits=" << summary.entropy_bits
     << " top_share=" << summary.top_share << " planning_ms=" << planning_ms
     << " latency_ms=" << latency_ms << (summary.terminal ? " terminal=1" : "");
@@ -240,10 +220,10 @@ void SearchNode::finish(const ape::SearchModel::BeliefSummary& summary) {
     fp << " (" << c.x << "," << c.y << ")";
   ROS_INFO("search_node: %s after %d steps, top footprint share %.3f:%s; latency median %.3f ms "
            "over %zu steps; search/belief published",
-           summary.terminal ? "terminal" : "budget spent", steps_, summary.top_share,
+           summary.terminal ? "terminal" : "budget spent", mover_.steps(), summary.top_share,
            fp.str().c_str(), median(latencies_ms_), latencies_ms_.size());
   std_msgs::String status;
-  status.data = std::string("phase=search_done steps=") + std::to_string(steps_) +
+  status.data = std::string("phase=search_done steps=") + std::to_string(mover_.steps()) +
                 " terminal=" + (summary.terminal ? "1" : "0") +
                 " latency_median_ms=" + std::to_string(median(latencies_ms_));
   status_pub_.publish(status);

@@ -46,6 +46,7 @@
 
 #include "active_pose_estimation/BeliefArray.h"
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/nodes/move_caller.h"
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/pose/hand_off.h"
@@ -77,7 +78,6 @@ class PoseEstimationNode {
   void publishProgress(const ape::PoseModel::BeliefSummary& summary, double planning_ms,
                        double latency_ms);
   void finish(const ape::PoseModel::BeliefSummary& summary);
-  bool callMove(int action);
 
   PoseNodeOptions options_;
   ros::NodeHandle nh_, private_nh_;
@@ -96,16 +96,10 @@ class PoseEstimationNode {
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber belief_sub_, info_sub_, cloud_sub_;
   ros::Publisher estimate_pub_, cells_pub_, markers_pub_, status_pub_;
-  ros::ServiceClient move_client_;
+  MoveCaller mover_;
 
   bool have_intrinsics_ = false;
   ape::Intrinsics intrinsics_;
-  ros::Time min_stamp_;
-  bool have_expected_cell_ = false;
-  ape::Cell2 expected_cell_;
-  int last_action_ = -1;
-  int pending_action_ = -1;
-  int steps_ = 0;
   bool done_ = false;
   std::vector<double> latencies_ms_;
 };

@@ -55,6 +55,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/nodes/move_caller.h"
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/search/search_episode.h"
@@ -89,7 +90,7 @@ class SearchNode {
                        double latency_ms);
   /// Publishes the latched search/belief and stops.
   void finish(const ape::SearchModel::BeliefSummary& summary);
-  /// Calls the move service; true when the move was made (expected_cell_ is then set).
+  /// Calls the move service through mover_; true when the move was made.
   bool callMove(int action);
 
   SearchNodeOptions options_;
@@ -108,16 +109,10 @@ class SearchNode {
   image_transport::Subscriber image_sub_;
   ros::Subscriber info_sub_;
   ros::Publisher belief_pub_, markers_pub_, status_pub_;
-  ros::ServiceClient move_client_;
+  MoveCaller mover_;
 
   bool have_intrinsics_ = false;
   ape::Intrinsics intrinsics_;
-  ros::Time min_stamp_;          ///< images stamped before this show an old view
-  bool have_expected_cell_ = false;
-  ape::Cell2 expected_cell_;     ///< the cell the last move answered
-  int last_action_ = -1;         ///< the move made since the last observation, -1: none
-  int pending_action_ = -1;      ///< a planned move whose call failed, retried on next image
-  int steps_ = 0;
   int max_steps_ = 0;
   ros::WallTime last_move_;
   bool done_ = false;
