@@ -16,7 +16,9 @@ PoseOptions poseOptionsFrom(const SearchOptions& search) {
   p.rollout_policy = search.rollout_policy;
   p.rollout_greedy_probability = search.rollout_greedy_probability;
   p.terminal_belief_share = search.terminal_belief_share;
-  p.terminal_confirmations = search.terminal_confirmations;
+  // terminal_confirmations stays the pose model's own (2): a 3D view sees the object's
+  // voxels from several sides, and in the Bullet world a voxel on an edge that one view in
+  // three misclassifies kept 3-in-a-row from ever confirming (pose phases of 50 steps).
   return p;
 }
 

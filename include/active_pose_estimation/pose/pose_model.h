@@ -62,7 +62,7 @@ struct PoseOptions {
   PoseRewards rewards;
   ErrorModel error;  // per-voxel flips
   pomcp::PlannerOptions planner;
-  // Rollouts: random, or (towards_hypothesis, with rollout_greedy_probability) a move towards
+  // Rollouts: random, or (any other policy, with rollout_greedy_probability) a move towards
   // the particle's nearest unseen voxel while it is more than two cells away, else random.
   RolloutPolicy rollout_policy = RolloutPolicy::kTowardsHypothesis;
   double rollout_greedy_probability = 1.0;
