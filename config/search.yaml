@@ -25,6 +25,14 @@ rewards:               # R_2D = P_action + P_re-observe + R_terminal + R_explora
   discovery: 5.0       # R_discovery, per object cell observed (on top of exploration)
   reobserve: -2.0      # P_re-observe, when a step observes no new cell
   terminal: 100.0      # R_terminal, on reaching a terminal state
+  frontier: 4.0        # coverage shaping, not in the paper (0: off): frontier * (L(s) - L(s')),
+                       # L = cell edges between observed and unobserved cells; it charges for
+                       # views that leave thin strips and holes the budget later cannot reach.
+                       # Grid observation only. Placement any, seeds 1-3, 700 episodes each:
+                       # search success 0.973 -> 0.996, upright-or-flat I 0.927 -> 0.990.
+                       # Keep it below (exploration * 5 + |reobserve|) / 2 = 6: above, a step
+                       # into the unknown (5 new cells, 2 new frontier edges) pays less than
+                       # standing still (8 collapses to 0.83).
 
 error:                 # the per-cell error model the belief update assumes
   cell_flip_probability: 0.03   # a cell is reported as another class with this probability
@@ -37,7 +45,8 @@ planner:               # POMCP (Silver & Veness 2010)
   discount: 0.90                # 0.95 in the paper's reference; 0.90 commits to the nearer
                                 # of two belief clusters instead of dithering between them
   max_depth: 30
-  exploration_constant: 10.0    # UCB1 c
+  exploration_constant: 20.0    # UCB1 c (SPEC: 10); with the shaping's larger rewards, 10
+                                # explores too little: success 0.992 -> 0.996
   reuse_tree: true              # keep the subtree of the real action and observation
   select_by_visits: false       # real action: highest value (false) or most simulations
   reinvigoration_fraction: 0.5  # share of particles drawn fresh from the map each step: the
@@ -46,8 +55,13 @@ planner:               # POMCP (Silver & Veness 2010)
   seed: 1                       # planner seed (tools derive per-episode seeds from theirs)
 
 search:
-  rollout_policy: towards_hypothesis  # random (the paper's) | greedy_exploration | towards_hypothesis
+  rollout_policy: coverage  # random (the paper's) | greedy_exploration | towards_hypothesis |
+                            # coverage: the move observing most new cells; with none, towards
+                            # the particle's object (to find or confirm it); then towards the
+                            # nearest unobserved view. Binary: towards the object only.
   rollout_greedy_probability: 1.0     # share of rollout moves the non-random policies choose
   terminal_belief_share: 0.9    # stop when one footprint holds this share and is all observed
-  terminal_confirmations: 2     # views in a row that must see a cell as object to count it found
+  terminal_confirmations: 3     # views in a row that must see a cell as object to count it found;
+                                # 2 let one flipped cell end a flat H's search on the upright
+                                # H's 3-cell bar inside it (placement any): 0.996 -> 0.998
   max_steps: 100                # budget of real steps

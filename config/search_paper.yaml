@@ -1,6 +1,6 @@
-# The reference planner of SPEC §1 as the paper describes it: uniformly random rollouts and
-# discount 0.95, R_exploration 1. config/search.yaml differs in those three keys (see its
-# comments).
+# The reference planner of SPEC §1 as the paper describes it: uniformly random rollouts,
+# discount 0.95, R_exploration 1, UCB c 10 and no coverage shaping. config/search.yaml
+# differs in those keys and in terminal_confirmations (see its comments).
 # Every other key as config/search.yaml.
 
 grid:
@@ -25,6 +25,7 @@ rewards:               # R_2D = P_action + P_re-observe + R_terminal + R_explora
   discovery: 5.0       # R_discovery, per object cell observed (on top of exploration)
   reobserve: -2.0      # P_re-observe, when a step observes no new cell
   terminal: 100.0      # R_terminal, on reaching a terminal state
+  frontier: 0.0        # no coverage shaping (the paper has none)
 
 error:                 # the per-cell error model the belief update assumes
   cell_flip_probability: 0.03   # a cell is reported as another class with this probability

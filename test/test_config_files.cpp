@@ -45,12 +45,26 @@ TEST(ConfigFiles, SearchOptionsMatchTheReferenceScenario) {
   EXPECT_DOUBLE_EQ(paper.planner.discount, 0.95);
   EXPECT_EQ(paper.rollout_policy, RolloutPolicy::kRandom);
   EXPECT_EQ(o.planner.max_depth, 30);
-  EXPECT_DOUBLE_EQ(o.planner.exploration_constant, 10.0);
+  EXPECT_DOUBLE_EQ(o.planner.exploration_constant, 20.0);
+  EXPECT_DOUBLE_EQ(paper.planner.exploration_constant, 10.0);  // SPEC §1
   EXPECT_NEAR(o.camera.intrinsics.fx, 128.0, 1e-3);
   EXPECT_DOUBLE_EQ(o.rewards.discovery, 5.0);
   EXPECT_DOUBLE_EQ(o.rewards.exploration, 2.0);
   EXPECT_DOUBLE_EQ(paper.rewards.exploration, 1.0);  // SPEC §1
+  EXPECT_DOUBLE_EQ(o.rewards.frontier, 4.0);
+  EXPECT_DOUBLE_EQ(paper.rewards.frontier, 0.0);     // the paper has no coverage shaping
+  EXPECT_EQ(o.rollout_policy, RolloutPolicy::kCoverage);
   EXPECT_EQ(o.max_steps, 100);
+  // The compiled-in defaults (what a tool uses without --config) are the shipped file's.
+  const SearchOptions d;
+  EXPECT_DOUBLE_EQ(d.planner.discount, o.planner.discount);
+  EXPECT_DOUBLE_EQ(d.planner.exploration_constant, o.planner.exploration_constant);
+  EXPECT_DOUBLE_EQ(d.planner.reinvigoration_fraction, o.planner.reinvigoration_fraction);
+  EXPECT_DOUBLE_EQ(d.rewards.exploration, o.rewards.exploration);
+  EXPECT_DOUBLE_EQ(d.rewards.frontier, o.rewards.frontier);
+  EXPECT_EQ(d.rollout_policy, o.rollout_policy);
+  EXPECT_EQ(d.terminal_confirmations, o.terminal_confirmations);
+  EXPECT_DOUBLE_EQ(d.terminal_belief_share, o.terminal_belief_share);
 }
 
 TEST(ConfigFiles, EveryShippedSceneLoads) {

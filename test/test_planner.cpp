@@ -46,6 +46,27 @@ TEST(Planner, FindsEveryShippedLetterInAFixedScene) {
   }
 }
 
+TEST(Planner, CoversTheGridWellEnoughToFindAnUprightIAnywhere) {
+  // An upright I casts one cell, so it hides in any strip the search leaves unobserved: the
+  // hardest target for coverage. 200 random placements (fixed seeds): the shipped planner
+  // must find at least 96 % within the budget. Without the coverage shaping and rollouts
+  // (frontier 0, towards_hypothesis rollouts, c 10, 2 confirmations) it found 185 of these;
+  // with them, 200.
+  const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  o.placement = PlacementSet::kUpright;
+  RandomSceneSpec spec;
+  spec.grid = o.grid;
+  spec.object = "I";
+  spec.placement = PlacementSet::kUpright;
+  int found = 0, n = 200;
+  for (int e = 0; e < n; ++e) {
+    const Scene scene = randomScene(spec, lib, Rng::derive(7, e));
+    found += run(o, lib, scene, Rng::derive(8, e)).success;
+  }
+  EXPECT_GE(found, 0.96 * n) << found << " of " << n;
+}
+
 TEST(Planner, FindsTheTargetAmongDistractorsAndObstacles) {
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
   const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");

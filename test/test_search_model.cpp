@@ -92,6 +92,58 @@ TEST(SearchModel, GenerativeStepRewardsAndTerminal) {
   EXPECT_DOUBLE_EQ(r.reward, -1.0 + 4 * 1.0 + 1 * 5.0 + 100.0);  // column x = 4, y 0..3
 }
 
+TEST(SearchModel, CoverageShapingChargesForLeavingAStripBehind) {
+  // Cells x = 14..18 are observed in every row; column 19 and x < 14 are not. From (16, 10),
+  // EAST and WEST both observe 5 new cells, but EAST closes the strip along the edge (the
+  // frontier loses 5 edges between x = 18 and 19 and gains 2 above and below) while WEST
+  // pushes a 1-cell-wide bay into the unobserved side (5 edges move, 2 are added).
+  ObjectLibrary objects = lib();
+  SearchOptions o;
+  o.rewards = SearchRewards{-1.0, 1.0, 5.0, -2.0, 100.0};
+  const GridSpec& g = o.grid;
+  SearchObservation swath;
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 14; x <= 18; ++x) {
+      swath.cells.push_back(g.index(Cell2{x, y}));
+      swath.values.push_back(CellValue::kEmpty);
+    }
+  PoseSpace poses(objects.get("L"), PlacementSet::kFlat, g, {});
+  for (const auto& c : poses[0].cells) ASSERT_LT(g.cell2(c).x, 13);  // never in these views
+  auto reward = [&](double frontier, int action) {
+    o.rewards.frontier = frontier;
+    SearchModel m(o, &poses, Cell2{16, 10});
+    m.commit(-1, swath);
+    SearchState st = m.rebase(SearchState{0, 0, {}});
+    SearchState next;
+    Rng rng(1);
+    return m.step(st, action, &next, rng).reward;
+  };
+  EXPECT_DOUBLE_EQ(reward(0.0, kEast), reward(0.0, kWest));  // 5 new cells either way
+  EXPECT_DOUBLE_EQ(reward(0.0, kEast), -1.0 + 5 * 1.0);
+  EXPECT_DOUBLE_EQ(reward(4.0, kEast), -1.0 + 5 * 1.0 + 4.0 * 3);   // frontier 3 shorter
+  EXPECT_DOUBLE_EQ(reward(4.0, kWest), -1.0 + 5 * 1.0 - 4.0 * 2);   // frontier 2 longer
+  // Standing still (NORTH then SOUTH back, nothing new) changes nothing.
+  o.rewards.frontier = 4.0;
+  SearchModel m(o, &poses, Cell2{16, 10});
+  m.commit(-1, swath);
+  SearchState a = m.rebase(SearchState{0, 0, {}}), b, c;
+  Rng rng(1);
+  m.step(a, kNorth, &b, rng);
+  EXPECT_DOUBLE_EQ(m.step(b, kSouth, &c, rng).reward, -1.0 - 2.0);
+  // The binary search has no shaping: a binary view resolves nothing where it sees the target.
+  o.observation = ObservationKind::kBinary;
+  SearchModel mb(o, &poses, Cell2{16, 10});
+  SearchObservation none;
+  none.kind = ObservationKind::kBinary;
+  mb.commit(-1, none);
+  SearchState sb = mb.rebase(SearchState{0, 0, {}}), nb;
+  const double rb = mb.step(sb, kWest, &nb, rng).reward;
+  o.rewards.frontier = 0.0;
+  SearchModel mb0(o, &poses, Cell2{16, 10});
+  mb0.commit(-1, none);
+  EXPECT_DOUBLE_EQ(rb, mb0.step(mb0.rebase(SearchState{0, 0, {}}), kWest, &nb, rng).reward);
+}
+
 TEST(SearchModel, BeliefUpdateKeepsExactlyTheConsistentStates) {
   World2D s(0.0);  // an exact error model: a mismatch is impossible
   const GridSpec& g = s.options.grid;

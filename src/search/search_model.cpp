@@ -57,6 +57,8 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
       const Cell2 n = moveCell(c, a);
       if (g.contains(n)) neighbour_[i * 4 + a] = g.index(n);
     }
+    if (c.x + 1 < g.width) has_east_.set(i);
+    if (c.y + 1 < g.height) has_north_.set(i);
     const auto pose = cameraPoseOverCell(g, c, options_.camera.height_m);
     footprint_cells_[i] = visibleCells(g, pose, options_.camera.intrinsics);
     for (int v : footprint_cells_[i]) footprint_[i].set(v);
@@ -77,6 +79,8 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
     blocked_.set(g.index(b));
   }
   known_ = blocked_;
+  updateViewDistance();
+  real_frontier_ = frontierLength(known_.words.data());
   object_streak_.assign(num_cells_, 0);
   n_object_.assign(num_cells_, 0);
   n_nonobject_.assign(num_cells_, 0);
@@ -109,6 +113,22 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
   pomcp::StepResult r;
   r.reward = R.action + R.exploration * n_new + R.discovery * n_disc;
   if (n_new == 0) r.reward += R.reobserve;
+  next->frontier = s.frontier;
+  if (R.frontier != 0.0 && options_.observation == ObservationKind::kGrid) {
+    uint64_t observed[CellMask::kWords];
+    int before = s.frontier;
+    if (before < 0) {
+      for (int k = 0; k < W; ++k) observed[k] = known_.words[k] | s.seen.words[k];
+      before = frontierLength(observed);
+    }
+    if (n_new > 0) {
+      for (int k = 0; k < W; ++k) observed[k] = known_.words[k] | next->seen.words[k];
+      next->frontier = frontierLength(observed);
+    } else {
+      next->frontier = before;
+    }
+    r.reward += R.frontier * (before - next->frontier);
+  }
   if (options_.observation == ObservationKind::kGrid) {
     r.terminal = miss == 0;
     r.observation_key = CellMask::hashWords(visible_object, W);
@@ -128,41 +148,78 @@ int SearchModel::rolloutAction(const State& s, Rng& rng) const {
   for (int a = 0; a < 4; ++a)
     if (neighbour_[s.agent * 4 + a] >= 0) legal[n++] = a;
   if (n == 0) return -1;
-  if (options_.rollout_policy == RolloutPolicy::kGreedyExploration &&
-      rng.bernoulli(options_.rollout_greedy_probability)) {
-    // The move that observes the most cells new to this simulation; ties broken at random.
-    int best[4], nb = 0, best_new = -1;
-    for (int k = 0; k < n; ++k) {
-      const CellMask& fp = footprint_[neighbour_[s.agent * 4 + legal[k]]];
-      int fresh = 0;
-      for (int w = 0; w < active_words_; ++w)
-        fresh += __builtin_popcountll(fp.words[w] & ~(known_.words[w] | s.seen.words[w]));
-      if (fresh > best_new) {
-        best_new = fresh;
-        nb = 0;
-      }
-      if (fresh == best_new) best[nb++] = legal[k];
-    }
-    if (best_new > 0) return best[rng.uniformInt(nb)];
-  } else if (options_.rollout_policy == RolloutPolicy::kTowardsHypothesis &&
-             rng.bernoulli(options_.rollout_greedy_probability)) {
-    // Head for an object cell of the hypothesis that is not yet observed as object.
-    const CellMask& obj = (*poses_)[s.hypothesis].footprint;
-    int target = -1;
-    for (int k = 0; k < active_words_ && target < 0; ++k) {
-      const uint64_t todo = obj.words[k] & ~(s.seen.words[k] | confirmed_object_.words[k]);
-      if (todo) target = k * 64 + __builtin_ctzll(todo);
-    }
-    if (target >= 0) {
-      const Cell2 a = options_.grid.cell2(s.agent), t = options_.grid.cell2(target);
-      const int dx = t.x - a.x, dy = t.y - a.y;
-      int act = -1;
-      if (std::abs(dx) >= std::abs(dy) && dx != 0) act = dx > 0 ? kEast : kWest;
-      else if (dy != 0) act = dy > 0 ? kNorth : kSouth;
-      if (act >= 0 && isLegal(s, act)) return act;
+  const RolloutPolicy policy = options_.rollout_policy;
+  int act = -1;
+  if (policy != RolloutPolicy::kRandom && rng.bernoulli(options_.rollout_greedy_probability)) {
+    switch (policy) {
+      case RolloutPolicy::kGreedyExploration:
+        act = mostNewCellsMove(s, legal, n, rng);
+        break;
+      case RolloutPolicy::kTowardsHypothesis:
+        act = towardsHypothesisMove(s);
+        break;
+      case RolloutPolicy::kCoverage:
+        // Observe what is new next door; with nothing new there, go and find or confirm
+        // the particle's object; with that done, head for the nearest view of the unknown.
+        // A binary view that sees the target resolves none of its cells, so "new cells"
+        // mean little there: the binary search only heads for the hypothesis.
+        if (options_.observation == ObservationKind::kGrid)
+          act = mostNewCellsMove(s, legal, n, rng);
+        if (act < 0) act = towardsHypothesisMove(s);
+        if (act < 0) act = towardsUnknownMove(s, legal, n, rng);
+        break;
+      case RolloutPolicy::kRandom:
+        break;
     }
   }
-  return legal[rng.uniformInt(n)];
+  return act >= 0 ? act : legal[rng.uniformInt(n)];
+}
+
+int SearchModel::mostNewCellsMove(const State& s, const int* legal, int n, Rng& rng) const {
+  // The move that observes the most cells new to this simulation; ties broken at random.
+  int best[4], nb = 0, best_new = 0;
+  for (int k = 0; k < n; ++k) {
+    const CellMask& fp = footprint_[neighbour_[s.agent * 4 + legal[k]]];
+    int fresh = 0;
+    for (int w = 0; w < active_words_; ++w)
+      fresh += __builtin_popcountll(fp.words[w] & ~(known_.words[w] | s.seen.words[w]));
+    if (fresh > best_new) {
+      best_new = fresh;
+      nb = 0;
+    }
+    if (fresh == best_new && fresh > 0) best[nb++] = legal[k];
+  }
+  return nb > 0 ? best[rng.uniformInt(nb)] : -1;
+}
+
+int SearchModel::towardsHypothesisMove(const State& s) const {
+  // Head for an object cell of the hypothesis that is not yet observed as object: in this
+  // simulation, or (confirmed) in the real map.
+  const CellMask& obj = (*poses_)[s.hypothesis].footprint;
+  int target = -1;
+  for (int k = 0; k < active_words_ && target < 0; ++k) {
+    const uint64_t todo = obj.words[k] & ~(s.seen.words[k] | confirmed_object_.words[k]);
+    if (todo) target = k * 64 + __builtin_ctzll(todo);
+  }
+  if (target < 0) return -1;
+  const Cell2 a = options_.grid.cell2(s.agent), t = options_.grid.cell2(target);
+  const int dx = t.x - a.x, dy = t.y - a.y;
+  int act = -1;
+  if (std::abs(dx) >= std::abs(dy) && dx != 0) act = dx > 0 ? kEast : kWest;
+  else if (dy != 0) act = dy > 0 ? kNorth : kSouth;
+  return act >= 0 && isLegal(s, act) ? act : -1;
+}
+
+int SearchModel::towardsUnknownMove(const State& s, const int* legal, int n, Rng& rng) const {
+  // Downhill on the real map's distance to the nearest view that holds an unknown cell
+  // (cells this simulation has seen may still draw it); -1 at the bottom.
+  const int here = view_distance_[s.agent];
+  int down[4], nd = 0;
+  for (int k = 0; k < n; ++k) {
+    const int d = view_distance_[neighbour_[s.agent * 4 + legal[k]]];
+    if (d >= 0 && d < here) down[nd++] = legal[k];
+  }
+  return nd > 0 ? down[rng.uniformInt(nd)] : -1;
 }
 
 namespace {
@@ -210,6 +267,8 @@ void SearchModel::commit(int action, const Observation& o) {
   if (o.kind == ObservationKind::kBinary) {
     views_.push_back(View{fp, o.target_seen});
     known_ |= fp;
+    updateViewDistance();
+    real_frontier_ = frontierLength(known_.words.data());
     if (!o.target_seen) {
       fp.forEach([&](int i) {
         if (!blocked_.test(i)) map_[i] = CellValue::kEmpty;
@@ -237,12 +296,57 @@ void SearchModel::commit(int action, const Observation& o) {
       confirmed_object_.reset(c);
     }
   }
+  updateViewDistance();
+  real_frontier_ = frontierLength(known_.words.data());
+}
+
+int SearchModel::frontierLength(const uint64_t* observed) const {
+  // An edge between cells i and j = i + d (d = 1 east, d = width north) separates observed
+  // from unobserved when bit i of (observed XOR observed >> d) is set.
+  const int W = active_words_;
+  auto shifted = [&](int d, int k) {
+    const int q = k + d / 64, r = d % 64;
+    const uint64_t lo = q < W ? observed[q] : 0;
+    if (r == 0) return lo;
+    const uint64_t hi = q + 1 < W ? observed[q + 1] : 0;
+    return (lo >> r) | (hi << (64 - r));
+  };
+  const int north = options_.grid.width;
+  int n = 0;
+  for (int k = 0; k < W; ++k) {
+    n += __builtin_popcountll((observed[k] ^ shifted(1, k)) & has_east_.words[k]);
+    n += __builtin_popcountll((observed[k] ^ shifted(north, k)) & has_north_.words[k]);
+  }
+  return n;
+}
+
+void SearchModel::updateViewDistance() {
+  view_distance_.assign(num_cells_, -1);
+  std::vector<int> queue;
+  queue.reserve(num_cells_);
+  for (int i = 0; i < num_cells_; ++i) {
+    if (!footprint_[i].subsetOf(known_)) {
+      view_distance_[i] = 0;
+      queue.push_back(i);
+    }
+  }
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int c = queue[head];
+    for (int a = 0; a < 4; ++a) {
+      const int nb = neighbour_[c * 4 + a];
+      if (nb >= 0 && view_distance_[nb] < 0) {
+        view_distance_[nb] = view_distance_[c] + 1;
+        queue.push_back(nb);
+      }
+    }
+  }
 }
 
 SearchModel::State SearchModel::rebase(const State& s) const {
   State r;
   r.hypothesis = s.hypothesis;
   r.agent = agent_;
+  r.frontier = real_frontier_;
   return r;
 }
 
@@ -272,6 +376,7 @@ void SearchModel::sampleConsistentStates(int n, Rng& rng, std::vector<State>* ou
     State s;
     s.hypothesis = h;
     s.agent = agent_;
+    s.frontier = real_frontier_;
     out->push_back(s);
   });
 }

@@ -20,16 +20,17 @@ const char* toString(RolloutPolicy p) {
     case RolloutPolicy::kRandom: return "random";
     case RolloutPolicy::kGreedyExploration: return "greedy_exploration";
     case RolloutPolicy::kTowardsHypothesis: return "towards_hypothesis";
+    case RolloutPolicy::kCoverage: return "coverage";
   }
   return "?";
 }
 
 RolloutPolicy rolloutPolicyFromString(const std::string& s) {
   for (auto p : {RolloutPolicy::kRandom, RolloutPolicy::kGreedyExploration,
-                 RolloutPolicy::kTowardsHypothesis})
+                 RolloutPolicy::kTowardsHypothesis, RolloutPolicy::kCoverage})
     if (s == toString(p)) return p;
   throw std::invalid_argument("unknown rollout policy '" + s +
-                              "' (random, greedy_exploration, towards_hypothesis)");
+                              "' (random, greedy_exploration, towards_hypothesis, coverage)");
 }
 
 void SearchOptions::validate() const {
@@ -51,7 +52,7 @@ void SearchOptions::validate() const {
     throw std::invalid_argument("search.terminal_confirmations: must be >= 1");
   if (max_steps < 1) throw std::invalid_argument("search.max_steps: must be >= 1");
   for (double r : {rewards.action, rewards.exploration, rewards.discovery, rewards.reobserve,
-                   rewards.terminal})
+                   rewards.terminal, rewards.frontier})
     if (!std::isfinite(r)) throw std::invalid_argument("rewards: every reward must be finite");
 }
 
@@ -97,12 +98,14 @@ void readOptions(const YAML::Node& root, const std::string& origin, SearchOption
     }
   }
   if (const YAML::Node r = root["rewards"]) {
-    checkKeys(r, {"action", "exploration", "discovery", "reobserve", "terminal"}, "rewards", origin);
+    checkKeys(r, {"action", "exploration", "discovery", "reobserve", "terminal", "frontier"},
+              "rewards", origin);
     readField(r, "action", "rewards", origin, &o->rewards.action);
     readField(r, "exploration", "rewards", origin, &o->rewards.exploration);
     readField(r, "discovery", "rewards", origin, &o->rewards.discovery);
     readField(r, "reobserve", "rewards", origin, &o->rewards.reobserve);
     readField(r, "terminal", "rewards", origin, &o->rewards.terminal);
+    readField(r, "frontier", "rewards", origin, &o->rewards.frontier);
   }
   if (const YAML::Node e = root["error"]) {
     checkKeys(e, {"cell_flip_probability", "num_classes"}, "error", origin);

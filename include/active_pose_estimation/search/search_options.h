@@ -13,7 +13,7 @@
 namespace ape {
 
 enum class ObservationKind { kGrid, kBinary };
-enum class RolloutPolicy { kRandom, kGreedyExploration, kTowardsHypothesis };
+enum class RolloutPolicy { kRandom, kGreedyExploration, kTowardsHypothesis, kCoverage };
 const char* toString(RolloutPolicy p);
 RolloutPolicy rolloutPolicyFromString(const std::string& s);
 const char* toString(ObservationKind k);
@@ -26,6 +26,18 @@ struct SearchRewards {
   double discovery = 5.0;     // R_discovery, per object cell observed (on top of exploration)
   double reobserve = -2.0;    // P_re-observe, when a step observes no new cell
   double terminal = 100.0;    // R_terminal, on reaching a terminal state
+  // Coverage shaping (not in the paper; 0 switches it off): frontier * (L(s) - L(s')),
+  // where L is the number of cell edges between observed and unobserved cells. It pays for
+  // views that leave the unobserved region compact and charges for views that leave thin
+  // strips or holes behind, which a short-horizon planner would otherwise find out about
+  // only when the budget runs out. It is the change of a potential (Ng, Harada & Russell
+  // 1999) without their discount factor on L(s'): that form would also pay
+  // (1 - discount) * frontier * L every step the search goes on, a bonus for dawdling.
+  // With frontier > (exploration * view width + |reobserve|) / 2 a step into unobserved
+  // cells (2 new frontier edges) costs more than standing still: keep it well below.
+  // Grid observation only: a binary view that sees the target resolves none of its cells,
+  // so the observed region's frontier says little about what is left to search.
+  double frontier = 0.0;
 };
 
 // The per-cell error model of observations: a cell is reported as one of the other
@@ -36,9 +48,11 @@ struct ErrorModel {
 };
 
 struct SearchOptions {
-  SearchOptions() {  // config/search.yaml explains both choices
+  SearchOptions() {  // config/search.yaml explains these choices
     planner.discount = 0.90;
+    planner.exploration_constant = 20.0;
     planner.reinvigoration_fraction = 0.5;
+    rewards.frontier = 4.0;
   }
 
   GridSpec grid;
@@ -52,15 +66,17 @@ struct SearchOptions {
   //   random: uniformly random legal moves (the paper's rollouts);
   //   greedy_exploration: the move that observes the most unobserved cells (a preferred
   //     rollout in the sense of Silver & Veness 2010);
-  //   towards_hypothesis: a move towards the particle's nearest unobserved object cell.
-  RolloutPolicy rollout_policy = RolloutPolicy::kTowardsHypothesis;
+  //   towards_hypothesis: a move towards the particle's nearest unobserved object cell;
+  //   coverage: greedy_exploration, and where no move observes anything new, a move along
+  //     the shortest path to the nearest view that would (rather than a random one).
+  RolloutPolicy rollout_policy = RolloutPolicy::kCoverage;
   double rollout_greedy_probability = 1.0;
   // The search ends when one footprint holds at least this share of the belief and (grid)
   // all its cells are observed as object, or (binary) it lies in a view that saw the target.
   double terminal_belief_share = 0.9;
   // A cell counts as found object after this many consecutive observations as object, so
   // that two flipped cells in one view cannot end the search on a wrong footprint.
-  int terminal_confirmations = 2;
+  int terminal_confirmations = 3;
   int max_steps = 100;
 
   // Throws std::invalid_argument naming the bad field.
