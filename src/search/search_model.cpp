@@ -57,8 +57,6 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
       const Cell2 n = moveCell(c, a);
       if (g.contains(n)) neighbour_[i * 4 + a] = g.index(n);
     }
-    if (c.x + 1 < g.width) has_east_.set(i);
-    if (c.y + 1 < g.height) has_north_.set(i);
     const auto pose = cameraPoseOverCell(g, c, options_.camera.height_m);
     footprint_cells_[i] = visibleCells(g, pose, options_.camera.intrinsics);
     for (int v : footprint_cells_[i]) footprint_[i].set(v);
@@ -80,7 +78,6 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
   }
   known_ = blocked_;
   updateViewDistance();
-  real_frontier_ = frontierLength(known_.words.data());
   object_streak_.assign(num_cells_, 0);
   n_object_.assign(num_cells_, 0);
   n_nonobject_.assign(num_cells_, 0);
@@ -96,10 +93,11 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
   next->seen = s.seen;
   // Only the words that hold grid cells: the rest are zero in every mask.
   const int W = active_words_;
-  uint64_t visible_object[CellMask::kWords];
+  uint64_t visible_object[CellMask::kWords], fresh_words[CellMask::kWords];
   uint64_t miss = 0, in_view = 0, outside_view = 0;
   for (int k = 0; k < W; ++k) {
     const uint64_t fresh = fp.words[k] & ~known_.words[k] & ~s.seen.words[k];
+    fresh_words[k] = fresh;
     n_new += __builtin_popcountll(fresh);
     n_disc += __builtin_popcountll(fresh & obj.words[k]);
     const uint64_t seen = s.seen.words[k] | fp.words[k];
@@ -113,21 +111,23 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
   pomcp::StepResult r;
   r.reward = R.action + R.exploration * n_new + R.discovery * n_disc;
   if (n_new == 0) r.reward += R.reobserve;
-  next->frontier = s.frontier;
-  if (R.frontier != 0.0 && options_.observation == ObservationKind::kGrid) {
-    uint64_t observed[CellMask::kWords];
-    int before = s.frontier;
-    if (before < 0) {
-      for (int k = 0; k < W; ++k) observed[k] = known_.words[k] | s.seen.words[k];
-      before = frontierLength(observed);
+  if (R.frontier != 0.0 && n_new > 0 && options_.observation == ObservationKind::kGrid) {
+    // The frontier's change, from the new cells alone: an edge to a cell observed before
+    // leaves the frontier, an edge to a cell still unobserved joins it.
+    int delta = 0;
+    for (int k = 0; k < W; ++k) {
+      for (uint64_t w = fresh_words[k]; w; w &= w - 1) {
+        const int c = k * 64 + __builtin_ctzll(w);
+        for (int a = 0; a < 4; ++a) {
+          const int n = neighbour_[c * 4 + a];
+          if (n < 0) continue;
+          const uint64_t bit = uint64_t{1} << (n & 63);
+          if ((known_.words[n >> 6] | s.seen.words[n >> 6]) & bit) --delta;
+          else if (!(fp.words[n >> 6] & bit)) ++delta;
+        }
+      }
     }
-    if (n_new > 0) {
-      for (int k = 0; k < W; ++k) observed[k] = known_.words[k] | next->seen.words[k];
-      next->frontier = frontierLength(observed);
-    } else {
-      next->frontier = before;
-    }
-    r.reward += R.frontier * (before - next->frontier);
+    r.reward -= R.frontier * delta;
   }
   if (options_.observation == ObservationKind::kGrid) {
     r.terminal = miss == 0;
@@ -268,8 +268,7 @@ void SearchModel::commit(int action, const Observation& o) {
     views_.push_back(View{fp, o.target_seen});
     known_ |= fp;
     updateViewDistance();
-    real_frontier_ = frontierLength(known_.words.data());
-    if (!o.target_seen) {
+      if (!o.target_seen) {
       fp.forEach([&](int i) {
         if (!blocked_.test(i)) map_[i] = CellValue::kEmpty;
       });
@@ -297,27 +296,6 @@ void SearchModel::commit(int action, const Observation& o) {
     }
   }
   updateViewDistance();
-  real_frontier_ = frontierLength(known_.words.data());
-}
-
-int SearchModel::frontierLength(const uint64_t* observed) const {
-  // An edge between cells i and j = i + d (d = 1 east, d = width north) separates observed
-  // from unobserved when bit i of (observed XOR observed >> d) is set.
-  const int W = active_words_;
-  auto shifted = [&](int d, int k) {
-    const int q = k + d / 64, r = d % 64;
-    const uint64_t lo = q < W ? observed[q] : 0;
-    if (r == 0) return lo;
-    const uint64_t hi = q + 1 < W ? observed[q + 1] : 0;
-    return (lo >> r) | (hi << (64 - r));
-  };
-  const int north = options_.grid.width;
-  int n = 0;
-  for (int k = 0; k < W; ++k) {
-    n += __builtin_popcountll((observed[k] ^ shifted(1, k)) & has_east_.words[k]);
-    n += __builtin_popcountll((observed[k] ^ shifted(north, k)) & has_north_.words[k]);
-  }
-  return n;
 }
 
 void SearchModel::updateViewDistance() {
@@ -346,7 +324,6 @@ SearchModel::State SearchModel::rebase(const State& s) const {
   State r;
   r.hypothesis = s.hypothesis;
   r.agent = agent_;
-  r.frontier = real_frontier_;
   return r;
 }
 
@@ -376,7 +353,6 @@ void SearchModel::sampleConsistentStates(int n, Rng& rng, std::vector<State>* ou
     State s;
     s.hypothesis = h;
     s.agent = agent_;
-    s.frontier = real_frontier_;
     out->push_back(s);
   });
 }

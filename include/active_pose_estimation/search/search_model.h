@@ -40,9 +40,6 @@ struct SearchState {
   int32_t hypothesis = 0;  // index into the PoseSpace
   int32_t agent = 0;       // linear cell index
   CellMask seen;           // cells observed during this simulation (beyond the real map)
-  // Edges between unobserved and observed cells, given the real map and `seen`; -1: not
-  // yet counted (step() counts it). Only the coverage shaping reads it.
-  int32_t frontier = -1;
 };
 
 class SearchModel {
@@ -102,8 +99,6 @@ class SearchModel {
   int towardsUnknownMove(const State& s, const int* legal, int n, Rng& rng) const;
   // Recomputes view_distance_ from known_ (a breadth-first search over agent cells).
   void updateViewDistance();
-  // The number of cell edges between cells in `observed` and grid cells not in it.
-  int frontierLength(const uint64_t* observed) const;
   double mismatchLogRatio(int missed_object, int false_object) const;
 
   SearchOptions options_;
@@ -132,9 +127,6 @@ class SearchModel {
   // Per agent cell: the fewest moves to a cell whose view holds a cell not yet known
   // (0: this view does; -1: none is left). The coverage rollout follows it downhill.
   std::vector<int> view_distance_;
-  // For frontierLength: cells with an east (x + 1) and a north (y + 1) neighbour.
-  CellMask has_east_, has_north_;
-  int real_frontier_ = 0;  // frontierLength(known_)
 };
 
 }  // namespace ape
