@@ -78,11 +78,11 @@ TEST(Pipeline, EstimateMatchesGroundTruth) {
   EXPECT_TRUE(check.cells_equal) << check.text;
   EXPECT_LE(check.translation_m, param("translation_tolerance_m", 0.005)) << check.text;
   EXPECT_LE(check.rotation_rad, param("rotation_tolerance_rad", 0.05)) << check.text;
+  // Reported in the test's XML, not asserted: speed is measured (ape_bench, the experiment
+  // tool), and a loaded CI machine must not fail a correct pipeline.
   const double latency = field(search_done, "latency_median_ms");
-  if (latency >= 0) {
+  if (latency >= 0)
     testing::Test::RecordProperty("search_latency_median_us", static_cast<int>(latency * 1e3));
-    EXPECT_LT(latency, param("max_latency_median_ms", 50.0));
-  }
 }
 
 }  // namespace
