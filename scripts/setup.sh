@@ -18,6 +18,9 @@ APE_DEBIAN_PACKAGES=(
   libtf2-eigen-dev libtf2-geometry-msgs-dev libimage-transport-dev libcv-bridge-dev
   libpcl-ros-dev liburdf-dev libkdl-parser-dev ros-robot-state-publisher
   python3-rostest python3-roslaunch python3-rostopic python3-rosservice rosbash
+  # the Python message modules, so that rostopic echo / rosservice call work on every topic
+  python3-sensor-msgs python3-geometry-msgs python3-tf2-msgs python3-visualization-msgs
+  python3-std-srvs
   # libraries
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libopencv-dev libpcl-dev
   libbullet-dev liborocos-kdl-dev libbenchmark-dev libgtest-dev libgmock-dev googletest
