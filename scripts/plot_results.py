@@ -11,6 +11,7 @@ Figures (each only if its group's CSVs are there):
   fig3_letters_search_pose.png  search + pose per letter: search steps, pose steps, pose success
   fig4_planning_time.png        planning time per step against N_sim
   fig5_pose_error.png           refined pose error (mm, deg) per letter
+  fig6_L_paper_planner.png      fig1 with the paper's planner (config/search_paper.yaml)
 and tables.md (markdown tables of the same figures). matplotlib (Agg), stdlib otherwise.
 """
 import argparse
@@ -92,7 +93,7 @@ def stats(rows):
 
 # ------------------------------------------------------------------------------ figures
 
-def fig_L(rows, out, tables):
+def fig_L(rows, out, tables, planner="our planner"):
     obs_list = [o for o in ("grid", "binary") if select(rows, observation=o)]
     nsims = sorted({int(r["n_sim"]) for r in rows})
     ks = sorted({int(r["particles"]) for r in rows})
@@ -111,7 +112,7 @@ def fig_L(rows, out, tables):
                 ax.scatter(s["steps"], s["success"], s=size[k], color=colour[n], alpha=0.8,
                            edgecolors="black", linewidths=0.5)
                 lines.append("| %s | %d | %d | %d | %.2f | %.1f |" % (o, n, k, s["n"], s["success"], s["steps"]))
-        ax.set_title("L, %s observation (search only)" % o)
+        ax.set_title("L, %s observation (search only, %s)" % (o, planner))
         ax.set_xlabel("mean steps per episode")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("success rate")
@@ -122,7 +123,7 @@ def fig_L(rows, out, tables):
     fig.tight_layout(rect=(0, 0, 0.86, 1))
     fig.savefig(out, dpi=110)
     plt.close(fig)
-    tables.append(("The L: every (N_sim, K)", lines))
+    tables.append(("The L: every (N_sim, K), %s" % planner, lines))
 
 
 def bars(ax, letters, series, key, err=None):
@@ -339,6 +340,9 @@ def main():
     if L:
         fig_L(L, path("fig1_L_steps_vs_success.png"), tables)
         fig_planning(L, path("fig4_planning_time.png"), tables)
+    L_paper = load_group(a.csv, "L_nsim_k_paper")
+    if L_paper:
+        fig_L(L_paper, path("fig6_L_paper_planner.png"), tables, "the paper's planner")
     letters = load_group(a.csv, "letters")
     if letters:
         fig_letters(letters, path("fig2_letters_search.png"), tables)
@@ -347,7 +351,7 @@ def main():
         fig_pose(pose, path("fig3_letters_search_pose.png"), tables)
         if any(not math.isnan(num(r, "pose_error_mm")) for r in pose):
             fig_pose_error(pose, path("fig5_pose_error.png"), tables)
-    errors = [r for r in L + letters + pose if r.get("error")]
+    errors = [r for r in L + L_paper + letters + pose if r.get("error")]
     with open(os.path.join(a.out, a.prefix + "tables.md"), "w") as f:
         f.write("<!-- written by scripts/plot_results.py from %s -->\n" % os.path.relpath(a.csv, a.out))
         for title, lines in tables:

@@ -28,7 +28,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LIST_KEYS = ("observation", "distractors", "n_sim", "particles")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
-         "particles", "episodes", "seed", "shards"}
+         "particles", "episodes", "seed", "shards", "search_config"}
 
 
 def load_config(path):
@@ -85,7 +85,10 @@ def quick(settings):
 
 
 def command(a, s, shard, nshards, csv):
-    cmd = [a.bin, "--config", a.search_config, "--objects", a.objects, "--urdf", a.urdf,
+    search_config = a.search_config
+    if s.get("search_config"):  # a group's own planner settings, relative to the repository
+        search_config = os.path.join(ROOT, s["search_config"])
+    cmd = [a.bin, "--config", search_config, "--objects", a.objects, "--urdf", a.urdf,
            "--perception", a.perception, "--world", a.world, "--phase", s["phase"],
            "--observation", s["observation"], "--placement", str(s["placement"]),
            "--distractors", str(s["distractors"]), "--n-sim", str(s["n_sim"]),
