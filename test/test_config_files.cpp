@@ -52,7 +52,7 @@ TEST(ConfigFiles, SearchOptionsMatchTheReferenceScenario) {
   EXPECT_DOUBLE_EQ(o.rewards.exploration, 2.0);
   EXPECT_DOUBLE_EQ(paper.rewards.exploration, 1.0);  // SPEC §1
   EXPECT_DOUBLE_EQ(o.rewards.frontier, 4.0);
-  EXPECT_DOUBLE_EQ(paper.rewards.frontier, 0.0);     // the paper has no coverage shaping
+  EXPECT_DOUBLE_EQ(paper.rewards.frontier, 0.0);  // the paper has no coverage shaping
   EXPECT_EQ(o.rollout_policy, RolloutPolicy::kCoverage);
   EXPECT_EQ(o.max_steps, 100);
   // The compiled-in defaults (what a tool uses without --config) are the shipped file's.

@@ -120,8 +120,8 @@ TEST(SearchModel, CoverageShapingChargesForLeavingAStripBehind) {
   };
   EXPECT_DOUBLE_EQ(reward(0.0, kEast), reward(0.0, kWest));  // 5 new cells either way
   EXPECT_DOUBLE_EQ(reward(0.0, kEast), -1.0 + 5 * 1.0);
-  EXPECT_DOUBLE_EQ(reward(4.0, kEast), -1.0 + 5 * 1.0 + 4.0 * 3);   // frontier 3 shorter
-  EXPECT_DOUBLE_EQ(reward(4.0, kWest), -1.0 + 5 * 1.0 - 4.0 * 2);   // frontier 2 longer
+  EXPECT_DOUBLE_EQ(reward(4.0, kEast), -1.0 + 5 * 1.0 + 4.0 * 3);  // frontier 3 shorter
+  EXPECT_DOUBLE_EQ(reward(4.0, kWest), -1.0 + 5 * 1.0 - 4.0 * 2);  // frontier 2 longer
   // Standing still (NORTH then SOUTH back, nothing new) changes nothing.
   o.rewards.frontier = 4.0;
   SearchModel m(o, &poses, Cell2{16, 10});

@@ -268,7 +268,7 @@ void SearchModel::commit(int action, const Observation& o) {
     views_.push_back(View{fp, o.target_seen});
     known_ |= fp;
     updateViewDistance();
-      if (!o.target_seen) {
+    if (!o.target_seen) {
       fp.forEach([&](int i) {
         if (!blocked_.test(i)) map_[i] = CellValue::kEmpty;
       });
