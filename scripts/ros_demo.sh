@@ -68,7 +68,11 @@ for _ in $(seq 100); do
   kill -0 "$launch_pid" 2>/dev/null || { echo "ros_demo: roslaunch failed:" >&2; tail -20 "$log" >&2; exit 3; }
   sleep 0.1
 done
-rosrun active_pose_estimation estimate_report _timeout_s:="$timeout_s" > >(tee "$ROS_HOME/report.log") &
+# The built binary itself rather than rosrun: rosrun searches the package's source folder with
+# find -L, which walks into .ws/src/active_pose_estimation -> . and warns of a loop.
+report_bin="$(catkin_find --first-only active_pose_estimation estimate_report 2>/dev/null || true)"
+[ -x "$report_bin" ] || report_bin="$ws/devel/lib/active_pose_estimation/estimate_report"
+"$report_bin" _timeout_s:="$timeout_s" > >(tee "$ROS_HOME/report.log") &
 report_pid=$!
 # A node that dies takes roslaunch down (required="true"): stop waiting then.
 while kill -0 "$report_pid" 2>/dev/null; do
