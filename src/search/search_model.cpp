@@ -299,11 +299,14 @@ void SearchModel::commit(int action, const Observation& o) {
 }
 
 void SearchModel::updateViewDistance() {
+  if (options_.rollout_policy != RolloutPolicy::kCoverage) return;  // its only reader
   view_distance_.assign(num_cells_, -1);
   std::vector<int> queue;
   queue.reserve(num_cells_);
   for (int i = 0; i < num_cells_; ++i) {
-    if (!footprint_[i].subsetOf(known_)) {
+    uint64_t unknown = 0;
+    for (int k = 0; k < active_words_; ++k) unknown |= footprint_[i].words[k] & ~known_.words[k];
+    if (unknown) {
       view_distance_[i] = 0;
       queue.push_back(i);
     }

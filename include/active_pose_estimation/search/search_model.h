@@ -97,7 +97,8 @@ class SearchModel {
   int mostNewCellsMove(const State& s, const int* legal, int n, Rng& rng) const;
   int towardsHypothesisMove(const State& s) const;
   int towardsUnknownMove(const State& s, const int* legal, int n, Rng& rng) const;
-  // Recomputes view_distance_ from known_ (a breadth-first search over agent cells).
+  // Recomputes view_distance_ from known_ (a breadth-first search over agent cells), for
+  // the coverage rollout policy only.
   void updateViewDistance();
   double mismatchLogRatio(int missed_object, int false_object) const;
 
