@@ -6,49 +6,16 @@
 #include <stdexcept>
 #include <vector>
 
-#include <ros/package.h>
 #include <yaml-cpp/yaml.h>
 
 #include "active_pose_estimation/nodes/conversions.h"
+#include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/sim/scene_world.h"
 
 namespace ape_nodes {
 namespace {
 
-constexpr char kPackage[] = "active_pose_estimation";
-
-/// The XmlRpc types a parameter of C++ type T may have: int only from an integer (roscpp
-/// would round a double silently), double from a double or an integer, string from a string.
-bool typeFits(const XmlRpc::XmlRpcValue& v, const int*) {
-  return v.getType() == XmlRpc::XmlRpcValue::TypeInt;
-}
-bool typeFits(const XmlRpc::XmlRpcValue& v, const double*) {
-  return v.getType() == XmlRpc::XmlRpcValue::TypeDouble ||
-         v.getType() == XmlRpc::XmlRpcValue::TypeInt;
-}
-bool typeFits(const XmlRpc::XmlRpcValue& v, const std::string*) {
-  return v.getType() == XmlRpc::XmlRpcValue::TypeString;
-}
-
-/// Reads private parameter `name` into *value if it is set. A parameter that is set but
-/// has the wrong type is an error, never silently replaced by the default or rounded.
-template <typename T>
-void readParam(const ros::NodeHandle& nh, const std::string& name, const char* type, T* value) {
-  if (!nh.hasParam(name)) return;
-  XmlRpc::XmlRpcValue raw;
-  if (!nh.getParam(name, raw) || !typeFits(raw, value) || !nh.getParam(name, *value))
-    throw std::invalid_argument("~" + name + ": must be of type " + type);
-}
-
 bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
-
-std::string packageDir() {
-  const std::string dir = ros::package::getPath(kPackage);
-  if (dir.empty())
-    throw std::runtime_error(std::string("package '") + kPackage +
-                             "' not found on ROS_PACKAGE_PATH (source devel/setup.bash)");
-  return dir;
-}
 
 }  // namespace
 
@@ -56,21 +23,21 @@ std::string packageDir() {
 
 SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   SimNodeOptions o;
-  readParam(nh, "scene", "string", &o.scene);
-  readParam(nh, "objects", "string", &o.objects_path);
-  readParam(nh, "urdf", "string", &o.urdf_path);
-  readParam(nh, "seed", "int", &o.seed);
-  readParam(nh, "image_width_px", "int", &o.image_width_px);
-  readParam(nh, "image_height_px", "int", &o.image_height_px);
-  readParam(nh, "depth_noise_sigma_m", "double", &o.depth_noise_sigma_m);
-  readParam(nh, "colour_noise_sigma", "double", &o.colour_noise_sigma);
-  readParam(nh, "publish_rate_hz", "double", &o.publish_rate_hz);
-  readParam(nh, "world_frame", "string", &o.world_frame);
-  readParam(nh, "table_frame", "string", &o.table_frame);
-  readParam(nh, "base_frame", "string", &o.base_frame);
-  readParam(nh, "camera_frame", "string", &o.camera_frame);
-  if (o.objects_path.empty()) o.objects_path = packageDir() + "/config/objects.yaml";
-  if (o.urdf_path.empty()) o.urdf_path = packageDir() + "/urdf/panda.urdf";
+  readParam(nh, "scene", &o.scene);
+  readParam(nh, "objects", &o.objects_path);
+  readParam(nh, "urdf", &o.urdf_path);
+  readParam(nh, "seed", &o.seed);
+  readParam(nh, "image_width_px", &o.image_width_px);
+  readParam(nh, "image_height_px", &o.image_height_px);
+  readParam(nh, "depth_noise_sigma_m", &o.depth_noise_sigma_m);
+  readParam(nh, "colour_noise_sigma", &o.colour_noise_sigma);
+  readParam(nh, "publish_rate_hz", &o.publish_rate_hz);
+  readParam(nh, "world_frame", &o.world_frame);
+  readParam(nh, "table_frame", &o.table_frame);
+  readParam(nh, "base_frame", &o.base_frame);
+  readParam(nh, "camera_frame", &o.camera_frame);
+  if (o.objects_path.empty()) o.objects_path = packageDirectory() + "/config/objects.yaml";
+  if (o.urdf_path.empty()) o.urdf_path = packageDirectory() + "/urdf/panda.urdf";
   o.validate();
   return o;
 }
@@ -137,7 +104,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   }
   std::string scene_path;
   try {
-    scene_path = resolveScenePath(options_.scene, packageDir());
+    scene_path = resolveScenePath(options_.scene, packageDirectory());
     scene_ = loadScene(scene_path, library_, static_cast<uint64_t>(options_.seed));
     sim_ = makeSimulator(scene_, options_.seed != 0 ? options_.seed : scene_.seed);
   } catch (const std::exception& e) {
@@ -267,7 +234,7 @@ bool SimNode::onMove(active_pose_estimation::Move::Request& req,
 bool SimNode::onReset(active_pose_estimation::Reset::Request& req,
                       active_pose_estimation::Reset::Response& res) {
   try {
-    const std::string path = resolveScenePath(req.scene, packageDir());
+    const std::string path = resolveScenePath(req.scene, packageDirectory());
     ape::Scene scene = loadScene(path, library_, req.seed);
     std::unique_ptr<ape::sim::Simulator> sim =
         makeSimulator(scene, req.seed != 0 ? req.seed : scene.seed);
