@@ -105,6 +105,13 @@ void PlannerNodeOptions::loadShared(const ros::NodeHandle& nh) {
   objects_path = resolveConfigPath("objects", objects_path, "config/objects.yaml");
 }
 
+void PlannerNodeOptions::applyTo(ape::pomcp::PlannerOptions* planner, int* max_steps) const {
+  planner->num_simulations = n_sim;
+  planner->num_particles = particles;
+  planner->seed = static_cast<uint64_t>(seed);
+  if (this->max_steps > 0) *max_steps = this->max_steps;
+}
+
 void PlannerNodeOptions::validateShared() const {
   auto fail = [](const std::string& name, const std::string& why) {
     throw std::invalid_argument("~" + name + ": " + why);

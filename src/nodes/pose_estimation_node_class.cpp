@@ -52,10 +52,7 @@ PoseEstimationNode::PoseEstimationNode(ros::NodeHandle nh, ros::NodeHandle priva
   library_ = ape::ObjectLibrary::loadFile(options_.objects_path);
   pose_options_ = ape::poseOptionsFrom(ape::loadSearchOptionsFile(options_.search_config));
   pose_options_.placement = ape::placementSetFromString(options_.placement);
-  pose_options_.planner.num_simulations = options_.n_sim;
-  pose_options_.planner.num_particles = options_.particles;
-  pose_options_.planner.seed = static_cast<uint64_t>(options_.seed);
-  if (options_.max_steps > 0) pose_options_.max_steps = options_.max_steps;
+  options_.applyTo(&pose_options_.planner, &pose_options_.max_steps);
   pose_options_.validate();
   perception_options_ = ape::perception::loadPerceptionOptionsFile(options_.perception_config);
 

@@ -55,10 +55,7 @@ SearchNode::SearchNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   search_options_ = ape::loadSearchOptionsFile(options_.search_config);
   search_options_.observation = ape::observationKindFromString(options_.observation);
   search_options_.placement = ape::placementSetFromString(options_.placement);
-  search_options_.planner.num_simulations = options_.n_sim;
-  search_options_.planner.num_particles = options_.particles;
-  search_options_.planner.seed = static_cast<uint64_t>(options_.seed);
-  if (options_.max_steps > 0) search_options_.max_steps = options_.max_steps;
+  options_.applyTo(&search_options_.planner, &search_options_.max_steps);
   search_options_.validate();
   max_steps_ = search_options_.max_steps;
   perception_options_ = ape::perception::loadPerceptionOptionsFile(options_.perception_config);

@@ -1,6 +1,6 @@
-// Typed reading of private parameters for the estimator nodes (search_node,
+// Typed reading of private parameters for the nodes (sim_node, search_node,
 // pose_estimation_node): a parameter that is set with the wrong type is an error, never
-// silently replaced by the default or rounded.
+// silently replaced by the default or rounded. And what the estimator nodes share.
 #pragma once
 
 #include <string>
@@ -12,6 +12,7 @@
 #include <tf2_ros/buffer.h>
 
 #include "active_pose_estimation/core/grid.h"
+#include "active_pose_estimation/pomcp/planner.h"
 
 namespace ape_nodes {
 
@@ -50,6 +51,9 @@ struct PlannerNodeOptions {
   void loadShared(const ros::NodeHandle& private_nh);
   /// Throws std::invalid_argument "~name: why".
   void validateShared() const;
+  /// Puts ~n_sim, ~particles and ~seed into `planner`, and ~max_steps into *max_steps when
+  /// it is set (> 0).
+  void applyTo(ape::pomcp::PlannerOptions* planner, int* max_steps) const;
 };
 
 /// `source` in `target` at `stamp` (e.g. the camera pose in the table frame at an image's
