@@ -2,10 +2,11 @@
 // one 64 x 64 RGB image -> grid observation, one organised cloud -> 3D voxel observation.
 // The frames are rendered once by ape_sim (an upright T among distractors). BENCHMARK_MAIN
 // lives in bench_main.cpp.
-#include <cstdlib>
 #include <string>
 
 #include <benchmark/benchmark.h>
+
+#include "bench_paths.h"
 
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/scene.h"
@@ -15,15 +16,6 @@
 
 namespace {
 
-std::string sourceDir() {
-#ifdef APE_SOURCE_DIR
-  return APE_SOURCE_DIR;
-#else
-  const char* env = std::getenv("APE_SOURCE_DIR");
-  return env ? std::string(env) : std::string(".");
-#endif
-}
-
 // A frame over an upright T with a flat O beside it; the scene's grid.
 struct BenchFrame {
   ape::GridSpec grid;
@@ -31,14 +23,14 @@ struct BenchFrame {
 };
 
 BenchFrame renderBenchFrame() {
-  const auto lib = ape::ObjectLibrary::loadFile(sourceDir() + "/config/objects.yaml");
+  const auto lib = ape::ObjectLibrary::loadFile(ape_bench::sourcePath("config/objects.yaml"));
   ape::Scene scene;
   scene.target = ape::PlacedObject{"T", 4, ape::Cell2{9, 9}};
   scene.distractors.push_back(ape::PlacedObject{"O", 0, ape::Cell2{11, 11}});
   ape::sim::SimOptions options;
   options.start_i = 10;
   options.start_j = 10;
-  ape::sim::Simulator sim(sourceDir() + "/urdf/panda.urdf", options);
+  ape::sim::Simulator sim(ape_bench::sourcePath("urdf/panda.urdf"), options);
   sim.setWorld(ape::sim::worldFromScene(scene, lib));
   return {scene.grid, sim.render()};
 }

@@ -1,22 +1,14 @@
 // Google Benchmark microbenchmarks of the simulator (ape_sim): one rendered 64 x 64 RGB-D +
 // cloud frame, and one move (IK + render). BENCHMARK_MAIN lives in bench_main.cpp.
-#include <cstdlib>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
+#include "bench_paths.h"
+
 #include "active_pose_estimation/sim/simulator.h"
 
 namespace {
-
-std::string sourceDir() {
-#ifdef APE_SOURCE_DIR
-  return APE_SOURCE_DIR;
-#else
-  const char* env = std::getenv("APE_SOURCE_DIR");
-  return env ? std::string(env) : std::string(".");
-#endif
-}
 
 // A reference-like scene: an L of red cubes, two blue distractor cubes, a grey obstacle.
 ape::sim::WorldDescription benchWorld() {
@@ -36,7 +28,7 @@ void BM_SimRender64(benchmark::State& state) {
   ape::sim::SimOptions options;
   options.start_i = 10;
   options.start_j = 10;
-  ape::sim::Simulator sim(sourceDir() + "/urdf/panda.urdf", options);
+  ape::sim::Simulator sim(ape_bench::sourcePath("urdf/panda.urdf"), options);
   sim.setWorld(benchWorld());
   const double rays = double(options.intrinsics.width) * options.intrinsics.height;
   for (auto _ : state) {
@@ -52,7 +44,7 @@ void BM_SimMove(benchmark::State& state) {
   ape::sim::SimOptions options;
   options.start_i = 8;
   options.start_j = 8;
-  ape::sim::Simulator sim(sourceDir() + "/urdf/panda.urdf", options);
+  ape::sim::Simulator sim(ape_bench::sourcePath("urdf/panda.urdf"), options);
   sim.setWorld(benchWorld());
   // A closed square walk of single-cell moves, as the planner makes them.
   const int path[][2] = {{9, 8}, {10, 8}, {10, 9}, {10, 10}, {9, 10}, {8, 10}, {8, 9}, {8, 8}};
