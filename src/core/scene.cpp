@@ -111,6 +111,15 @@ std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet p
   return out;
 }
 
+std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet placement,
+                                              const GridSpec& grid,
+                                              const std::vector<Cell2>& occupied_cells) {
+  std::vector<bool> occupied(grid.numCells(), false);
+  for (const Cell2& c : occupied_cells)
+    if (grid.contains(c)) occupied[grid.index(c)] = true;
+  return enumeratePlacements(shape, placement, grid, occupied);
+}
+
 bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
                      const std::vector<bool>& occupied, Rng& rng, PlacedObject* out) {
   const std::vector<PlacedObject> options = enumeratePlacements(shape, placement, grid, occupied);

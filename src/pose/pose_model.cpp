@@ -16,10 +16,7 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
                                 std::to_string(VoxelMask::kCapacity) + " voxels");
   if (grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("pose space: the grid has more cells than a CellMask holds");
-  std::vector<bool> blocked(grid.numCells(), false);
-  for (const Cell2& c : blocked_cells)
-    if (grid.contains(c)) blocked[grid.index(c)] = true;
-  for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked)) {
+  for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked_cells)) {
     PoseHypothesis3D h;
     h.pose = p;
     for (const Cell3& c : shape.orientation(p.orientation).cells) {

@@ -8,10 +8,7 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
                      const std::vector<Cell2>& blocked_cells) {
   if (grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("pose space: the grid has more cells than a CellMask holds");
-  std::vector<bool> blocked(grid.numCells(), false);
-  for (const Cell2& c : blocked_cells)
-    if (grid.contains(c)) blocked[grid.index(c)] = true;
-  for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked)) {
+  for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked_cells)) {
     const Orientation& ori = shape.orientation(p.orientation);
     PoseHypothesis h;
     h.pose = p;

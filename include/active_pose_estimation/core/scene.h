@@ -75,6 +75,10 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
 std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet placement,
                                               const GridSpec& grid,
                                               const std::vector<bool>& occupied);
+// The same with the occupied cells as a list (cells off the grid are ignored).
+std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet placement,
+                                              const GridSpec& grid,
+                                              const std::vector<Cell2>& occupied_cells);
 
 // Draws a random non-overlapping pose for `object` given the occupied cells; false if none.
 bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
