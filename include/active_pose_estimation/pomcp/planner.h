@@ -371,18 +371,20 @@ class Planner {
     return idx;
   }
 
-  double rollout(State& s, int depth) {
+  double rollout(const State& start, int depth) {
     double ret = 0.0;
     double disc = 1.0;
-    State next;
+    // Two buffers in turn: the step writes the next state, and no state is copied.
+    State buffers[2] = {start, State{}};
+    int cur = 0;
     for (; depth < options_.max_depth; ++depth) {
-      const int a = model_->rolloutAction(s, rng_);
+      const int a = model_->rolloutAction(buffers[cur], rng_);
       if (a < 0) break;
-      const StepResult r = model_->step(s, a, &next, rng_);
+      const StepResult r = model_->step(buffers[cur], a, &buffers[1 - cur], rng_);
       ret += disc * r.reward;
       if (r.terminal) break;
       disc *= options_.discount;
-      s = next;
+      cur = 1 - cur;
     }
     return ret;
   }
