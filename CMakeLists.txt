@@ -53,6 +53,8 @@ add_library(ape_core
   src/core/object_library.cpp
   src/core/scene.cpp
   src/core/camera.cpp
+  src/core/grid_moves.cpp
+  src/core/observation.cpp
   src/core/yaml_util.cpp)
 target_include_directories(ape_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(ape_core PUBLIC yaml-cpp)
@@ -61,6 +63,7 @@ add_library(ape_search
   src/search/search_options.cpp
   src/search/pose_space.cpp
   src/search/search_model.cpp
+  src/search/rollout_policies.cpp
   src/search/grid_world.cpp
   src/search/search_episode.cpp)
 target_include_directories(ape_search PUBLIC include)
@@ -82,6 +85,14 @@ set(APE_INSTALL_TARGETS ape_core ape_search ape_pose)
 include(cmake/sim.cmake)
 include(cmake/perception.cmake)
 
+# ---------------------------------------------------------------- configuration (ROS-free)
+# The one loader of search, pose and perception options, for the tools and the nodes alike.
+add_library(ape_config src/config/configuration.cpp)
+target_include_directories(ape_config PUBLIC include)
+target_link_libraries(ape_config PUBLIC ape_pose ape_perception)
+list(APPEND APE_INSTALL_TARGETS ape_config)
+list(APPEND APE_BENCH_LIBRARIES ape_config)
+
 # ---------------------------------------------------------------- nodes (ROS)
 # cmake/nodes.cmake defines the ROS layer: message conversions and the *_node executables.
 option(APE_BUILD_NODES "build the ROS nodes layer (off: the ROS-free libraries and tools)" ON)
@@ -92,12 +103,11 @@ endif()
 # ---------------------------------------------------------------- tools
 add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp
   src/tools/bullet_world.cpp)
-target_link_libraries(ape_experiment ape_pose ape_perception ape_sim CLI11::CLI11
+target_link_libraries(ape_experiment ape_config ape_sim CLI11::CLI11
   nlohmann_json::nlohmann_json)
 target_compile_definitions(ape_experiment PRIVATE
   APE_DEFAULT_OBJECTS="${PROJECT_SOURCE_DIR}/config/objects.yaml"
-  APE_DEFAULT_URDF="${PROJECT_SOURCE_DIR}/urdf/panda.urdf"
-  APE_DEFAULT_PERCEPTION="${PROJECT_SOURCE_DIR}/config/perception.yaml")
+  APE_DEFAULT_URDF="${PROJECT_SOURCE_DIR}/urdf/panda.urdf")
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
 
 if(benchmark_FOUND)
@@ -116,13 +126,13 @@ if(CATKIN_ENABLE_TESTING)
     test/test_scene.cpp
     test/test_camera.cpp
     test/test_config_files.cpp)
-  target_link_libraries(test_core ape_search gtest_main)
+  target_link_libraries(test_core ape_config gtest_main)
   catkin_add_gtest(test_search
     test/test_search_model.cpp
     test/test_planner.cpp)
-  target_link_libraries(test_search ape_search gtest_main)
+  target_link_libraries(test_search ape_config gtest_main)
   catkin_add_gtest(test_pose test/test_pose_model.cpp)
-  target_link_libraries(test_pose ape_pose gtest_main)
+  target_link_libraries(test_pose ape_config gtest_main)
   include(cmake/sim_tests.cmake)
   include(cmake/perception_tests.cmake)
   if(APE_BUILD_NODES)

@@ -34,11 +34,12 @@ if(TARGET ape_perception)
   # estimate against the ground truth and the demo's reporter.
   add_library(ape_estimator_nodes
     src/nodes/move_caller.cpp
+    src/nodes/estimator_node.cpp
     src/nodes/search_node_class.cpp
     src/nodes/pose_estimation_node_class.cpp
     src/nodes/estimate_check.cpp
     src/nodes/estimate_reporter.cpp)
-  target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_perception)
+  target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_config)
   add_dependencies(ape_estimator_nodes ${PROJECT_NAME}_generate_messages_cpp)
 
   add_executable(search_node src/nodes/search_node.cpp)

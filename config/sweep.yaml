@@ -17,7 +17,7 @@
 #   shards       split each setting into this many --shard i/n runs (for parallelism on
 #                few, long settings; the shards' CSVs are concatenated)
 #   search_config  the planner's YAML, relative to the repository (default: sweep.py's
-#                --search-config, config/search.yaml)
+#                --search-config, config/ape.yaml)
 # `world` (grid | bullet) is taken from the command line of sweep.py (default bullet).
 #
 # Measured wall time of this default sweep in the Bullet world on the 2-core
@@ -58,7 +58,7 @@ groups:
     episodes: 20
     shards: 2
 
-  # (d) The paper's panel (a) again with the paper's own planner (config/search_paper.yaml:
+  # (d) The paper's panel (a) again with the paper's own planner (config/ape_paper.yaml:
   #     uniformly random rollouts, discount 0.95, R_exploration 1, c 10, no coverage
   #     shaping), to see its dependence on N_sim and K.  6 x 3 x 2 = 36 settings.
   - name: L_nsim_k_paper
@@ -66,4 +66,4 @@ groups:
     n_sim: [25, 50, 100, 200, 400, 800]
     particles: [25, 100, 400]
     episodes: 10
-    search_config: config/search_paper.yaml
+    search_config: config/ape_paper.yaml

@@ -9,10 +9,11 @@
 <launch>
   <arg name="scene" default="flat_l" doc="scene YAML path, or a name in config/scenes/"/>
   <arg name="object" default="L" doc="the letter the search looks for"/>
-  <arg name="observation" default="grid" doc="grid | binary"/>
-  <arg name="n_sim" default="200" doc="POMCP simulations per step (both phases)"/>
-  <arg name="particles" default="200" doc="particles (both phases)"/>
-  <arg name="seed" default="1" doc="planner seed (both phases); the scene keeps its own seed"/>
+  <arg name="config" default="" doc="the configuration of both phases; empty: config/ape.yaml"/>
+  <arg name="observation" default="" doc="grid | binary; empty: the configuration's"/>
+  <arg name="n_sim" default="" doc="POMCP simulations per step (both phases); empty: config's"/>
+  <arg name="particles" default="" doc="particles (both phases); empty: the configuration's"/>
+  <arg name="seed" default="" doc="planner seed (both phases); empty: the configuration's"/>
   <arg name="sim_seed" default="0" doc="0: the scene's own seed; else redraws it and the noise"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/belief.rviz"/>
   <arg name="min_step_period_s" default="0.0" doc="> 0: slow the search down to watch it"/>
@@ -26,6 +27,7 @@
   </include>
   <include file="$(find active_pose_estimation)/launch/search.launch">
     <arg name="object" value="$(arg object)"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="observation" value="$(arg observation)"/>
     <arg name="n_sim" value="$(arg n_sim)"/>
     <arg name="particles" value="$(arg particles)"/>
@@ -33,6 +35,7 @@
     <arg name="min_step_period_s" value="$(arg min_step_period_s)"/>
   </include>
   <include file="$(find active_pose_estimation)/launch/pose_estimation.launch">
+    <arg name="config" value="$(arg config)"/>
     <arg name="n_sim" value="$(arg n_sim)"/>
     <arg name="particles" value="$(arg particles)"/>
     <arg name="seed" value="$(arg seed)"/>

@@ -11,7 +11,7 @@ Figures (each only if its group's CSVs are there):
   fig3_letters_search_pose.png  search + pose per letter: search steps, pose steps, pose success
   fig4_planning_time.png        planning time per step against N_sim
   fig5_pose_error.png           refined pose error (mm, deg) per letter
-  fig6_L_paper_planner.png      fig1 with the paper's planner (config/search_paper.yaml)
+  fig6_L_paper_planner.png      fig1 with the paper's planner (config/ape_paper.yaml)
 and tables.md (markdown tables of the same figures). matplotlib (Agg), stdlib otherwise.
 """
 import argparse

@@ -89,7 +89,7 @@ def command(a, s, shard, nshards, csv):
     if s.get("search_config"):  # a group's own planner settings, relative to the repository
         search_config = os.path.join(ROOT, s["search_config"])
     cmd = [a.bin, "--config", search_config, "--objects", a.objects, "--urdf", a.urdf,
-           "--perception", a.perception, "--world", a.world, "--phase", s["phase"],
+           "--world", a.world, "--phase", s["phase"],
            "--observation", s["observation"], "--placement", str(s["placement"]),
            "--distractors", str(s["distractors"]), "--n-sim", str(s["n_sim"]),
            "--particles", str(s["particles"]), "--episodes", str(s["episodes"]),
@@ -147,10 +147,11 @@ def main():
     ap.add_argument("--out", help="output dir (default doc/results/csv for bullet, "
                     "doc/results/csv_grid for grid, /tmp/ape_sweep_quick for --quick)")
     ap.add_argument("--bin", default=os.path.join(ROOT, ".ws/devel/lib/active_pose_estimation/ape_experiment"))
-    ap.add_argument("--search-config", default=os.path.join(ROOT, "config/search.yaml"))
+    ap.add_argument("--search-config", default=os.path.join(ROOT, "config/ape.yaml"),
+                    help="the configuration (search, pose, perception) of every group that "
+                         "names none")
     ap.add_argument("--objects", default=os.path.join(ROOT, "config/objects.yaml"))
     ap.add_argument("--urdf", default=os.path.join(ROOT, "urdf/panda.urdf"))
-    ap.add_argument("--perception", default=os.path.join(ROOT, "config/perception.yaml"))
     ap.add_argument("--dry-run", action="store_true", help="print the commands only")
     a = ap.parse_args()
 

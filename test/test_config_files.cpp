@@ -1,4 +1,5 @@
-// Every shipped YAML loads; bad option files are refused naming the field.
+// Every shipped YAML loads; the compiled-in configuration is config/ape.yaml's; bad files
+// are refused naming the field.
 #include <gtest/gtest.h>
 
 #include <dirent.h>
@@ -8,8 +9,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/core/scene.h"
-#include "active_pose_estimation/search/search_options.h"
 
 namespace ape {
 namespace {
@@ -28,43 +29,130 @@ std::vector<std::string> yamlFiles(const std::string& dir) {
   return out;
 }
 
+void expectPlannersEqual(const pomcp::PlannerOptions& a, const pomcp::PlannerOptions& b,
+                         const std::string& what) {
+  EXPECT_EQ(a.num_simulations, b.num_simulations) << what;
+  EXPECT_EQ(a.time_budget_ms, b.time_budget_ms) << what;
+  EXPECT_EQ(a.num_particles, b.num_particles) << what;
+  EXPECT_EQ(a.discount, b.discount) << what;
+  EXPECT_EQ(a.max_depth, b.max_depth) << what;
+  EXPECT_EQ(a.exploration_constant, b.exploration_constant) << what;
+  EXPECT_EQ(a.reuse_tree, b.reuse_tree) << what;
+  EXPECT_EQ(a.select_by_visits, b.select_by_visits) << what;
+  EXPECT_EQ(a.reinvigoration_fraction, b.reinvigoration_fraction) << what;
+  EXPECT_EQ(a.reinvigoration_log_ratio, b.reinvigoration_log_ratio) << what;
+  EXPECT_EQ(a.seed, b.seed) << what;
+}
+
 TEST(ConfigFiles, ObjectsLoadWithTheSevenLetters) {
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
   EXPECT_EQ(lib.names(), (std::vector<std::string>{"I", "O", "L", "T", "U", "Z", "H"}));
   EXPECT_EQ(lib.get("H").numCubes(), 7);
 }
 
-TEST(ConfigFiles, SearchOptionsMatchTheReferenceScenario) {
-  const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
-  EXPECT_EQ(o.grid.width, 20);
-  EXPECT_EQ(o.grid.levels, 5);
-  EXPECT_EQ(o.planner.num_simulations, 200);
-  EXPECT_EQ(o.planner.num_particles, 200);
-  EXPECT_DOUBLE_EQ(o.planner.discount, 0.90);
-  const SearchOptions paper = loadSearchOptionsFile(kConfig + "/search_paper.yaml");
-  EXPECT_DOUBLE_EQ(paper.planner.discount, 0.95);
-  EXPECT_EQ(paper.rollout_policy, RolloutPolicy::kRandom);
-  EXPECT_EQ(o.planner.max_depth, 30);
-  EXPECT_DOUBLE_EQ(o.planner.exploration_constant, 20.0);
-  EXPECT_DOUBLE_EQ(paper.planner.exploration_constant, 10.0);  // SPEC §1
-  EXPECT_NEAR(o.camera.intrinsics.fx, 128.0, 1e-3);
-  EXPECT_DOUBLE_EQ(o.rewards.discovery, 5.0);
-  EXPECT_DOUBLE_EQ(o.rewards.exploration, 2.0);
-  EXPECT_DOUBLE_EQ(paper.rewards.exploration, 1.0);  // SPEC §1
-  EXPECT_DOUBLE_EQ(o.rewards.frontier, 4.0);
-  EXPECT_DOUBLE_EQ(paper.rewards.frontier, 0.0);  // the paper has no coverage shaping
-  EXPECT_EQ(o.rollout_policy, RolloutPolicy::kCoverage);
-  EXPECT_EQ(o.max_steps, 100);
-  // The compiled-in defaults (what a tool uses without --config) are the shipped file's.
-  const SearchOptions d;
-  EXPECT_DOUBLE_EQ(d.planner.discount, o.planner.discount);
-  EXPECT_DOUBLE_EQ(d.planner.exploration_constant, o.planner.exploration_constant);
-  EXPECT_DOUBLE_EQ(d.planner.reinvigoration_fraction, o.planner.reinvigoration_fraction);
-  EXPECT_DOUBLE_EQ(d.rewards.exploration, o.rewards.exploration);
-  EXPECT_DOUBLE_EQ(d.rewards.frontier, o.rewards.frontier);
-  EXPECT_EQ(d.rollout_policy, o.rollout_policy);
-  EXPECT_EQ(d.terminal_confirmations, o.terminal_confirmations);
-  EXPECT_DOUBLE_EQ(d.terminal_belief_share, o.terminal_belief_share);
+TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
+  // Every value, not a sample: a tool without --config must run what config/ape.yaml says.
+  const Configuration f = loadConfigurationFile(kConfig + "/ape.yaml");
+  const Configuration d;
+  EXPECT_EQ(f.grid().width, d.grid().width);
+  EXPECT_EQ(f.grid().height, d.grid().height);
+  EXPECT_EQ(f.grid().levels, d.grid().levels);
+  EXPECT_EQ(f.grid().cell_size_m, d.grid().cell_size_m);
+  const Intrinsics& kf = f.camera().intrinsics;
+  const Intrinsics& kd = d.camera().intrinsics;
+  EXPECT_EQ(kf.width, kd.width);
+  EXPECT_EQ(kf.height, kd.height);
+  EXPECT_EQ(kf.fx, kd.fx);
+  EXPECT_EQ(kf.cx, kd.cx);
+  EXPECT_EQ(f.camera().height_m, d.camera().height_m);
+  EXPECT_EQ(f.search.error.cell_flip_probability, d.search.error.cell_flip_probability);
+  EXPECT_EQ(f.search.observation, d.search.observation);
+  EXPECT_EQ(f.search.placement, d.search.placement);
+  EXPECT_EQ(f.search.rewards.action, d.search.rewards.action);
+  EXPECT_EQ(f.search.rewards.exploration, d.search.rewards.exploration);
+  EXPECT_EQ(f.search.rewards.discovery, d.search.rewards.discovery);
+  EXPECT_EQ(f.search.rewards.reobserve, d.search.rewards.reobserve);
+  EXPECT_EQ(f.search.rewards.terminal, d.search.rewards.terminal);
+  EXPECT_EQ(f.search.rewards.frontier, d.search.rewards.frontier);
+  expectPlannersEqual(f.search.planner, d.search.planner, "search.planner");
+  EXPECT_EQ(f.search.rollout_policy, d.search.rollout_policy);
+  EXPECT_EQ(f.search.rollout_greedy_probability, d.search.rollout_greedy_probability);
+  EXPECT_EQ(f.search.terminal_belief_share, d.search.terminal_belief_share);
+  EXPECT_EQ(f.search.terminal_confirmations, d.search.terminal_confirmations);
+  EXPECT_EQ(f.search.max_steps, d.search.max_steps);
+  EXPECT_EQ(f.pose.placement, d.pose.placement);
+  EXPECT_EQ(f.pose.rewards.action, d.pose.rewards.action);
+  EXPECT_EQ(f.pose.rewards.reobserve, d.pose.rewards.reobserve);
+  EXPECT_EQ(f.pose.rewards.terminal, d.pose.rewards.terminal);
+  EXPECT_EQ(f.pose.rewards.refinement, d.pose.rewards.refinement);
+  expectPlannersEqual(f.pose.planner, d.pose.planner, "pose.planner");
+  EXPECT_EQ(f.pose.rollout_policy, d.pose.rollout_policy);
+  EXPECT_EQ(f.pose.rollout_greedy_probability, d.pose.rollout_greedy_probability);
+  EXPECT_EQ(f.pose.terminal_belief_share, d.pose.terminal_belief_share);
+  EXPECT_EQ(f.pose.terminal_confirmations, d.pose.terminal_confirmations);
+  EXPECT_EQ(f.pose.max_steps, d.pose.max_steps);
+  const auto& pf = f.perception;
+  const auto& pd = d.perception;
+  EXPECT_EQ(pf.colours.target_hue_deg, pd.colours.target_hue_deg);
+  EXPECT_EQ(pf.colours.target_hue_tolerance_deg, pd.colours.target_hue_tolerance_deg);
+  EXPECT_EQ(pf.colours.min_saturation, pd.colours.min_saturation);
+  EXPECT_EQ(pf.colours.max_table_value_drop, pd.colours.max_table_value_drop);
+  EXPECT_EQ(pf.min_cell_share, pd.min_cell_share);
+  EXPECT_EQ(pf.min_pixels_per_cell, pd.min_pixels_per_cell);
+  EXPECT_EQ(pf.min_target_pixels, pd.min_target_pixels);
+  EXPECT_EQ(pf.min_points_per_quadrant, pd.min_points_per_quadrant);
+  EXPECT_EQ(pf.min_points_per_voxel, pd.min_points_per_voxel);
+  EXPECT_EQ(pf.edge_margin_m, pd.edge_margin_m);
+  EXPECT_EQ(pf.visibility.min_face_area_px, pd.visibility.min_face_area_px);
+  EXPECT_EQ(pf.icp.max_iterations, pd.icp.max_iterations);
+  EXPECT_EQ(pf.icp.max_correspondence_m, pd.icp.max_correspondence_m);
+  EXPECT_EQ(pf.icp.downsample_leaf_m, pd.icp.downsample_leaf_m);
+  EXPECT_EQ(pf.icp.model_samples_per_edge, pd.icp.model_samples_per_edge);
+  EXPECT_EQ(pf.icp.max_correction_m, pd.icp.max_correction_m);
+  EXPECT_EQ(pf.icp.max_correction_deg, pd.icp.max_correction_deg);
+  // The camera is the reference one: a 5 x 5 cell footprint at 0.20 m.
+  EXPECT_NEAR(kf.fx, referenceCamera(f.grid()).intrinsics.fx, 1e-3);
+}
+
+TEST(ConfigFiles, ThePhasesShareGridCameraErrorAndVisibility) {
+  const Configuration c = loadConfigurationString(
+      "grid: {width: 30, height: 25, cell_size_m: 0.03}\n"
+      "camera: {width_px: 640, height_px: 480, fov_x_deg: 36}\n"
+      "error: {cell_flip_probability: 0.05}\n"
+      "perception: {voxels: {min_face_area_px: 9}}\n");
+  EXPECT_EQ(c.pose.grid.width, 30);
+  EXPECT_EQ(c.pose.grid.height, 25);
+  EXPECT_EQ(c.pose.grid.cell_size_m, 0.03);
+  EXPECT_EQ(c.pose.camera.intrinsics.width, 640);
+  EXPECT_EQ(c.pose.camera.intrinsics.fx, c.search.camera.intrinsics.fx);
+  EXPECT_EQ(c.pose.error.cell_flip_probability, 0.05);
+  EXPECT_EQ(c.pose.visibility.min_face_area_px, 9.0);
+  // A grid without a camera keeps the reference footprint of 5 cells for its cell size.
+  const Configuration g = loadConfigurationString("grid: {cell_size_m: 0.03}\n");
+  EXPECT_NEAR(g.camera().intrinsics.fx, referenceCamera(g.grid()).intrinsics.fx, 1e-9);
+  // Phases that disagree are refused.
+  Configuration bad;
+  bad.pose.grid.width = 21;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+TEST(ConfigFiles, ThePapersPlannerDiffersWhereItSays) {
+  const Configuration ours = loadConfigurationFile(kConfig + "/ape.yaml");
+  const Configuration paper = loadConfigurationFile(kConfig + "/ape_paper.yaml");
+  EXPECT_EQ(paper.search.planner.discount, 0.95);
+  EXPECT_EQ(paper.search.planner.exploration_constant, 10.0);
+  EXPECT_EQ(paper.search.rewards.exploration, 1.0);
+  EXPECT_EQ(paper.search.rewards.frontier, 0.0);  // the paper has no coverage shaping
+  EXPECT_EQ(paper.search.rollout_policy, RolloutPolicy::kRandom);
+  EXPECT_EQ(paper.pose.rollout_policy, RolloutPolicy::kRandom);
+  EXPECT_EQ(paper.pose.planner.discount, 0.95);
+  EXPECT_EQ(ours.search.planner.discount, 0.90);
+  EXPECT_EQ(ours.search.rollout_policy, RolloutPolicy::kCoverage);
+  // What the paper file does not mention is ours.
+  EXPECT_EQ(paper.search.planner.num_simulations, ours.search.planner.num_simulations);
+  EXPECT_EQ(paper.pose.planner.reinvigoration_log_ratio,
+            ours.pose.planner.reinvigoration_log_ratio);
+  EXPECT_EQ(paper.pose.max_steps, ours.pose.max_steps);
 }
 
 TEST(ConfigFiles, EveryShippedSceneLoads) {
@@ -74,40 +162,85 @@ TEST(ConfigFiles, EveryShippedSceneLoads) {
   for (const auto& f : files) EXPECT_NO_THROW(loadSceneFile(f, lib)) << f;
 }
 
-TEST(ConfigFiles, EveryShippedYamlParses) {
+TEST(ConfigFiles, EveryShippedYamlLoads) {
+  int configurations = 0;
   for (const auto& f : yamlFiles(kConfig)) {
     if (f.find("objects.yaml") != std::string::npos) {
       EXPECT_NO_THROW(ObjectLibrary::loadFile(f)) << f;
-    } else if (f.find("/search") != std::string::npos && f.find("_node.yaml") == std::string::npos) {
-      EXPECT_NO_THROW(loadSearchOptionsFile(f)) << f;
+    } else if (f.find("/ape") != std::string::npos) {
+      EXPECT_NO_THROW(loadConfigurationFile(f)) << f;
+      ++configurations;
     } else {
-      // Node parameter files (rosparam): valid YAML maps.
+      // Node parameter files (rosparam) and the sweep: valid YAML maps.
       YAML::Node n;
       EXPECT_NO_THROW(n = YAML::LoadFile(f)) << f;
       EXPECT_TRUE(n.IsMap()) << f;
     }
   }
+  EXPECT_GE(configurations, 2);
 }
 
-TEST(ConfigFiles, BadOptionsAreRefusedNamingTheField) {
-  auto err = [](const std::string& y) {
-    try {
-      loadSearchOptionsString(y);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+std::string loadError(const std::string& yaml) {
+  try {
+    loadConfigurationString(yaml, "test.yaml");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ConfigFiles, BadFilesAreRefusedNamingTheField) {
+  auto names = [](const std::string& yaml, const std::string& field) {
+    const std::string e = loadError(yaml);
+    return e.find("test.yaml: " + field) != std::string::npos ? std::string("ok") : e;
   };
-  EXPECT_NE(err("planner: {num_particles: 0}").find("num_particles"), std::string::npos);
-  EXPECT_NE(err("planner: {discount: 1.5}").find("discount"), std::string::npos);
-  EXPECT_NE(err("planner: {num_simulations: many}").find("planner.num_simulations"), std::string::npos);
-  EXPECT_NE(err("planner: {nsim: 3}").find("planner.nsim"), std::string::npos);
-  EXPECT_NE(err("observation: {kind: sonar}").find("observation.kind"), std::string::npos);
-  EXPECT_NE(err("error: {cell_flip_probability: 0.7}").find("cell_flip_probability"), std::string::npos);
-  EXPECT_NE(err("grid: {width: 40, height: 40}").find("grid"), std::string::npos);
-  EXPECT_NE(err("planner: [1, 2").find("invalid YAML"), std::string::npos);
-  EXPECT_NO_THROW(loadSearchOptionsFile(kConfig + "/search.yaml"));
-  EXPECT_THROW(loadSearchOptionsFile(kConfig + "/no_such_file.yaml"), std::runtime_error);
+  EXPECT_EQ(names("search: {planner: {num_particles: 0}}", "search.planner.num_particles"), "ok");
+  EXPECT_EQ(names("pose: {planner: {discount: 1.5}}", "pose.planner.discount"), "ok");
+  EXPECT_EQ(names("search: {planner: {num_simulations: many}}", "search.planner.num_simulations"),
+            "ok");
+  EXPECT_EQ(names("search: {planner: {nsim: 3}}", "search.planner.nsim"), "ok");
+  EXPECT_EQ(names("search: {observation: sonar}", "search.observation"), "ok");
+  EXPECT_EQ(names("pose: {placement: sideways}", "pose.placement"), "ok");
+  EXPECT_EQ(names("pose: {rollout_policy: coverage}", "pose.rollout_policy"), "ok");
+  EXPECT_EQ(names("error: {cell_flip_probability: 0.7}", "error.cell_flip_probability"), "ok");
+  EXPECT_EQ(names("grid: {width: 40, height: 40}", "grid"), "ok");
+  EXPECT_EQ(names("perception: {grid: {min_cell_share: 1.5}}", "perception.grid.min_cell_share"),
+            "ok");
+  EXPECT_EQ(names("perception: {grid: {min_cell_sahre: 0.3}}", "perception.grid.min_cell_sahre"),
+            "ok");
+  EXPECT_EQ(
+      names("perception: {icp: {max_correspondence_m: 0}}", "perception.icp.max_correspondence_m"),
+      "ok");
+  EXPECT_EQ(names("planner: {discount: 0.9}", "planner"), "ok");  // the old layout
+  EXPECT_NE(loadError("search: {planner: [1, 2").find("invalid YAML"), std::string::npos);
+  EXPECT_NE(loadError("").find("empty"), std::string::npos);
+  EXPECT_THROW(loadConfigurationFile(kConfig + "/no_such_file.yaml"), std::runtime_error);
+}
+
+TEST(ConfigFiles, OverridesApplyToBothPhasesAndSayWhatTheyChanged) {
+  Configuration c;
+  ConfigOverrides o;
+  o.num_simulations = 50;
+  o.num_particles = 100;
+  o.pose_max_steps = 20;
+  o.observation = "binary";
+  o.applyTo(&c);
+  EXPECT_EQ(c.search.planner.num_simulations, 50);
+  EXPECT_EQ(c.pose.planner.num_simulations, 50);
+  EXPECT_EQ(c.pose.planner.num_particles, 100);
+  EXPECT_EQ(c.pose.max_steps, 20);
+  EXPECT_EQ(c.search.max_steps, 100);
+  EXPECT_EQ(c.search.observation, ObservationKind::kBinary);
+  EXPECT_EQ(o.describe(), "n_sim=50 particles=100 pose_max_steps=20 observation=binary");
+  EXPECT_EQ(ConfigOverrides{}.describe(), "");
+  ConfigOverrides bad;
+  bad.num_simulations = 0;
+  try {
+    bad.applyTo(&c, "~");
+    FAIL() << "n_sim 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("~n_sim"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

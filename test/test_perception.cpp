@@ -101,28 +101,7 @@ TEST(Perception, ClassifiesTheSceneColoursUnderEveryShade) {
             (std::vector<PixelClass>{PixelClass::kTarget, PixelClass::kTable}));
 }
 
-TEST(Perception, ShippedOptionsLoadAndBadOnesNameTheField) {
-  const PerceptionOptions o = loadPerceptionOptionsFile(kSource + "/config/perception.yaml");
-  const PerceptionOptions d;
-  EXPECT_DOUBLE_EQ(o.min_cell_share, d.min_cell_share);
-  EXPECT_EQ(o.min_target_pixels, d.min_target_pixels);
-  EXPECT_DOUBLE_EQ(o.visibility.min_face_area_px, PoseOptions().visibility.min_face_area_px);
-  EXPECT_EQ(o.icp.max_iterations, 100);
-  auto message = [](const std::string& yaml) {
-    try {
-      loadPerceptionOptionsString(yaml, "test.yaml");
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(message("grid: {min_cell_share: 1.5}").find("grid.min_cell_share"), std::string::npos);
-  EXPECT_NE(message("grid: {min_cell_sahre: 0.3}").find("min_cell_sahre"), std::string::npos);
-  EXPECT_NE(message("binary: {min_target_pixels: many}").find("binary.min_target_pixels"),
-            std::string::npos);
-  EXPECT_NE(message("colour: {}").find("colour"), std::string::npos);
-  EXPECT_NE(message("icp: {max_correspondence_m: 0}").find("icp.max_correspondence_m"),
-            std::string::npos);
+TEST(Perception, BadOptionsAreRefused) {
   PerceptionOptions bad;
   bad.min_pixels_per_cell = 0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);

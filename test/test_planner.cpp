@@ -2,6 +2,8 @@
 // truth, and the same seed gives the same episode.
 #include <gtest/gtest.h>
 
+#include "active_pose_estimation/config/configuration.h"
+#include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/search/search_episode.h"
 
 namespace ape {
@@ -18,16 +20,16 @@ struct Trace {
 SearchResult run(const SearchOptions& o, const ObjectLibrary& lib, const Scene& scene,
                  uint64_t seed, Trace* trace = nullptr) {
   GridWorld world(scene, lib, o, seed + 100);
-  return runSearchEpisode(o, lib, scene, &world, seed, [&](const SearchStepRecord& r) {
+  return runSearchEpisode(o, lib, scene, &world, seed, [&](const pomcp::StepRecord& r) {
     if (!trace) return;
     trace->actions.push_back(r.action);
-    trace->top_share.push_back(r.top_share);
+    trace->top_share.push_back(r.belief.top_share);
   });
 }
 
 TEST(Planner, FindsEveryShippedLetterInAFixedScene) {
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  const SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   for (const auto& name : lib.names()) {
     // The same fixed pose for every letter: anchor (11, 9), a quarter turn, out of the first view.
     Scene scene;
@@ -53,7 +55,7 @@ TEST(Planner, CoversTheGridWellEnoughToFindAnUprightIAnywhere) {
   // (frontier 0, towards_hypothesis rollouts, c 10, 2 confirmations) it found 185 of these;
   // with them, 200.
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   o.placement = PlacementSet::kUpright;
   RandomSceneSpec spec;
   spec.grid = o.grid;
@@ -69,7 +71,7 @@ TEST(Planner, CoversTheGridWellEnoughToFindAnUprightIAnywhere) {
 
 TEST(Planner, FindsTheTargetAmongDistractorsAndObstacles) {
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  const SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   const Scene scene = loadSceneFile(kConfig + "/scenes/distractors.yaml", lib);
   const SearchResult r = run(o, lib, scene, 3);
   EXPECT_TRUE(r.success) << "steps " << r.steps;
@@ -79,7 +81,7 @@ TEST(Planner, BinaryObservationsConcentrateTheBeliefAroundTheObject) {
   // One bit per image says little about which cells are the object, but the belief must
   // still move onto the object: after the budget, most of it overlaps the true footprint.
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   o.observation = ObservationKind::kBinary;
   Scene scene;
   scene.target = PlacedObject{"L", 0, Cell2{9, 8}};
@@ -97,12 +99,12 @@ TEST(Planner, BinaryObservationsConcentrateTheBeliefAroundTheObject) {
         w += planner.belief().weights[i];
     return w;
   };
-  planner.update(-1, world.observe(ObservationKind::kBinary));
+  planner.update(-1, world.observe());
   const double prior = overlap();
   for (int step = 0; step < 60; ++step) {
     const int a = planner.plan();
     ASSERT_TRUE(world.move(a, nullptr));
-    planner.update(a, world.observe(ObservationKind::kBinary));
+    planner.update(a, world.observe());
   }
   EXPECT_LT(prior, 0.1);
   EXPECT_GT(overlap(), 0.5);
@@ -110,7 +112,7 @@ TEST(Planner, BinaryObservationsConcentrateTheBeliefAroundTheObject) {
 
 TEST(Planner, SameSeedSameEpisode) {
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  const SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  const SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   Scene scene;
   scene.target = PlacedObject{"T", 2, Cell2{12, 4}};
   Trace a, b, c;
@@ -125,7 +127,7 @@ TEST(Planner, SameSeedSameEpisode) {
 
 TEST(Planner, TreeReuseAndTimeBudget) {
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  SearchOptions o = loadSearchOptionsFile(kConfig + "/search.yaml");
+  SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   Scene scene;
   scene.target = PlacedObject{"I", 0, Cell2{8, 8}};
   const PoseSpace poses(lib.get("I"), o.placement, o.grid, {});
@@ -134,7 +136,7 @@ TEST(Planner, TreeReuseAndTimeBudget) {
   SearchPlanner planner(&model, o.planner);
   planner.initialiseBelief();
   GridWorld world(scene, lib, o, 1);
-  planner.update(-1, world.observe(ObservationKind::kGrid));
+  planner.update(-1, world.observe());
   int reused = 0;
   for (int i = 0; i < 5; ++i) {
     const int a = planner.plan();
@@ -142,7 +144,7 @@ TEST(Planner, TreeReuseAndTimeBudget) {
     EXPECT_GE(planner.lastPlanStats().elapsed_ms, 2.0);
     std::string err;
     ASSERT_TRUE(world.move(a, &err)) << err;
-    reused += planner.update(a, world.observe(ObservationKind::kGrid)).tree_reused;
+    reused += planner.update(a, world.observe()).tree_reused;
   }
   EXPECT_GT(reused, 0) << "an empty view is predicted by most particles: its subtree exists";
 }

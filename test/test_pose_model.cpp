@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/pose/pose_episode.h"
 
 namespace ape {
@@ -14,8 +15,7 @@ const std::string kConfig = std::string(APE_SOURCE_DIR) + "/config";
 
 struct Fixture {
   ObjectLibrary lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  SearchOptions search = loadSearchOptionsFile(kConfig + "/search.yaml");
-  PoseOptions pose = poseOptionsFrom(search);
+  PoseOptions pose = loadConfigurationFile(kConfig + "/ape.yaml").pose;
 };
 
 std::vector<Cell2> sorted(std::vector<Cell2> v) {
@@ -92,10 +92,11 @@ TEST(PoseModel, UprightTHiddenCellsNeedASideView) {
   h.grid = g;
   h.map = Grid2D(20, 20);
   h.particles = {{1.0, scene.target}};
-  PoseOptions opt = poseOptionsFrom(f.search);
+  PoseOptions opt = loadConfigurationFile(kConfig + "/ape.yaml").pose;
   int side_views = 0;
-  const PoseResult r = runPoseEpisode(opt, f.lib, scene, &world, h, PosePrior::kHandOff, 3,
-                                      [&](const PoseStepRecord& s) { side_views += s.agent.y != 10; });
+  const PoseResult r =
+      runPoseEpisode(opt, f.lib, scene, &world, h, PosePrior::kHandOff, 3,
+                     [&](const pomcp::StepRecord& s) { side_views += s.agent.y != 10; });
   EXPECT_TRUE(r.success);
   EXPECT_GE(r.steps, 1);
   EXPECT_GE(side_views, 1);

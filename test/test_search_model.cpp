@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/search/search_episode.h"
 
 namespace ape {
@@ -36,7 +37,7 @@ struct World2D {
     const Cell2 target = options.grid.cell2(agent_index);
     while (w.agentCell().x < target.x) w.move(kEast, &err);
     while (w.agentCell().y < target.y) w.move(kNorth, &err);
-    return w.observe(ObservationKind::kGrid);
+    return w.observe();
   }
 };
 

@@ -23,6 +23,18 @@ PlacementSet placementSetFromString(const std::string& s) {
   throw std::invalid_argument("unknown placement '" + s + "' (flat, upright, any)");
 }
 
+const char* toString(PlacementSet p) {
+  switch (p) {
+    case PlacementSet::kFlat:
+      return "flat";
+    case PlacementSet::kUpright:
+      return "upright";
+    case PlacementSet::kAny:
+      return "any";
+  }
+  return "?";
+}
+
 std::vector<Cell3> rotateYaw(const std::vector<Cell3>& cells, int quarter_turns) {
   std::vector<Cell3> out = cells;
   const int k = ((quarter_turns % 4) + 4) % 4;

@@ -1,7 +1,7 @@
 #include "active_pose_estimation/nodes/move_caller.h"
 
 #include "active_pose_estimation/Move.h"
-#include "active_pose_estimation/search/search_model.h"
+#include "active_pose_estimation/core/grid_moves.h"
 
 namespace ape_nodes {
 

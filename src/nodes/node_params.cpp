@@ -50,6 +50,21 @@ void readParam(const ros::NodeHandle& nh, const std::string& name, std::string* 
   readTyped(nh, name, "string", value);
 }
 
+void refuseUnknownParams(const ros::NodeHandle& nh, const std::set<std::string>& known) {
+  std::vector<std::string> names;
+  if (!nh.getParamNames(names)) return;  // no master: nothing to check against
+  const std::string prefix = nh.getNamespace() + "/";
+  for (const std::string& full : names) {
+    if (full.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string name =
+        full.substr(prefix.size(), full.find('/', prefix.size()) - prefix.size());
+    if (known.count(name)) continue;
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    throw std::invalid_argument("~" + name + ": unknown parameter (known: " + list + ")");
+  }
+}
+
 std::string packageDirectory() {
   const std::string dir = ros::package::getPath("active_pose_estimation");
   if (dir.empty())
@@ -85,46 +100,6 @@ bool waitForPose(const tf2_ros::Buffer& buffer, const std::string& target,
     return false;
   }
   return true;
-}
-
-void PlannerNodeOptions::loadShared(const ros::NodeHandle& nh) {
-  readParam(nh, "search_config", &search_config);
-  readParam(nh, "perception_config", &perception_config);
-  readParam(nh, "objects", &objects_path);
-  readParam(nh, "placement", &placement);
-  readParam(nh, "n_sim", &n_sim);
-  readParam(nh, "particles", &particles);
-  readParam(nh, "seed", &seed);
-  readParam(nh, "max_steps", &max_steps);
-  readParam(nh, "move_service", &move_service);
-  readParam(nh, "table_frame", &table_frame);
-  readParam(nh, "tf_timeout_s", &tf_timeout_s);
-  search_config = resolveConfigPath("search_config", search_config, "config/search.yaml");
-  perception_config =
-      resolveConfigPath("perception_config", perception_config, "config/perception.yaml");
-  objects_path = resolveConfigPath("objects", objects_path, "config/objects.yaml");
-}
-
-void PlannerNodeOptions::applyTo(ape::pomcp::PlannerOptions* planner, int* max_steps) const {
-  planner->num_simulations = n_sim;
-  planner->num_particles = particles;
-  planner->seed = static_cast<uint64_t>(seed);
-  if (this->max_steps > 0) *max_steps = this->max_steps;
-}
-
-void PlannerNodeOptions::validateShared() const {
-  auto fail = [](const std::string& name, const std::string& why) {
-    throw std::invalid_argument("~" + name + ": " + why);
-  };
-  if (placement != "flat" && placement != "upright" && placement != "any")
-    fail("placement", "'" + placement + "' is not flat, upright or any");
-  if (n_sim < 1) fail("n_sim", "must be >= 1");
-  if (particles < 1) fail("particles", "must be >= 1");
-  if (seed < 0) fail("seed", "must be >= 0");
-  if (max_steps < 0) fail("max_steps", "must be >= 0 (0: the options' own budget)");
-  if (move_service.empty()) fail("move_service", "must not be empty");
-  if (table_frame.empty()) fail("table_frame", "must not be empty");
-  if (!(tf_timeout_s > 0.0) || !std::isfinite(tf_timeout_s)) fail("tf_timeout_s", "must be > 0");
 }
 
 bool cameraViewAt(const tf2_ros::Buffer& buffer, const std::string& table_frame,

@@ -8,11 +8,21 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/sim/scene_world.h"
 
 namespace ape_nodes {
+
+// Move.srv's directions are the core's actions (core/grid_moves.h): one table.
+using MoveRequest = active_pose_estimation::Move::Request;
+static_assert(int{MoveRequest::NORTH} == int{ape::kNorth} &&
+                  int{MoveRequest::EAST} == int{ape::kEast} &&
+                  int{MoveRequest::SOUTH} == int{ape::kSouth} &&
+                  int{MoveRequest::WEST} == int{ape::kWest},
+              "Move.srv's directions differ from ape::Action");
+
 namespace {
 
 bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
@@ -191,28 +201,21 @@ void SimNode::publishView(const ros::Time& requested) {
 
 bool SimNode::onMove(active_pose_estimation::Move::Request& req,
                      active_pose_estimation::Move::Response& res) {
-  using active_pose_estimation::Move;
   const ape::sim::GridCell from = sim_->cell();
-  int di = 0, dj = 0;
-  switch (req.direction) {
-    case Move::Request::NORTH: dj = 1; break;
-    case Move::Request::EAST: di = 1; break;
-    case Move::Request::SOUTH: dj = -1; break;
-    case Move::Request::WEST: di = -1; break;
-    default: {
-      std::ostringstream msg;
-      msg << "direction " << int(req.direction)
-          << " is not one of NORTH=0, EAST=1, SOUTH=2, WEST=3; staying at (" << from.i << ", "
-          << from.j << ")";
-      res.success = false;
-      res.message = msg.str();
-      res.cell_x = from.i;
-      res.cell_y = from.j;
-      ROS_WARN("sim/move refused: %s", res.message.c_str());
-      return true;
-    }
+  if (req.direction >= ape::kNumMoves) {
+    std::ostringstream msg;
+    msg << "direction " << int(req.direction)
+        << " is not one of NORTH=0, EAST=1, SOUTH=2, WEST=3; staying at (" << from.i << ", "
+        << from.j << ")";
+    res.success = false;
+    res.message = msg.str();
+    res.cell_x = from.i;
+    res.cell_y = from.j;
+    ROS_WARN("sim/move refused: %s", res.message.c_str());
+    return true;
   }
-  const ape::sim::MoveResult result = sim_->moveToCell(from.i + di, from.j + dj);
+  const ape::Cell2 to = ape::moveCell(ape::Cell2{from.i, from.j}, req.direction);
+  const ape::sim::MoveResult result = sim_->moveToCell(to.x, to.y);
   res.success = result.success;
   res.message = result.message;
   res.cell_x = sim_->cell().i;

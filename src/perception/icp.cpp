@@ -87,5 +87,27 @@ IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
   return result;
 }
 
+RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& lib,
+                           double cell_size_m,
+                           const std::vector<Eigen::Vector3d>& observed_target_points,
+                           const IcpOptions& options) {
+  RefinedPose out;
+  out.discrete = objectPose(estimate, lib, cell_size_m);
+  out.pose = out.discrete;
+  const auto model = modelCloud(estimate.voxels(lib), cell_size_m, options.model_samples_per_edge);
+  out.icp = refineByIcp(downsample(observed_target_points, options.downsample_leaf_m), model,
+                        options.max_iterations, options.max_correspondence_m);
+  // How far the correction moves the object: its centroid's shift and the rotation angle.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : model) centroid += p;
+  if (!model.empty()) centroid /= static_cast<double>(model.size());
+  out.shift_m = (out.icp.correction * centroid - centroid).norm();
+  out.rotation_rad = Eigen::AngleAxisd(out.icp.correction.linear()).angle();
+  out.corrected = out.icp.converged && out.shift_m <= options.max_correction_m &&
+                  out.rotation_rad <= options.max_correction_deg * M_PI / 180.0;
+  if (out.corrected) out.pose = out.icp.correction * out.discrete;
+  return out;
+}
+
 }  // namespace perception
 }  // namespace ape

@@ -14,8 +14,6 @@
 #include <string>
 #include <unordered_map>
 
-#include "active_pose_estimation/core/yaml_util.h"
-
 namespace ape {
 namespace perception {
 
@@ -78,67 +76,10 @@ void PerceptionOptions::validate() const {
   if (!(icp.max_correspondence_m > 0)) fail("icp.max_correspondence_m", "must be > 0");
   if (!(icp.downsample_leaf_m >= 0)) fail("icp.downsample_leaf_m", "must be >= 0 (0: off)");
   if (icp.model_samples_per_edge < 1) fail("icp.model_samples_per_edge", "must be >= 1");
-}
-
-namespace {
-
-PerceptionOptions readOptions(const YAML::Node& root, const std::string& origin) {
-  PerceptionOptions o;
-  if (!root || root.IsNull()) return o;
-  checkKeys(root, {"colours", "grid", "binary", "voxels", "icp"}, "", origin);
-  if (const YAML::Node n = root["colours"]) {
-    checkKeys(n, {"target_hue_deg", "target_hue_tolerance_deg", "min_saturation",
-                  "max_table_value_drop"}, "colours", origin);
-    readField(n, "target_hue_deg", "colours", origin, &o.colours.target_hue_deg);
-    readField(n, "target_hue_tolerance_deg", "colours", origin,
-              &o.colours.target_hue_tolerance_deg);
-    readField(n, "min_saturation", "colours", origin, &o.colours.min_saturation);
-    readField(n, "max_table_value_drop", "colours", origin, &o.colours.max_table_value_drop);
-  }
-  if (const YAML::Node n = root["grid"]) {
-    checkKeys(n, {"min_cell_share", "min_pixels_per_cell"}, "grid", origin);
-    readField(n, "min_cell_share", "grid", origin, &o.min_cell_share);
-    readField(n, "min_pixels_per_cell", "grid", origin, &o.min_pixels_per_cell);
-  }
-  if (const YAML::Node n = root["binary"]) {
-    checkKeys(n, {"min_target_pixels"}, "binary", origin);
-    readField(n, "min_target_pixels", "binary", origin, &o.min_target_pixels);
-  }
-  if (const YAML::Node n = root["voxels"]) {
-    checkKeys(n, {"min_points_per_quadrant", "min_points_per_voxel", "edge_margin_m",
-                  "min_face_area_px"}, "voxels", origin);
-    readField(n, "edge_margin_m", "voxels", origin, &o.edge_margin_m);
-    readField(n, "min_points_per_quadrant", "voxels", origin, &o.min_points_per_quadrant);
-    readField(n, "min_points_per_voxel", "voxels", origin, &o.min_points_per_voxel);
-    readField(n, "min_face_area_px", "voxels", origin, &o.visibility.min_face_area_px);
-  }
-  if (const YAML::Node n = root["icp"]) {
-    checkKeys(n, {"max_iterations", "max_correspondence_m", "downsample_leaf_m",
-                  "model_samples_per_edge"}, "icp", origin);
-    readField(n, "max_iterations", "icp", origin, &o.icp.max_iterations);
-    readField(n, "max_correspondence_m", "icp", origin, &o.icp.max_correspondence_m);
-    readField(n, "downsample_leaf_m", "icp", origin, &o.icp.downsample_leaf_m);
-    readField(n, "model_samples_per_edge", "icp", origin, &o.icp.model_samples_per_edge);
-  }
-  try {
-    o.validate();
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    const size_t colon = what.find(": ");
-    if (colon == std::string::npos) throw ConfigError(origin, "options", what);
-    throw ConfigError(origin, what.substr(0, colon), what.substr(colon + 2));
-  }
-  return o;
-}
-
-}  // namespace
-
-PerceptionOptions loadPerceptionOptionsFile(const std::string& path) {
-  return readOptions(parseYamlFile(path), path);
-}
-
-PerceptionOptions loadPerceptionOptionsString(const std::string& yaml, const std::string& origin) {
-  return readOptions(parseYamlString(yaml, origin), origin);
+  if (!(icp.max_correction_m > 0) || !std::isfinite(icp.max_correction_m))
+    fail("icp.max_correction_m", "must be > 0");
+  if (!(icp.max_correction_deg > 0) || !std::isfinite(icp.max_correction_deg))
+    fail("icp.max_correction_deg", "must be > 0");
 }
 
 // ---------------------------------------------------------------- grid observation

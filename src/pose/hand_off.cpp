@@ -18,7 +18,6 @@ BeliefHandOff makeHandOff(const SearchModel& model, const pomcp::Belief<SearchSt
   return h;
 }
 
-
 pomcp::Belief<PoseState> handOffBelief(const BeliefHandOff& handoff, const PoseSpace3D& poses,
                                        int agent_index) {
   std::unordered_map<uint64_t, std::vector<int>> by_footprint;
@@ -61,17 +60,11 @@ std::vector<double> footprintLogPrior(const BeliefHandOff& handoff, const PoseSp
     if (v == CellValue::kObject) object.set(i);
     else if (v != CellValue::kCandidate) nonobject.set(i);
   }
-  const double e = error.cell_flip_probability;
-  const double e_other = e / (error.num_classes - 1);
-  const double log_miss = e > 0 ? std::log(e) - std::log(1 - e) : -std::numeric_limits<double>::infinity();
-  const double log_false =
-      e > 0 ? std::log(e_other) - std::log(1 - e_other) : -std::numeric_limits<double>::infinity();
+  const ErrorLogRatios ratios(error);
   std::vector<double> out(poses.size(), 0.0);
-  for (int h = 0; h < poses.size(); ++h) {
-    const int miss = (poses[h].footprint & nonobject).count();
-    const int fals = andNot(object, poses[h].footprint).count();
-    out[h] = (miss ? miss * log_miss : 0.0) + (fals ? fals * log_false : 0.0);
-  }
+  for (int h = 0; h < poses.size(); ++h)
+    out[h] = ratios.mismatch((poses[h].footprint & nonobject).count(),
+                             andNot(object, poses[h].footprint).count());
   return out;
 }
 

@@ -1,7 +1,5 @@
 #include "active_pose_estimation/pose/pose_model.h"
 
-#include "active_pose_estimation/pomcp/hypothesis_belief.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -42,11 +40,19 @@ int PoseSpace3D::find(const PlacedObject& p) const {
 void PoseOptions::validate() const {
   grid.validate();
   camera.intrinsics.validate();
-  planner.validate();
+  try {
+    planner.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("pose.") + e.what());
+  }
   if (!(camera.height_m > grid.levels * grid.cell_size_m))
     throw std::invalid_argument("camera.height_m: must be above the top voxel level");
-  if (!(error.cell_flip_probability >= 0.0 && error.cell_flip_probability < 0.5))
-    throw std::invalid_argument("pose.error.cell_flip_probability: must be in [0, 0.5)");
+  error.validate();
+  if (rollout_policy != RolloutPolicy::kRandom &&
+      rollout_policy != RolloutPolicy::kTowardsHypothesis)
+    throw std::invalid_argument("pose.rollout_policy: must be random or towards_hypothesis");
+  if (!(rollout_greedy_probability >= 0.0 && rollout_greedy_probability <= 1.0))
+    throw std::invalid_argument("pose.rollout_greedy_probability: must be in [0, 1]");
   if (!(terminal_belief_share > 0.0 && terminal_belief_share <= 1.0))
     throw std::invalid_argument("pose.terminal_belief_share: must be in (0, 1]");
   if (terminal_confirmations < 1)
@@ -56,37 +62,36 @@ void PoseOptions::validate() const {
     throw std::invalid_argument("pose.min_face_area_px: must be >= 0");
 }
 
+namespace {
+const PoseOptions& validated(const PoseOptions& o) {
+  o.validate();
+  return o;
+}
+PoseRollout makePoseRollout(RolloutPolicy p) {
+  if (p == RolloutPolicy::kRandom) return RandomPoseRollout{};
+  return TowardsUnseenVoxelRollout{};
+}
+}  // namespace
+
 PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2 agent_start,
                      const Grid2D& map2d)
-    : options_(options),
+    : options_(validated(options)),
       poses_(poses),
       num_cells_(options.grid.numCells()),
-      active_words_((options.grid.numVoxels() + 63) / 64) {
-  options_.validate();
+      active_words_((options.grid.numVoxels() + 63) / 64),
+      moves_(options.grid),
+      log_ratios_(options.error),
+      rollout_(makePoseRollout(options.rollout_policy)) {
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("pose model: no pose space");
   const GridSpec& g = options_.grid;
   if (!g.contains(agent_start)) throw std::invalid_argument("pose model: agent_start off the grid");
-  neighbour_.assign(num_cells_ * 4, -1);
   camera_pose_.resize(num_cells_);
   in_view_.resize(num_cells_);
   for (int i = 0; i < num_cells_; ++i) {
-    const Cell2 c = g.cell2(i);
-    for (int a = 0; a < 4; ++a) {
-      const Cell2 n = moveCell(c, a);
-      if (g.contains(n)) neighbour_[i * 4 + a] = g.index(n);
-    }
-    camera_pose_[i] = cameraPoseOverCell(g, c, options_.camera.height_m);
+    camera_pose_[i] = cameraPoseOverCell(g, g.cell2(i), options_.camera.height_m);
     // Candidates: the columns of the table footprint and one cell around it (shared with the
     // grid world and perception).
     in_view_[i] = voxelCandidates(g, camera_pose_[i], options_.camera.intrinsics);
-  }
-  const double e = options_.error.cell_flip_probability;
-  const double e_other = e / (options_.error.num_classes - 1);
-  if (e == 0.0) {
-    log_miss_ = log_false_ = -std::numeric_limits<double>::infinity();
-  } else {
-    log_miss_ = std::log(e) - std::log(1.0 - e);
-    log_false_ = std::log(e_other) - std::log(1.0 - e_other);
   }
   log_prior_.assign(poses_->size(), 0.0);
 
@@ -97,9 +102,14 @@ PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2
       if (map2d[i] == CellValue::kObject) prior_object_.set(i);
   }
   agent_ = g.index(agent_start);
-  object_streak_.assign(g.numVoxels(), 0);
-  n_object_.assign(g.numVoxels(), 0);
-  n_nonobject_.assign(g.numVoxels(), 0);
+  evidence_ = CellEvidence<VoxelMask>(g.numVoxels(), options_.terminal_confirmations);
+}
+
+void PoseModel::setAgent(int cell) {
+  if (cell < 0 || cell >= num_cells_)
+    throw std::invalid_argument("pose model: setAgent: cell " + std::to_string(cell) +
+                                " is off the grid");
+  agent_ = cell;
 }
 
 const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
@@ -116,7 +126,7 @@ const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
 }
 
 pomcp::StepResult PoseModel::step(const State& s, int action, State* next, Rng&) const {
-  const int nb = neighbour_[s.agent * 4 + action];
+  const int nb = moves_.next(s.agent, action);
   const View& v = view(nb, s.hypothesis);
   const VoxelMask& obj = (*poses_)[s.hypothesis].voxels;
   next->hypothesis = s.hypothesis;
@@ -133,7 +143,7 @@ pomcp::StepResult PoseModel::step(const State& s, int action, State* next, Rng&)
                                       prior_object_.words[k] & ~obj.words[k]);
     const uint64_t seen = s.seen.words[k] | v.visible.words[k];
     next->seen.words[k] = seen;
-    miss |= obj.words[k] & ~(seen | confirmed_object_.words[k]);
+    miss |= obj.words[k] & ~(seen | evidence_.confirmed().words[k]);
   }
   const PoseRewards& R = options_.rewards;
   pomcp::StepResult r;
@@ -145,41 +155,33 @@ pomcp::StepResult PoseModel::step(const State& s, int action, State* next, Rng&)
   return r;
 }
 
-int PoseModel::rolloutAction(const State& s, Rng& rng) const {
-  int legal[4], n = 0;
-  for (int a = 0; a < 4; ++a)
-    if (neighbour_[s.agent * 4 + a] >= 0) legal[n++] = a;
-  if (n == 0) return -1;
-  if (options_.rollout_policy != RolloutPolicy::kRandom &&
-      rng.bernoulli(options_.rollout_greedy_probability)) {
-    const GridSpec& g = options_.grid;
-    const Cell2 a = g.cell2(s.agent);
-    int best = -1, best_d = 1 << 30;
-    for (int v : (*poses_)[s.hypothesis].voxel_list) {
-      if (s.seen.test(v) || confirmed_object_.test(v)) continue;
-      const Cell3 c = g.cell3(v);
-      const int d = std::max(std::abs(c.x - a.x), std::abs(c.y - a.y));
-      if (d < best_d) {
-        best_d = d;
-        best = v;
-      }
-    }
-    if (best >= 0 && best_d > 2) {
-      const Cell3 t = g.cell3(best);
-      const int dx = t.x - a.x, dy = t.y - a.y;
-      const int act = std::abs(dx) >= std::abs(dy) ? (dx > 0 ? kEast : kWest)
-                                                   : (dy > 0 ? kNorth : kSouth);
-      if (neighbour_[s.agent * 4 + act] >= 0) return act;
+int TowardsUnseenVoxelRollout::operator()(const PoseModel& m, const PoseState& s) const {
+  const GridSpec& g = m.grid();
+  const Cell2 a = g.cell2(s.agent);
+  int best = -1, best_d = 1 << 30;
+  for (int v : m.poses()[s.hypothesis].voxel_list) {
+    if (s.seen.test(v) || m.confirmed().test(v)) continue;
+    const Cell3 c = g.cell3(v);
+    const int d = std::max(std::abs(c.x - a.x), std::abs(c.y - a.y));
+    if (d < best_d) {
+      best_d = d;
+      best = v;
     }
   }
-  return legal[rng.uniformInt(n)];
+  if (best < 0 || best_d <= 2) return -1;
+  const Cell3 t = g.cell3(best);
+  return m.moves().towards(g, s.agent, g.index(Cell2{t.x, t.y}));
 }
 
-double PoseModel::mismatchLogRatio(int missed_object, int false_object) const {
-  double lr = 0.0;
-  if (missed_object) lr += missed_object * log_miss_;
-  if (false_object) lr += false_object * log_false_;
-  return lr;
+int PoseModel::rolloutAction(const State& s, Rng& rng) const {
+  int legal[kNumMoves];
+  const int n = moves_.legalActions(s.agent, legal);
+  if (n == 0) return -1;
+  int act = -1;
+  if (!std::holds_alternative<RandomPoseRollout>(rollout_) &&
+      rng.bernoulli(options_.rollout_greedy_probability))
+    act = std::visit([&](const auto& policy) { return policy(*this, s); }, rollout_);
+  return act >= 0 ? act : legal[rng.uniformInt(n)];
 }
 
 namespace {
@@ -199,14 +201,14 @@ void observationMasks(const PoseObservation& o, int num_voxels, VoxelMask* seen,
 
 double PoseModel::observationLogLikelihood(const State& s, int action, const Observation& o) const {
   int agent = s.agent;
-  if (action >= 0 && neighbour_[agent * 4 + action] >= 0) agent = neighbour_[agent * 4 + action];
+  if (action >= 0 && moves_.isLegal(agent, action)) agent = moves_.next(agent, action);
   VoxelMask seen, object;
   observationMasks(o, options_.grid.numVoxels(), &seen, &object);
   // Soft equality: only core (object) voxels are compared, on the voxels both views share.
   // An object voxel the hypothesis shows empty, or hides, is a false object voxel.
   const View& v = view(agent, s.hypothesis);
   const VoxelMask predicted = v.object & seen;
-  return mismatchLogRatio(andNot(predicted, object).count(), andNot(object, predicted).count());
+  return log_ratios_.mismatch(andNot(predicted, object).count(), andNot(object, predicted).count());
 }
 
 uint64_t PoseModel::observationKey(const Observation& o) const {
@@ -218,31 +220,15 @@ uint64_t PoseModel::observationKey(const Observation& o) const {
 void PoseModel::commit(int action, const Observation& o) {
   VoxelMask seen, object;
   observationMasks(o, options_.grid.numVoxels(), &seen, &object);  // validates
-  if (action >= 0 && neighbour_[agent_ * 4 + action] >= 0) agent_ = neighbour_[agent_ * 4 + action];
+  if (action >= 0 && moves_.isLegal(agent_, action)) agent_ = moves_.next(agent_, action);
   for (size_t i = 0; i < o.voxels.size(); ++i) {
     const int v = o.voxels[i];
     const CellValue value = o.values[i];
     if (value == CellValue::kCandidate) continue;
     map_[v] = value;
     known_.set(v);
-    if (value == CellValue::kObject) {
-      ++n_object_[v];
-      ++total_object_reports_;
-      if (++object_streak_[v] >= options_.terminal_confirmations) confirmed_object_.set(v);
-    } else {
-      ++n_nonobject_[v];
-      confirmed_object_.reset(v);
-      prior_object_.reset(v);
-      object_streak_[v] = 0;
-    }
+    if (!evidence_.report(v, value)) prior_object_.reset(v);
   }
-}
-
-PoseModel::State PoseModel::rebase(const State& s) const {
-  State r;
-  r.hypothesis = s.hypothesis;
-  r.agent = agent_;
-  return r;
 }
 
 void PoseModel::setPrior(std::vector<double> log_prior) {
@@ -253,36 +239,17 @@ void PoseModel::setPrior(std::vector<double> log_prior) {
 
 std::vector<double> PoseModel::hypothesisLogLikelihoods() const {
   std::vector<double> ll(poses_->size());
-  for (int h = 0; h < poses_->size(); ++h) {
-    int object_inside = 0, nonobject_inside = 0;
-    for (int v : (*poses_)[h].voxel_list) {
-      object_inside += n_object_[v];
-      nonobject_inside += n_nonobject_[v];
-    }
-    ll[h] = log_prior_[h] + mismatchLogRatio(nonobject_inside, total_object_reports_ - object_inside);
-  }
+  for (int h = 0; h < poses_->size(); ++h)
+    ll[h] = log_prior_[h] + evidence_.logLikelihood((*poses_)[h].voxel_list, log_ratios_);
   return ll;
 }
 
-void PoseModel::sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const {
-  pomcp::sampleHypotheses(hypothesisLogLikelihoods(), n, rng, [&](int h) {
-    State s;
-    s.hypothesis = h;
-    s.agent = agent_;
-    out->push_back(s);
-  });
-}
-
-PoseModel::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) const {
-  BeliefSummary out;
-  const auto g = pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].voxels.hash(); });
-  out.top_hypothesis = g.top_hypothesis;
-  out.top_share = g.top_share;
-  out.distinct_voxel_sets = g.distinct;
-  out.entropy_bits = g.entropy_bits;
+pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) const {
+  pomcp::BeliefSummary out =
+      pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].voxels.hash(); });
   if (out.top_hypothesis < 0) return out;
   out.terminal = out.top_share + 1e-12 >= options_.terminal_belief_share &&
-                 (*poses_)[out.top_hypothesis].voxels.subsetOf(confirmed_object_);
+                 (*poses_)[out.top_hypothesis].voxels.subsetOf(evidence_.confirmed());
   return out;
 }
 

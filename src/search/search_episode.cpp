@@ -10,66 +10,55 @@ std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid) {
   return out;
 }
 
-SearchResult runSearchEpisode(
-    const SearchOptions& options, const ObjectLibrary& lib, const Scene& scene,
-    SearchWorld* world, uint64_t seed, const std::function<void(const SearchStepRecord&)>& on_step,
-    const std::function<void(const SearchModel&, const pomcp::Belief<SearchState>&)>& on_end) {
+SearchEpisode::SearchEpisode(const SearchOptions& options, const Shape& target, Cell2 start,
+                             const std::vector<Cell2>& obstacles, uint64_t seed,
+                             bool plan_actions) {
+  pomcp::PlannerOptions planner = options.planner;
+  planner.seed = seed;
+  poses_ = std::make_unique<PoseSpace>(target, options.placement, options.grid, obstacles);
+  model_ = std::make_unique<SearchModel>(options, poses_.get(), start, obstacles);
+  episode_ = std::make_unique<pomcp::Episode<SearchModel>>(model_.get(), planner, options.max_steps,
+                                                           plan_actions);
+  episode_->startFromPrior();
+}
+
+std::vector<Cell2> SearchEpisode::estimatedCells() const {
+  const int top = episode_->summary().top_hypothesis;
+  if (top < 0) return {};
+  return maskCells((*poses_)[top].footprint, model_->grid());
+}
+
+PlacedObject SearchEpisode::estimatedPose() const {
+  const int top = episode_->summary().top_hypothesis;
+  return top < 0 ? PlacedObject{} : (*poses_)[top].pose;
+}
+
+SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
+                              const Scene& scene, SearchWorld* world, uint64_t seed,
+                              const std::function<void(const pomcp::StepRecord&)>& on_step,
+                              const std::function<void(const SearchEpisode&)>& on_end) {
   SearchOptions opt = options;
   opt.grid = scene.grid;
-  opt.planner.seed = seed;
-  const Shape& shape = lib.get(scene.target.object);
-  const PoseSpace poses(shape, opt.placement, opt.grid, scene.obstacles);
-  SearchModel model(opt, &poses, world->agentCell(), scene.obstacles);
-  SearchPlanner planner(&model, opt.planner);
-  planner.initialiseBelief();
+  SearchEpisode search(opt, lib.get(scene.target.object), world->agentCell(), scene.obstacles,
+                       seed);
+  if (on_step) search.episode().setOnStep(on_step);
+  pomcp::runEpisode(search.episode(), *world);
 
+  const auto& e = search.episode();
   SearchResult result;
+  result.stop = e.stopReason();
   result.truth = scene.target.footprint(lib);
-
-  auto record = [&](int step, int action, const pomcp::UpdateStats& u, double ms, int sims) {
-    const auto sum = model.summarise(planner.belief());
-    if (on_step) {
-      SearchStepRecord r;
-      r.step = step;
-      r.action = action;
-      r.agent = model.agentCell();
-      r.consistent = u.consistent;
-      r.reinvigorated = u.reinvigorated;
-      r.rebuilt = u.rebuilt;
-      r.distinct_footprints = sum.distinct_footprints;
-      r.top_share = sum.top_share;
-      r.entropy_bits = sum.entropy_bits;
-      r.planning_ms = ms;
-      r.simulations = sims;
-      on_step(r);
-    }
-    return sum;
-  };
-
-  auto summary = record(0, -1, planner.update(-1, world->observe(opt.observation)), 0.0, 0);
-  while (!summary.terminal && result.steps < opt.max_steps) {
-    const int action = planner.plan();
-    const auto& ps = planner.lastPlanStats();
-    result.planning_ms.push_back(ps.elapsed_ms);
-    std::string error;
-    if (!world->move(action, &error)) {
-      result.error = error;
-      break;
-    }
-    ++result.steps;
-    const auto u = planner.update(action, world->observe(opt.observation));
-    summary = record(result.steps, action, u, ps.elapsed_ms, ps.simulations);
-  }
-  result.terminal = summary.terminal;
-  if (summary.top_hypothesis >= 0) {
-    result.estimate = maskCells(summary.top_footprint, opt.grid);
-    result.estimated_pose = poses[summary.top_hypothesis].pose;
-  }
+  result.steps = e.steps();
+  result.planning_ms = e.planningMs();
+  result.terminal = e.stopReason() == pomcp::StopReason::kTerminal;
+  result.estimate = search.estimatedCells();
+  result.estimated_pose = search.estimatedPose();
   for (const Cell2& c : result.truth)
-    result.truth_cells_seen += model.map().at(c) == CellValue::kObject;
-  result.final_top_share = summary.top_share;
+    result.truth_cells_seen += search.model().map().at(c) == CellValue::kObject;
+  result.final_top_share = e.summary().top_share;
   result.success = result.terminal && result.estimate == result.truth;
-  if (on_end) on_end(model, planner.belief());
+  if (e.stopReason() == pomcp::StopReason::kMoveFailed) result.error = e.stopMessage();
+  if (on_end) on_end(search);
   return result;
 }
 

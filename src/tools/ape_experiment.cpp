@@ -1,6 +1,7 @@
-// ape_experiment: headless episodes of the hierarchy (SPEC §6). No ROS master needed.
+// ape_experiment: headless episodes of the hierarchy, through the same episode, model,
+// perception and simulator code as the nodes. No ROS master needed.
 //
-//   ape_experiment --objects config/objects.yaml --episodes 100 --observation binary
+//   ape_experiment --episodes 100 --observation binary
 //
 // One CSV row per episode (--csv), progress on stderr, and the JSON summary as the last line
 // of stdout.
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "experiment.h"
 
@@ -27,57 +29,52 @@ std::string cellsToString(const std::vector<ape::Cell2>& cells) {
 int main(int argc, char** argv) {
   CLI::App app{"Headless episodes of hierarchical active pose estimation (Hellwig et al.)"};
   ape::ExperimentConfig cfg;
-  std::string config_file, objects_file = APE_DEFAULT_OBJECTS, csv_file, observation = "grid",
-              placement = "flat", shard = "0/1", perception_file = APE_DEFAULT_PERCEPTION;
+  std::string config_file, objects_file = APE_DEFAULT_OBJECTS, csv_file, shard = "0/1";
   cfg.urdf_path = APE_DEFAULT_URDF;
-  int n_sim = -1, particles = -1;
-  double time_budget_ms = -1;
+  std::optional<uint64_t> seed;
+  ape::ConfigOverrides over;
   app.add_option("--world", cfg.world,
                  "grid (truth with flipped cells) | bullet (simulator + perception)")
       ->capture_default_str();
   app.add_option("--urdf", cfg.urdf_path, "bullet world: the Panda URDF")->capture_default_str();
-  app.add_option("--perception", perception_file, "bullet world: perception options YAML")
-      ->capture_default_str();
   app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
-  app.add_option("--observation", observation, "grid | binary")->capture_default_str();
+  app.add_option("--observation", over.observation, "grid | binary (default: the config's)");
   app.add_option("--objects", objects_file, "object library YAML")->capture_default_str();
   app.add_option("--object", cfg.objects, "object name (repeatable; default: every object)");
-  app.add_option("--placement", placement, "flat | upright | any")->capture_default_str();
+  app.add_option("--placement", over.search_placement,
+                 "flat | upright | any: the search's hypotheses and the random targets "
+                 "(default: the config's)");
   app.add_option("--scene", cfg.scene_file, "scene YAML instead of random scenes");
   app.add_option("--distractors", cfg.distractors, "random distractor objects per scene")
       ->capture_default_str();
-  app.add_option("--n-sim", n_sim, "simulations per planning step (default: config)");
-  app.add_option("--particles", particles, "particles K (default: config)");
-  app.add_option("--time-budget-ms", time_budget_ms, "plan for this long instead of N_sim");
+  app.add_option("--n-sim", over.num_simulations,
+                 "simulations per planning step, both phases "
+                 "(default: the config's)");
+  app.add_option("--particles", over.num_particles, "particles K, both phases (default: config)");
+  app.add_option("--time-budget-ms", over.time_budget_ms, "plan for this long instead of N_sim");
   app.add_option("--episodes", cfg.episodes, "episodes per object")->capture_default_str();
-  app.add_option("--seed", cfg.seed, "master seed; episodes derive theirs from it")
-      ->capture_default_str();
+  app.add_option("--seed", seed,
+                 "master seed; episodes derive theirs from it (default: the "
+                 "config's search.planner.seed)");
   app.add_option("--shard", shard, "i/n: run the i-th of n disjoint parts")->capture_default_str();
   app.add_option("--csv", csv_file, "write one row per episode here");
-  app.add_option("--config", config_file, "search options YAML (config/search.yaml)");
+  app.add_option("--config", config_file,
+                 "configuration YAML (search, pose, perception; default: the compiled-in "
+                 "defaults, which are config/ape.yaml)");
   app.add_flag("--verbose,-v", cfg.verbose, "print every step of every episode");
-  std::string pose_prior = "handoff", pose_placement = "any";
+  std::string pose_prior = "handoff";
   app.add_option("--pose-prior", pose_prior, "handoff | uniform: the pose phase's prior")
       ->capture_default_str();
-  app.add_option("--pose-placement", pose_placement, "flat | upright | any: 3D hypotheses")
-      ->capture_default_str();
+  app.add_option("--pose-placement", over.pose_placement,
+                 "flat | upright | any: the pose phase's hypotheses (default: the config's)");
   CLI11_PARSE(app, argc, argv);
 
   const auto t0 = std::chrono::steady_clock::now();
   try {
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);
-    cfg.search = config_file.empty() ? ape::SearchOptions{}
-                                     : ape::loadSearchOptionsFile(config_file);
-    if (config_file.empty()) cfg.search.camera = ape::referenceCamera(cfg.search.grid);
-    cfg.search.observation = ape::observationKindFromString(observation);
-    cfg.search.placement = ape::placementSetFromString(placement);
-    if (n_sim > 0) cfg.search.planner.num_simulations = n_sim;
-    if (particles > 0) cfg.search.planner.num_particles = particles;
-    if (time_budget_ms > 0) cfg.search.planner.time_budget_ms = time_budget_ms;
-    cfg.pose = ape::poseOptionsFrom(cfg.search);
-    if (cfg.world == "bullet")
-      cfg.perception = ape::perception::loadPerceptionOptionsFile(perception_file);
-    cfg.pose.placement = ape::placementSetFromString(pose_placement);
+    if (!config_file.empty()) cfg.config = ape::loadConfigurationFile(config_file);
+    over.applyTo(&cfg.config, "--");
+    cfg.seed = seed ? *seed : cfg.config.search.planner.seed;
     if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
     else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;
     else throw std::invalid_argument("--pose-prior: '" + pose_prior + "' (handoff, uniform)");
@@ -90,23 +87,25 @@ int main(int argc, char** argv) {
       if (!csv) throw std::runtime_error("--csv: cannot write '" + csv_file + "'");
       ape::writeCsvHeader(csv);
     }
-    auto on_step = [&](const ape::EpisodeRecord& r, const ape::SearchStepRecord& s) {
+    auto on_step = [&](const ape::EpisodeRecord& r, const ape::pomcp::StepRecord& s) {
       if (!cfg.verbose) return;
       std::fprintf(stderr,
                    "[%s #%d] step %3d %-5s agent (%2d,%2d)  particles kept %3d (+%d fresh%s)  "
                    "footprints %3d  top %.2f  entropy %.2f bit  plan %.2f ms\n",
                    r.object.c_str(), r.index, s.step, ape::actionName(s.action), s.agent.x,
-                   s.agent.y, s.consistent, s.reinvigorated, s.rebuilt ? ", rebuilt" : "",
-                   s.distinct_footprints, s.top_share, s.entropy_bits, s.planning_ms);
+                   s.agent.y, s.update.consistent, s.update.reinvigorated,
+                   s.update.rebuilt ? ", rebuilt" : "", s.belief.distinct, s.belief.top_share,
+                   s.belief.entropy_bits, s.planning_ms);
     };
-    auto on_pose_step = [&](const ape::EpisodeRecord& r, const ape::PoseStepRecord& s) {
+    auto on_pose_step = [&](const ape::EpisodeRecord& r, const ape::pomcp::StepRecord& s) {
       if (!cfg.verbose) return;
       std::fprintf(stderr,
                    "[%s #%d] pose %3d %-5s agent (%2d,%2d)  particles kept %3d (+%d fresh%s)  "
                    "voxel sets %3d  top %.2f  entropy %.2f bit  plan %.2f ms\n",
                    r.object.c_str(), r.index, s.step, ape::actionName(s.action), s.agent.x,
-                   s.agent.y, s.consistent, s.reinvigorated, s.rebuilt ? ", rebuilt" : "",
-                   s.distinct_voxel_sets, s.top_share, s.entropy_bits, s.planning_ms);
+                   s.agent.y, s.update.consistent, s.update.reinvigorated,
+                   s.update.rebuilt ? ", rebuilt" : "", s.belief.distinct, s.belief.top_share,
+                   s.belief.entropy_bits, s.planning_ms);
     };
     auto on_episode = [&](const ape::EpisodeRecord& r) {
       if (csv) ape::writeCsvRow(csv, cfg, r);

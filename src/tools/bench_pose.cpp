@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/pose/pose_episode.h"
 
 namespace ape {
@@ -12,7 +13,7 @@ namespace {
 struct PoseFixture {
   ObjectLibrary lib = ObjectLibrary::loadString(
       "objects:\n  - {name: L, glyph: ['#.', '#.', '##']}\n");
-  PoseOptions options;
+  PoseOptions options = Configuration{}.pose;  // the shipped configuration
   Scene scene;
   std::unique_ptr<PoseSpace3D> poses;
   std::unique_ptr<PoseModel> model;
@@ -21,7 +22,6 @@ struct PoseFixture {
 
   explicit PoseFixture(PosePrior prior) {
     scene.target = PlacedObject{"L", 5, Cell2{9, 8}};  // upright: which way the foot points?
-    options.planner.discount = 0.90;
     poses = std::make_unique<PoseSpace3D>(lib.get("L"), options.placement, options.grid,
                                           scene.obstacles);
     const Cell2 start{11, 9};

@@ -4,7 +4,9 @@
 
 #include <memory>
 
+#include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/search/search_episode.h"
 
 namespace ape {
@@ -17,7 +19,7 @@ ObjectLibrary letterL() {
 // A mid-episode situation: a few steps of a real episode have been taken.
 struct Fixture {
   ObjectLibrary lib = letterL();
-  SearchOptions options;
+  SearchOptions options = Configuration{}.search;  // the shipped configuration
   Scene scene;
   std::unique_ptr<PoseSpace> poses;
   std::unique_ptr<SearchModel> model;
@@ -35,13 +37,13 @@ struct Fixture {
     planner = std::make_unique<SearchPlanner>(model.get(), options.planner);
     world = std::make_unique<GridWorld>(scene, lib, options, 7);
     planner->initialiseBelief();
-    planner->update(-1, world->observe(kind));
+    planner->update(-1, world->observe());
     for (int i = 0; i < 3; ++i) advance();
   }
   void advance() {
     const int a = planner->plan();
     world->move(a, nullptr);
-    planner->update(a, world->observe(options.observation));
+    planner->update(a, world->observe());
   }
 };
 
@@ -71,7 +73,7 @@ BENCHMARK(BM_SearchPlanningStepBinary)->Unit(benchmark::kMicrosecond);
 
 void BM_SearchBeliefUpdate(benchmark::State& state) {
   Fixture f(200, 200);
-  const SearchObservation o = f.world->observe(ObservationKind::kGrid);
+  const SearchObservation o = f.world->observe();
   for (auto _ : state) {
     state.PauseTiming();
     SearchModel model = *f.model;  // each update starts from the same context

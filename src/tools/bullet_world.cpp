@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/sim/scene_world.h"
 
 namespace ape {
@@ -33,18 +34,8 @@ BulletEpisodeSim::BulletEpisodeSim(const std::string& urdf_path, const Scene& sc
 }
 
 bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::string* error) {
-  const Cell2 from = simCell(*sim);
-  if (action < 0 || action >= kNumMoves) {
-    if (error) *error = "unknown action " + std::to_string(action);
-    return false;
-  }
-  const Cell2 to = moveCell(from, action);
-  if (!grid.contains(to)) {
-    if (error)
-      *error = std::string(actionName(action)) + " from (" + std::to_string(from.x) + ", " +
-               std::to_string(from.y) + ") leaves the grid";
-    return false;
-  }
+  Cell2 to;
+  if (!gridMove(grid, simCell(*sim), action, &to, error)) return false;
   const sim::MoveResult r = sim->moveToCell(to.x, to.y);
   if (!r.success) {
     if (error) *error = std::string(actionName(action)) + " refused by the simulator: " + r.message;
@@ -54,8 +45,9 @@ bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::stri
 }
 
 BulletSearchWorld::BulletSearchWorld(BulletEpisodeSim* episode,
-                                     const perception::PerceptionOptions& perception_options)
-    : episode_(episode), perception_(perception_options) {
+                                     const perception::PerceptionOptions& perception_options,
+                                     ObservationKind kind)
+    : episode_(episode), perception_(perception_options), kind_(kind) {
   if (!episode_) throw std::invalid_argument("BulletSearchWorld: no simulator");
 }
 
@@ -65,10 +57,10 @@ bool BulletSearchWorld::move(int action, std::string* error) {
   return bulletMove(&episode_->sim, episode_->grid, action, error);
 }
 
-SearchObservation BulletSearchWorld::observe(ObservationKind kind) {
+SearchObservation BulletSearchWorld::observe() {
   const sim::RgbdFrame f = episode_->sim.render();
   return perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
-                                     episode_->grid, perception_, kind);
+                                     episode_->grid, perception_, kind_);
 }
 
 BulletPoseWorld::BulletPoseWorld(BulletEpisodeSim* episode,
@@ -89,22 +81,6 @@ PoseObservation BulletPoseWorld::observe() {
   const auto pts = perception::targetPoints(cloud, f.camera_pose, perception_.colours);
   target_points_.insert(target_points_.end(), pts.begin(), pts.end());
   return perception::voxelObservation(cloud, f.camera_pose, f.K, episode_->grid, perception_);
-}
-
-RefinedPose refineEstimate(const PlacedObject& estimate, const PlacedObject& truth,
-                           const ObjectLibrary& lib, double cell_size_m,
-                           const std::vector<Eigen::Vector3d>& observed_target_points,
-                           const perception::IcpOptions& icp) {
-  RefinedPose out;
-  const Eigen::Isometry3d discrete = perception::objectPose(estimate, lib, cell_size_m);
-  const auto model =
-      perception::modelCloud(estimate.voxels(lib), cell_size_m, icp.model_samples_per_edge);
-  out.icp = perception::refineByIcp(
-      perception::downsample(observed_target_points, icp.downsample_leaf_m), model,
-      icp.max_iterations, icp.max_correspondence_m);
-  out.pose = out.icp.correction * discrete;
-  out.error = perception::poseError(out.pose, truth, lib, cell_size_m);
-  return out;
 }
 
 }  // namespace ape

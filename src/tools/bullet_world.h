@@ -34,17 +34,18 @@ bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::stri
 
 class BulletSearchWorld : public SearchWorld {
  public:
-  // `episode` must outlive the world.
+  // `episode` must outlive the world; observations of `kind`.
   BulletSearchWorld(BulletEpisodeSim* episode,
-                    const perception::PerceptionOptions& perception_options);
+                    const perception::PerceptionOptions& perception_options, ObservationKind kind);
   Cell2 agentCell() const override;
   bool move(int action, std::string* error) override;
   // Renders from the current cell; the grid observation or the binary bit of the RGB image.
-  SearchObservation observe(ObservationKind kind) override;
+  SearchObservation observe() override;
 
  private:
   BulletEpisodeSim* episode_;
   perception::PerceptionOptions perception_;
+  ObservationKind kind_;
 };
 
 class BulletPoseWorld : public PoseWorld {
@@ -64,17 +65,5 @@ class BulletPoseWorld : public PoseWorld {
   perception::PerceptionOptions perception_;
   std::vector<Eigen::Vector3d> target_points_;
 };
-
-// The ICP-refined pose of a discrete estimate: the model cloud of the estimated voxels onto the
-// observed target points, and the refined pose's error against the truth.
-struct RefinedPose {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // object frame in the table frame
-  perception::IcpResult icp;
-  perception::PoseError error;
-};
-RefinedPose refineEstimate(const PlacedObject& estimate, const PlacedObject& truth,
-                           const ObjectLibrary& lib, double cell_size_m,
-                           const std::vector<Eigen::Vector3d>& observed_target_points,
-                           const perception::IcpOptions& icp);
 
 }  // namespace ape

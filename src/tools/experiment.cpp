@@ -16,37 +16,31 @@ namespace ape {
 void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
   if (cfg.world != "grid" && cfg.world != "bullet")
     throw std::invalid_argument("--world: '" + cfg.world + "' (grid, bullet)");
-  if (cfg.world == "bullet") {
-    if (cfg.urdf_path.empty()) throw std::invalid_argument("--urdf: needed by the bullet world");
-    try {
-      cfg.perception.validate();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--perception: ") + e.what());
-    }
-    if (cfg.perception.visibility.min_face_area_px != cfg.pose.visibility.min_face_area_px)
-      throw std::invalid_argument(
-          "--perception: voxels.min_face_area_px (" +
-          std::to_string(cfg.perception.visibility.min_face_area_px) +
-          ") must equal the pose model's (" +
-          std::to_string(cfg.pose.visibility.min_face_area_px) + ")");
-  }
+  if (cfg.world == "bullet" && cfg.urdf_path.empty())
+    throw std::invalid_argument("--urdf: needed by the bullet world");
   if (cfg.phase != "search" && cfg.phase != "search+pose")
     throw std::invalid_argument("--phase: '" + cfg.phase + "' (search, search+pose)");
-  cfg.pose.validate();
+  try {
+    cfg.config.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--config: ") + e.what());
+  }
   for (const auto& o : cfg.objects) lib.get(o);
   if (cfg.episodes < 1) throw std::invalid_argument("--episodes: must be >= 1");
   if (cfg.distractors < 0) throw std::invalid_argument("--distractors: must be >= 0");
   if (cfg.shard_count < 1 || cfg.shard_index < 0 || cfg.shard_index >= cfg.shard_count)
     throw std::invalid_argument("--shard: expected i/n with 0 <= i < n");
-  cfg.search.validate();
 }
 
 std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
-    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step,
-    const std::function<void(const EpisodeRecord&, const PoseStepRecord&)>& on_pose_step) {
+    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_step,
+    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_pose_step) {
   validate(cfg, lib);
+  const SearchOptions& search = cfg.config.search;
+  const PoseOptions& pose = cfg.config.pose;
+  const perception::PerceptionOptions& perception = cfg.config.perception;
   std::vector<std::string> objects = cfg.objects.empty() ? lib.names() : cfg.objects;
   Scene fixed;
   if (!cfg.scene_file.empty()) {
@@ -66,9 +60,9 @@ std::vector<EpisodeRecord> runExperiment(
         r.scene = fixed;
       } else {
         RandomSceneSpec spec;
-        spec.grid = cfg.search.grid;
+        spec.grid = search.grid;
         spec.object = object;
-        spec.placement = cfg.search.placement;
+        spec.placement = search.placement;
         Rng pick(Rng::derive(r.seed, 3));
         const auto names = lib.names();
         for (int d = 0; d < cfg.distractors; ++d)
@@ -81,43 +75,44 @@ std::vector<EpisodeRecord> runExperiment(
       std::unique_ptr<BulletEpisodeSim> bullet;
       std::unique_ptr<SearchWorld> world;
       if (cfg.world == "bullet") {
-        bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, r.scene, lib, cfg.search.camera,
+        bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, r.scene, lib, search.camera,
                                                     Rng::derive(r.seed, 2));
-        world = std::make_unique<BulletSearchWorld>(bullet.get(), cfg.perception);
+        world = std::make_unique<BulletSearchWorld>(bullet.get(), perception, search.observation);
       } else {
-        world = std::make_unique<GridWorld>(r.scene, lib, cfg.search, Rng::derive(r.seed, 2));
+        world = std::make_unique<GridWorld>(r.scene, lib, search, Rng::derive(r.seed, 2));
       }
-      std::function<void(const SearchStepRecord&)> step_cb;
-      if (on_step) step_cb = [&](const SearchStepRecord& s) { on_step(r, s); };
+      std::function<void(const pomcp::StepRecord&)> step_cb;
+      if (on_step) step_cb = [&](const pomcp::StepRecord& s) { on_step(r, s); };
       BeliefHandOff handoff;
-      r.search = runSearchEpisode(
-          cfg.search, lib, r.scene, world.get(), Rng::derive(r.seed, 1), step_cb,
-          [&](const SearchModel& m, const pomcp::Belief<SearchState>& b) {
-            if (cfg.withPose()) handoff = makeHandOff(m, b);
-          });
+      r.search = runSearchEpisode(search, lib, r.scene, world.get(), Rng::derive(r.seed, 1),
+                                  step_cb, [&](const SearchEpisode& e) {
+                                    if (cfg.withPose()) handoff = makeHandOff(e);
+                                  });
       if (cfg.withPose() && r.search.terminal) {
         std::unique_ptr<PoseWorld> pose_world;
         BulletPoseWorld* bullet_pose = nullptr;
         if (bullet) {
-          auto w = std::make_unique<BulletPoseWorld>(bullet.get(), cfg.perception);
+          auto w = std::make_unique<BulletPoseWorld>(bullet.get(), perception);
           bullet_pose = w.get();
           pose_world = std::move(w);
         } else {
-          pose_world = std::make_unique<PoseGridWorld>(r.scene, lib, cfg.pose, world->agentCell(),
+          pose_world = std::make_unique<PoseGridWorld>(r.scene, lib, pose, world->agentCell(),
                                                        Rng::derive(r.seed, 4));
         }
-        std::function<void(const PoseStepRecord&)> pose_cb;
-        if (on_pose_step) pose_cb = [&](const PoseStepRecord& s) { on_pose_step(r, s); };
-        r.pose = runPoseEpisode(cfg.pose, lib, r.scene, pose_world.get(), handoff, cfg.pose_prior,
+        std::function<void(const pomcp::StepRecord&)> pose_cb;
+        if (on_pose_step) pose_cb = [&](const pomcp::StepRecord& s) { on_pose_step(r, s); };
+        r.pose = runPoseEpisode(pose, lib, r.scene, pose_world.get(), handoff, cfg.pose_prior,
                                 Rng::derive(r.seed, 5), pose_cb);
         r.pose_ran = true;
         if (bullet_pose && !r.pose.estimated_voxels.empty()) {
-          const RefinedPose refined =
-              refineEstimate(r.pose.estimate, r.scene.target, lib, r.scene.grid.cell_size_m,
-                             bullet_pose->targetPoints(), cfg.perception.icp);
+          const double cell = r.scene.grid.cell_size_m;
+          const perception::RefinedPose refined = perception::refineEstimate(
+              r.pose.estimate, lib, cell, bullet_pose->targetPoints(), perception.icp);
+          const perception::PoseError error =
+              perception::poseError(refined.pose, r.scene.target, lib, cell);
           r.pose_refined = true;
-          r.pose_error_mm = 1e3 * refined.error.translation_m;
-          r.pose_error_deg = refined.error.rotation_rad * 180.0 / M_PI;
+          r.pose_error_mm = 1e3 * error.translation_m;
+          r.pose_error_deg = error.rotation_rad * 180.0 / M_PI;
         }
       }
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -197,17 +192,16 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
   const bool flat = t.orientation < 4;
   out << r.index << ',' << r.object << ',' << r.seed << ',' << (flat ? "flat" : "upright") << ','
       << t.orientation << ',' << t.anchor.x << ',' << t.anchor.y << ',' << cfg.world << ','
-      << cfg.phase << ',' << toString(cfg.search.observation) << ','
-      << cfg.search.planner.num_simulations << ',' << cfg.search.planner.num_particles << ','
-      << r.search.steps << ',' << r.search.terminal << ',' << r.search.success << ','
+      << cfg.phase << ',' << toString(cfg.config.search.observation) << ','
+      << cfg.config.search.planner.num_simulations << ',' << cfg.config.search.planner.num_particles
+      << ',' << r.search.steps << ',' << r.search.terminal << ',' << r.search.success << ','
       << r.search.estimated_pose.anchor.x << ',' << r.search.estimated_pose.anchor.y << ','
       << r.search.estimated_pose.orientation << ',' << r.search.truth_cells_seen << ','
-      << r.search.final_top_share << ',' << f.mean_planning_ms << ','
-      << f.p95_planning_ms << ',' << r.pose_ran << ','
-      << (cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform") << ',' << r.pose.steps
-      << ',' << r.pose.terminal << ',' << r.pose.success << ',' << r.pose.estimate.anchor.x << ','
-      << r.pose.estimate.anchor.y << ',' << r.pose.estimate.orientation << ','
-      << f.mean_pose_planning_ms << ',';
+      << r.search.final_top_share << ',' << f.mean_planning_ms << ',' << f.p95_planning_ms << ','
+      << r.pose_ran << ',' << (cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform") << ','
+      << r.pose.steps << ',' << r.pose.terminal << ',' << r.pose.success << ','
+      << r.pose.estimate.anchor.x << ',' << r.pose.estimate.anchor.y << ','
+      << r.pose.estimate.orientation << ',' << f.mean_pose_planning_ms << ',';
   if (r.pose_refined) out << r.pose_error_mm << ',' << r.pose_error_deg << ',';
   else out << ",,";  // empty: no refined pose (grid world, or no pose phase)
   out << r.wall_s << ',' << '"' << r.search.error
@@ -261,10 +255,10 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["per_object"] = po;
   j["world"] = cfg.world;
   j["phase"] = cfg.phase;
-  j["observation"] = toString(cfg.search.observation);
+  j["observation"] = toString(cfg.config.search.observation);
   if (cfg.withPose()) j["pose_prior"] = cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform";
-  j["n_sim"] = cfg.search.planner.num_simulations;
-  j["particles"] = cfg.search.planner.num_particles;
+  j["n_sim"] = cfg.config.search.planner.num_simulations;
+  j["particles"] = cfg.config.search.planner.num_particles;
   j["seed"] = cfg.seed;
   j["shard"] = std::to_string(cfg.shard_index) + "/" + std::to_string(cfg.shard_count);
   return j.dump();

@@ -1,4 +1,5 @@
-// The headless experiment of SPEC §6: episodes over objects and seeds, CSV rows, JSON summary.
+// The headless experiment: episodes over objects and seeds, CSV rows, a JSON summary
+// (README "ape_experiment" lists its options and outputs).
 #pragma once
 
 #include <cstdint>
@@ -7,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/core/object_library.h"
-#include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/pose/pose_episode.h"
 #include "active_pose_estimation/search/search_episode.h"
 
@@ -17,7 +18,6 @@ namespace ape {
 struct ExperimentConfig {
   std::string world = "grid";     // grid | bullet
   std::string urdf_path;          // bullet: the Panda URDF
-  perception::PerceptionOptions perception;  // bullet: image / cloud -> observations, ICP
   std::string phase = "search";   // search | search+pose
   std::vector<std::string> objects;  // in turn; empty = every object of the library
   std::string scene_file;         // instead of random scenes
@@ -27,8 +27,7 @@ struct ExperimentConfig {
   int shard_index = 0;
   int shard_count = 1;
   bool verbose = false;           // print every step
-  SearchOptions search;
-  PoseOptions pose;               // grid, camera, error and planner follow `search`
+  Configuration config;           // search, pose and perception (bullet world)
   PosePrior pose_prior = PosePrior::kHandOff;
   bool withPose() const { return phase == "search+pose"; }
 };
@@ -71,8 +70,8 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib);
 std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
-    const std::function<void(const EpisodeRecord&, const SearchStepRecord&)>& on_step = {},
-    const std::function<void(const EpisodeRecord&, const PoseStepRecord&)>& on_pose_step = {});
+    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_step = {},
+    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_pose_step = {});
 
 Figures summarise(const std::vector<const EpisodeRecord*>& records);
 

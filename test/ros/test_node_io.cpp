@@ -18,9 +18,9 @@
 
 #include "active_pose_estimation/BeliefArray.h"
 #include "active_pose_estimation/Move.h"
+#include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/nodes/belief_conversions.h"
 #include "active_pose_estimation/nodes/conversions.h"
-#include "active_pose_estimation/search/search_model.h"
 
 namespace {
 

@@ -20,6 +20,7 @@ Placement placementFromString(const std::string& s);
 // Which placements a pose space admits.
 enum class PlacementSet { kFlat, kUpright, kAny };
 PlacementSet placementSetFromString(const std::string& s);  // "flat", "upright", "any"
+const char* toString(PlacementSet p);
 
 // One orientation of an object: a placement and a yaw of k * 90 deg about the table's z.
 // Its cells are normalised so that the minimum x, y and z are 0.

@@ -3,6 +3,8 @@
 // silently replaced by the default or rounded. And what the estimator nodes share.
 #pragma once
 
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -12,7 +14,6 @@
 #include <tf2_ros/buffer.h>
 
 #include "active_pose_estimation/core/grid.h"
-#include "active_pose_estimation/pomcp/planner.h"
 
 namespace ape_nodes {
 
@@ -23,6 +24,20 @@ void readParam(const ros::NodeHandle& nh, const std::string& name, int* value);
 void readParam(const ros::NodeHandle& nh, const std::string& name, double* value);
 void readParam(const ros::NodeHandle& nh, const std::string& name, bool* value);
 void readParam(const ros::NodeHandle& nh, const std::string& name, std::string* value);
+/// The same into an optional: left empty when the parameter is not set.
+template <class T>
+void readOptionalParam(const ros::NodeHandle& nh, const std::string& name,
+                       std::optional<T>* value) {
+  if (!nh.hasParam(name)) return;
+  T v{};
+  readParam(nh, name, &v);
+  *value = v;
+}
+
+/// Throws std::invalid_argument "~name: unknown parameter (known: ...)" for a parameter in
+/// the node's private namespace that is not in `known` (e.g. a misspelt `_nsim:=5`, which
+/// would otherwise be silently ignored).
+void refuseUnknownParams(const ros::NodeHandle& private_nh, const std::set<std::string>& known);
 
 /// The package's source/share directory; throws std::runtime_error when it is not on
 /// ROS_PACKAGE_PATH.
@@ -32,29 +47,6 @@ std::string packageDirectory();
 /// opened. Throws std::invalid_argument "~param: cannot open 'path'".
 std::string resolveConfigPath(const std::string& param, const std::string& path,
                               const std::string& relative_default);
-
-/// The parameters both estimator nodes share (search_node, pose_estimation_node).
-struct PlannerNodeOptions {
-  std::string search_config;      ///< empty: <package>/config/search.yaml
-  std::string perception_config;  ///< empty: <package>/config/perception.yaml
-  std::string objects_path;       ///< ~objects; empty: <package>/config/objects.yaml
-  std::string placement = "any";  ///< pose hypotheses of the belief: flat | upright | any
-  int n_sim = 200;                ///< N_sim
-  int particles = 200;            ///< K
-  int seed = 1;                   ///< planner seed, >= 0
-  int max_steps = 0;              ///< real-step budget; 0: the options' own
-  std::string move_service = "sim/move";
-  std::string table_frame = "table";
-  double tf_timeout_s = 0.5;
-
-  /// Reads the shared private parameters over the defaults and resolves the package paths.
-  void loadShared(const ros::NodeHandle& private_nh);
-  /// Throws std::invalid_argument "~name: why".
-  void validateShared() const;
-  /// Puts ~n_sim, ~particles and ~seed into `planner`, and ~max_steps into *max_steps when
-  /// it is set (> 0).
-  void applyTo(ape::pomcp::PlannerOptions* planner, int* max_steps) const;
-};
 
 /// `source` in `target` at `stamp` (e.g. the camera pose in the table frame at an image's
 /// stamp), polling the buffer every 0.5 ms up to `timeout_s` (tf2's own wait polls coarser,

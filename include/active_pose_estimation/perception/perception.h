@@ -13,8 +13,8 @@
 
 #include "active_pose_estimation/core/camera.h"
 #include "active_pose_estimation/core/object_library.h"
-#include "active_pose_estimation/pose/pose_model.h"
-#include "active_pose_estimation/search/search_model.h"
+#include "active_pose_estimation/core/observation.h"
+#include "active_pose_estimation/core/scene.h"
 
 namespace ape {
 namespace perception {
@@ -34,12 +34,16 @@ PixelClass classifyPixel(uint8_t r, uint8_t g, uint8_t b, const ColourClasses& c
 // The classes of n packed rgb8 pixels (3 n bytes), as classifyPixel() gives them one by one.
 std::vector<PixelClass> classifyPixels(const uint8_t* rgb, size_t n, const ColourClasses& c);
 
-// ICP refinement of the final estimate (refineByIcp, bullet world of ape_experiment).
+// ICP refinement of the final estimate (refineEstimate()).
 struct IcpOptions {
   int max_iterations = 100;
   double max_correspondence_m = 0.01;  // pairs farther apart are ignored
   double downsample_leaf_m = 0.002;    // observed points are thinned to one per leaf cube
   int model_samples_per_edge = 20;     // modelCloud() density: samples^2 points per face
+  // A correction that moves the object's centroid farther, or turns it more, is discarded
+  // (the discrete pose is kept): ICP has then matched the wrong faces.
+  double max_correction_m = 0.01;
+  double max_correction_deg = 10.0;
 };
 
 struct PerceptionOptions {
@@ -56,12 +60,6 @@ struct PerceptionOptions {
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
-
-// Loads config/perception.yaml ("colours", "grid", "binary", "voxels", "icp" sections; every
-// key optional); throws ConfigError naming the field (also for a value validate() refuses).
-PerceptionOptions loadPerceptionOptionsFile(const std::string& path);
-PerceptionOptions loadPerceptionOptionsString(const std::string& yaml,
-                                              const std::string& origin = "<string>");
 
 struct RgbImageView {
   int width = 0;
@@ -128,6 +126,24 @@ struct IcpResult {
 IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
                       const std::vector<Eigen::Vector3d>& model, int max_iterations = 50,
                       double max_correspondence_m = 0.01);
+
+// The ICP-refined pose of a discrete estimate: the model cloud of the estimated voxels
+// (options.model_samples_per_edge) onto the observed target points (table frame, thinned to
+// options.downsample_leaf_m). The correction is used when ICP converged and it moves the
+// object's centroid by at most options.max_correction_m and turns it by at most
+// options.max_correction_deg; else the discrete pose is kept.
+struct RefinedPose {
+  Eigen::Isometry3d discrete = Eigen::Isometry3d::Identity();  // object frame in table
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();      // refined (or discrete)
+  IcpResult icp;
+  double shift_m = 0.0;       // how far the correction moves the centroid
+  double rotation_rad = 0.0;  // and turns the object
+  bool corrected = false;     // the ICP correction was used
+};
+RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& lib,
+                           double cell_size_m,
+                           const std::vector<Eigen::Vector3d>& observed_target_points,
+                           const IcpOptions& options);
 
 // One point per occupied leaf cube of edge leaf_m (their mean); non-finite points dropped.
 std::vector<Eigen::Vector3d> downsample(const std::vector<Eigen::Vector3d>& points, double leaf_m);

@@ -1,6 +1,8 @@
-// Helpers for models whose states carry an index into a discrete set of hypotheses (the
-// search's footprints, the pose estimation's voxel sets): drawing hypotheses from their
-// log-likelihoods, and grouping a belief by what the hypotheses predict.
+// The machinery that both of the package's models share: their states are an index into a
+// discrete set of hypotheses (the search's object poses, the pose estimation's voxel sets),
+// the agent's cell and what the simulation has seen so far. Here: that state, drawing
+// hypotheses from their log-likelihoods, rebasing a particle onto the real context, and
+// grouping a belief by what its hypotheses predict (the terminal test's input).
 #pragma once
 
 #include <algorithm>
@@ -15,6 +17,25 @@
 
 namespace ape {
 namespace pomcp {
+
+// A simulation state: the hypothesis, the agent's cell (linear index) and the cells or
+// voxels observed during this simulation beyond the real map.
+template <class Mask>
+struct HypothesisState {
+  int32_t hypothesis = 0;
+  int32_t agent = 0;
+  Mask seen;
+};
+
+// The particle `s` in a real context whose agent is at `agent`: the same hypothesis, nothing
+// seen beyond the real map yet.
+template <class State>
+State rebased(const State& s, int agent) {
+  State r;
+  r.hypothesis = s.hypothesis;
+  r.agent = agent;
+  return r;
+}
 
 // Calls emit(index) n times, index drawn with probability proportional to
 // exp(log_weights[index]). Weights are taken relative to the best one, so some hypothesis
@@ -38,18 +59,33 @@ void sampleHypotheses(const std::vector<double>& log_weights, int n, Rng& rng, E
   }
 }
 
-// A belief grouped by a key of its hypotheses (e.g. the hash of the cells they occupy).
-struct HypothesisGroups {
+// Appends n states at `agent` whose hypotheses are drawn from their log-likelihoods.
+template <class State>
+void sampleStates(const std::vector<double>& log_likelihoods, int agent, int n, Rng& rng,
+                  std::vector<State>* out) {
+  sampleHypotheses(log_likelihoods, n, rng, [&](int h) {
+    State s;
+    s.hypothesis = h;
+    s.agent = agent;
+    out->push_back(s);
+  });
+}
+
+// A belief grouped by what its hypotheses predict (e.g. the cells they occupy), and the real
+// terminal test on it. Both models' summarise() return this.
+struct BeliefSummary {
   int top_hypothesis = -1;  // a hypothesis of the heaviest group
   double top_share = 0.0;   // that group's weight
-  int distinct = 0;         // number of groups
+  int distinct = 0;         // number of groups (distinct footprints or voxel sets)
   double entropy_bits = 0.0;
+  bool terminal = false;  // the model's terminal rule holds: the phase may stop
 };
 
-// key_of(hypothesis index) -> uint64_t. States must have a `hypothesis` member.
+// Groups the belief by key_of(hypothesis index) -> uint64_t (terminal left false). States
+// must have a `hypothesis` member.
 template <class State, class KeyOf>
-HypothesisGroups groupBelief(const Belief<State>& belief, KeyOf&& key_of) {
-  HypothesisGroups out;
+BeliefSummary groupBelief(const Belief<State>& belief, KeyOf&& key_of) {
+  BeliefSummary out;
   std::unordered_map<uint64_t, std::pair<double, int>> groups;
   for (size_t i = 0; i < belief.particles.size(); ++i) {
     const int h = belief.particles[i].hypothesis;

@@ -1,7 +1,8 @@
 // A generic POMCP planner (Silver & Veness, "Monte-Carlo Planning in Large POMDPs", NIPS 2010)
 // with a weighted particle belief, as used by both halves of Hellwig et al.'s hierarchy.
 //
-// A Model supplies (see SearchModel for a complete example):
+// A Model supplies (checked at compile time, see pomcp::IsModel below; SearchModel and
+// PoseModel are the package's two, and test/test_planner_toy.cpp has a small one):
 //
 //   using State;                       // a simulation state; cheap to copy
 //   using Observation;                 // a real observation
@@ -10,8 +11,9 @@
 //   // The black-box generative model G(s, a) -> (s', o, r): writes s', returns o's key,
 //   // the reward and whether s' is terminal.
 //   StepResult step(const State& s, int action, State* next, Rng& rng) const;
-//   int rolloutAction(const State& s, Rng& rng) const;   // the rollout policy
-//   // Belief update against a real observation, all relative to the current real context:
+//   int rolloutAction(const State& s, Rng& rng) const;   // the rollout policy; -1: none legal
+//   // The model's real context: what the agent knows (the map, its cell, the evidence). The
+//   // belief update weighs particles relative to it and then advances it:
 //   double observationLogLikelihood(const State& s, int action, const Observation& o) const;
 //                                      // log P(o | s, a) - log P(o | perfect match): <= 0
 //   uint64_t observationKey(const Observation& o) const;  // the key step() would give o
@@ -32,6 +34,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "active_pose_estimation/core/rng.h"
@@ -98,6 +102,41 @@ struct UpdateStats {
   double best_log_ratio = 0.0;
 };
 
+// The Model requirements above as a compile-time check.
+template <class M, class = void>
+struct IsModel : std::false_type {};
+template <class M>
+struct IsModel<
+    M,
+    std::void_t<
+        typename M::State, typename M::Observation, decltype(M::kNumActions),
+        std::enable_if_t<std::is_same_v<decltype(std::declval<const M&>().isLegal(
+                                            std::declval<const typename M::State&>(), 0)),
+                                        bool>>,
+        std::enable_if_t<
+            std::is_same_v<decltype(std::declval<const M&>().step(
+                               std::declval<const typename M::State&>(), 0,
+                               std::declval<typename M::State*>(), std::declval<Rng&>())),
+                           StepResult>>,
+        std::enable_if_t<
+            std::is_same_v<decltype(std::declval<const M&>().rolloutAction(
+                               std::declval<const typename M::State&>(), std::declval<Rng&>())),
+                           int>>,
+        std::enable_if_t<std::is_same_v<decltype(std::declval<const M&>().observationLogLikelihood(
+                                            std::declval<const typename M::State&>(), 0,
+                                            std::declval<const typename M::Observation&>())),
+                                        double>>,
+        std::enable_if_t<std::is_same_v<decltype(std::declval<const M&>().observationKey(
+                                            std::declval<const typename M::Observation&>())),
+                                        uint64_t>>,
+        decltype(std::declval<M&>().commit(0, std::declval<const typename M::Observation&>())),
+        std::enable_if_t<std::is_same_v<decltype(std::declval<const M&>().rebase(
+                                            std::declval<const typename M::State&>())),
+                                        typename M::State>>,
+        decltype(std::declval<const M&>().sampleConsistentStates(
+            0, std::declval<Rng&>(), std::declval<std::vector<typename M::State>*>()))>>
+    : std::true_type {};
+
 template <class State>
 struct Belief {
   std::vector<State> particles;
@@ -106,6 +145,9 @@ struct Belief {
 
 template <class Model>
 class Planner {
+  static_assert(IsModel<Model>::value,
+                "pomcp::Planner<Model>: Model lacks a member of the Model interface (planner.h)");
+
  public:
   using State = typename Model::State;
   using Observation = typename Model::Observation;
@@ -141,6 +183,13 @@ class Planner {
     }
     normalise(&belief.weights);
     belief_ = std::move(belief);
+    resetTree();
+  }
+
+  // The real context's agent was moved by something other than a planned action (the model
+  // already knows where it is): every particle is rebased onto it and the tree is dropped.
+  void relocate() {
+    for (State& s : belief_.particles) s = model_->rebase(s);
     resetTree();
   }
 

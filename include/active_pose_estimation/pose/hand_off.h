@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "active_pose_estimation/pose/pose_model.h"
-#include "active_pose_estimation/search/search_model.h"
+#include "active_pose_estimation/search/search_episode.h"
 
 namespace ape {
 
@@ -27,6 +27,9 @@ struct BeliefHandOff {
 
 // The search's belief as a hand-off (serialisable).
 BeliefHandOff makeHandOff(const SearchModel& model, const pomcp::Belief<SearchState>& belief);
+inline BeliefHandOff makeHandOff(const SearchEpisode& search) {
+  return makeHandOff(search.model(), search.episode().planner().belief());
+}
 
 // The 3D belief: for each 2D particle, every pose of `poses` with the same footprint, with the
 // particle's weight shared equally; normalised. Particles whose footprint no 3D pose casts are

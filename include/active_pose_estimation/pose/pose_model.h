@@ -11,14 +11,20 @@
 
 #include <cstdint>
 #include <unordered_map>
+#include <variant>
 #include <vector>
 
 #include "active_pose_estimation/core/bit_mask.h"
 #include "active_pose_estimation/core/camera.h"
+#include "active_pose_estimation/core/cell_evidence.h"
+#include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/rng.h"
+#include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/pomcp/hypothesis_belief.h"
 #include "active_pose_estimation/pomcp/planner.h"
-#include "active_pose_estimation/search/search_model.h"
+#include "active_pose_estimation/search/search_options.h"
 
 namespace ape {
 
@@ -46,7 +52,7 @@ class PoseSpace3D {
   std::vector<PoseHypothesis3D> poses_;
 };
 
-// R_3D = P_action + P_re-observe + R_terminal + R_refinement (paper §IV-B, SPEC §1).
+// R_3D = P_action + P_re-observe + R_terminal + R_refinement (paper §IV-B).
 struct PoseRewards {
   double action = -1.0;
   double reobserve = -2.0;   // when a step sees no voxel it had not seen
@@ -55,6 +61,13 @@ struct PoseRewards {
 };
 
 struct PoseOptions {
+  PoseOptions() {  // config/ape.yaml explains these choices
+    planner.discount = 0.90;
+    planner.exploration_constant = 20.0;
+    planner.reinvigoration_fraction = 0.5;
+    planner.reinvigoration_log_ratio = -20.7;
+  }
+
   GridSpec grid;
   CameraSpec camera;
   VisibilityOptions visibility;
@@ -62,7 +75,7 @@ struct PoseOptions {
   PoseRewards rewards;
   ErrorModel error;  // per-voxel flips
   pomcp::PlannerOptions planner;
-  // Rollouts: random, or (any other policy, with rollout_greedy_probability) a move towards
+  // Rollouts: random, or towards_hypothesis (with rollout_greedy_probability): a move towards
   // the particle's nearest unseen voxel while it is more than two cells away, else random.
   RolloutPolicy rollout_policy = RolloutPolicy::kTowardsHypothesis;
   double rollout_greedy_probability = 1.0;
@@ -72,17 +85,18 @@ struct PoseOptions {
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
-// A real 3D observation: the voxels seen and their classes (object = a core cell).
-struct PoseObservation {
-  std::vector<int> voxels;
-  std::vector<CellValue> values;
-};
+using PoseState = pomcp::HypothesisState<VoxelMask>;
 
-struct PoseState {
-  int32_t hypothesis = 0;
-  int32_t agent = 0;
-  VoxelMask seen;  // voxels seen during this simulation
+class PoseModel;
+// The pose model's rollout policies (PoseOptions::rollout_policy), as the search's
+// (search/rollout_policies.h): a legal move, or -1 for a random one.
+struct RandomPoseRollout {
+  int operator()(const PoseModel&, const PoseState&) const { return -1; }
 };
+struct TowardsUnseenVoxelRollout {
+  int operator()(const PoseModel& m, const PoseState& s) const;
+};
+using PoseRollout = std::variant<RandomPoseRollout, TowardsUnseenVoxelRollout>;
 
 class PoseModel {
  public:
@@ -96,18 +110,28 @@ class PoseModel {
             const Grid2D& map2d = {});
 
   // ---- the Model interface of pomcp::Planner
-  bool isLegal(const State& s, int action) const { return neighbour_[s.agent * 4 + action] >= 0; }
+  bool isLegal(const State& s, int action) const { return moves_.isLegal(s.agent, action); }
   pomcp::StepResult step(const State& s, int action, State* next, Rng& rng) const;
   int rolloutAction(const State& s, Rng& rng) const;
   double observationLogLikelihood(const State& s, int action, const Observation& o) const;
   uint64_t observationKey(const Observation& o) const;
   void commit(int action, const Observation& o);
-  State rebase(const State& s) const;
-  void sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const;
+  State rebase(const State& s) const { return pomcp::rebased(s, agent_); }
+  void sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const {
+    pomcp::sampleStates(hypothesisLogLikelihoods(), agent_, n, rng, out);
+  }
+
+  // ---- the pomcp::Episode interface
+  // The terminal rule: one voxel set holds terminal_belief_share and all its voxels are
+  // confirmed object.
+  pomcp::BeliefSummary summarise(const pomcp::Belief<State>& belief) const;
+  Cell2 agentCell() const { return options_.grid.cell2(agent_); }
+  int agentIndex() const { return agent_; }
+  void setAgent(int cell);  // the camera was moved there by something else
+  const GridSpec& grid() const { return options_.grid; }
 
   // ---- the real context
   const Grid3D& map() const { return map_; }
-  Cell2 agentCell() const { return options_.grid.cell2(agent_); }
   const PoseSpace3D& poses() const { return *poses_; }
   const PoseOptions& options() const { return options_; }
   // The voxels hypothesis h shows the camera over agent cell a, and which are object.
@@ -120,38 +144,29 @@ class PoseModel {
   void setPrior(std::vector<double> log_prior);
   std::vector<double> hypothesisLogLikelihoods() const;
 
-  struct BeliefSummary {
-    int top_hypothesis = -1;
-    double top_share = 0.0;      // share of the top voxel set
-    int distinct_voxel_sets = 0;
-    double entropy_bits = 0.0;
-    bool terminal = false;
-  };
-  BeliefSummary summarise(const pomcp::Belief<State>& belief) const;
+  // ---- what the rollout policies look at
+  const GridMoves& moves() const { return moves_; }
+  const VoxelMask& confirmed() const { return evidence_.confirmed(); }
 
  private:
-  double mismatchLogRatio(int missed_object, int false_object) const;
-
   PoseOptions options_;
   const PoseSpace3D* poses_;
   int num_cells_;
   int active_words_;
-  std::vector<int> neighbour_;
+  GridMoves moves_;
   std::vector<Eigen::Isometry3d> camera_pose_;  // per agent cell
   std::vector<std::vector<int>> in_view_;       // per agent cell: voxels in the image
   mutable std::unordered_map<uint64_t, View> views_;  // (agent, hypothesis) -> view
-  double log_miss_, log_false_;
+  ErrorLogRatios log_ratios_;
+  PoseRollout rollout_;
   std::vector<double> log_prior_;
 
   Grid3D map_;
   int agent_;
   VoxelMask known_;            // voxels seen in real observations
-  VoxelMask confirmed_object_;
   VoxelMask prior_object_;     // level-0 voxels the 2D map holds as object (for R_refinement)
-  std::vector<int> object_streak_;
-  // Evidence per voxel: reports as object and as anything else (independent draws).
-  std::vector<int> n_object_, n_nonobject_;
-  int total_object_reports_ = 0;
+  // Per-voxel reports; a voxel is confirmed object after terminal_confirmations in a row.
+  CellEvidence<VoxelMask> evidence_;
 };
 
 }  // namespace ape

@@ -1,35 +1,54 @@
-// One search episode: plan, move, observe, update, until the belief is terminal or the
-// step budget is spent. The headless experiment, the main command and the tests share it.
+// A search episode and what it owns (the pose hypotheses of the target, the model, the
+// stepper), as the headless experiment, the tests and search_node all build it; and the whole
+// episode in a world, for the headless callers.
 #pragma once
 
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/pomcp/episode.h"
 #include "active_pose_estimation/pomcp/planner.h"
-#include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/search/search_model.h"
 
 namespace ape {
 
 using SearchPlanner = pomcp::Planner<SearchModel>;
+using SearchWorld = pomcp::EpisodeWorld<SearchObservation>;
 
-struct SearchStepRecord {
-  int step = 0;            // 1-based; 0 is the initial observation
-  int action = -1;         // -1 for the initial observation
-  Cell2 agent;             // after the step
-  int consistent = 0;      // particles whose prediction matched the observation exactly
-  int reinvigorated = 0;   // particles drawn fresh
-  bool rebuilt = false;    // the belief was rebuilt from the map
-  int distinct_footprints = 0;
-  double top_share = 0.0;
-  double entropy_bits = 0.0;
-  double planning_ms = 0.0;
-  int simulations = 0;
+class SearchEpisode {
+ public:
+  // The search for `target` (options.placement's poses, none covering an obstacle) from
+  // `start`, planner seeded by `seed`; the belief starts from the uniform prior. Passive
+  // (plan_actions false): views are used as they come, nothing is planned. Throws
+  // std::invalid_argument for bad options or a target that fits nowhere.
+  SearchEpisode(const SearchOptions& options, const Shape& target, Cell2 start,
+                const std::vector<Cell2>& obstacles, uint64_t seed, bool plan_actions = true);
+
+  pomcp::Decision observe(const SearchObservation& o, Cell2 agent) {
+    return episode_->observe(o, agent);
+  }
+  pomcp::Episode<SearchModel>& episode() { return *episode_; }
+  const pomcp::Episode<SearchModel>& episode() const { return *episode_; }
+  const SearchModel& model() const { return *model_; }
+  const PoseSpace& poses() const { return *poses_; }
+
+  // The footprint holding the most belief (sorted cells) and a pose that casts it; empty
+  // before the first view.
+  std::vector<Cell2> estimatedCells() const;
+  PlacedObject estimatedPose() const;
+
+ private:
+  std::unique_ptr<PoseSpace> poses_;
+  std::unique_ptr<SearchModel> model_;
+  std::unique_ptr<pomcp::Episode<SearchModel>> episode_;
 };
 
 struct SearchResult {
+  pomcp::StopReason stop = pomcp::StopReason::kNone;
   bool terminal = false;  // the belief reached the terminal test within the budget
   bool success = false;   // terminal, and the believed footprint equals the true one
   int steps = 0;          // real moves made
@@ -42,13 +61,13 @@ struct SearchResult {
   std::string error;      // a refused move, if the episode stopped on one
 };
 
-// Runs an episode of the scene's target in `world`. `seed` seeds the planner.
-// `on_end` sees the model and the final belief (e.g. to hand the belief over).
-SearchResult runSearchEpisode(
-    const SearchOptions& options, const ObjectLibrary& lib, const Scene& scene,
-    SearchWorld* world, uint64_t seed,
-    const std::function<void(const SearchStepRecord&)>& on_step = {},
-    const std::function<void(const SearchModel&, const pomcp::Belief<SearchState>&)>& on_end = {});
+// Runs an episode of the scene's target in `world` (which starts where the scene says).
+// `seed` seeds the planner. `on_step` sees every step; `on_end` the finished episode (e.g.
+// to hand the belief over).
+SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
+                              const Scene& scene, SearchWorld* world, uint64_t seed,
+                              const std::function<void(const pomcp::StepRecord&)>& on_step = {},
+                              const std::function<void(const SearchEpisode&)>& on_end = {});
 
 // The cells of a mask as sorted cells.
 std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid);

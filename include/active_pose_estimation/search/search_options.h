@@ -1,5 +1,5 @@
-// Every parameter of the 2D search, in one struct, loaded once from YAML and checked.
-// The commented defaults are in config/search.yaml (SPEC §1, the reference scenario).
+// Every parameter of the 2D search, in one struct, checked in one place. Loaded with the rest
+// of the configuration (config/configuration.h); the commented defaults are config/ape.yaml.
 #pragma once
 
 #include <string>
@@ -7,17 +7,15 @@
 #include "active_pose_estimation/core/bit_mask.h"
 #include "active_pose_estimation/core/camera.h"
 #include "active_pose_estimation/core/grid.h"
+#include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/shape.h"
 #include "active_pose_estimation/pomcp/planner.h"
 
 namespace ape {
 
-enum class ObservationKind { kGrid, kBinary };
 enum class RolloutPolicy { kRandom, kGreedyExploration, kTowardsHypothesis, kCoverage };
 const char* toString(RolloutPolicy p);
 RolloutPolicy rolloutPolicyFromString(const std::string& s);
-const char* toString(ObservationKind k);
-ObservationKind observationKindFromString(const std::string& s);  // "grid" | "binary"
 
 // R_2D = P_action + P_re-observe + R_terminal + R_exploration + R_discovery (paper §IV-A).
 struct SearchRewards {
@@ -40,15 +38,8 @@ struct SearchRewards {
   double frontier = 0.0;
 };
 
-// The per-cell error model of observations: a cell is reported as one of the other
-// observable classes (empty, object, other_object), uniformly, with this probability.
-struct ErrorModel {
-  double cell_flip_probability = 0.03;
-  int num_classes = 3;
-};
-
 struct SearchOptions {
-  SearchOptions() {  // config/search.yaml explains these choices
+  SearchOptions() {  // config/ape.yaml explains these choices
     planner.discount = 0.90;
     planner.exploration_constant = 20.0;
     planner.reinvigoration_fraction = 0.5;
@@ -58,7 +49,7 @@ struct SearchOptions {
   GridSpec grid;
   CameraSpec camera;
   ObservationKind observation = ObservationKind::kGrid;
-  PlacementSet placement = PlacementSet::kFlat;  // the pose hypotheses the belief admits
+  PlacementSet placement = PlacementSet::kAny;  // the pose hypotheses the belief admits
   SearchRewards rewards;
   ErrorModel error;
   pomcp::PlannerOptions planner;
@@ -82,11 +73,5 @@ struct SearchOptions {
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
-
-// Loads options from a YAML file; missing keys keep their defaults, unknown keys and bad
-// values throw std::runtime_error "<file>: <section.key>: <problem>".
-SearchOptions loadSearchOptionsFile(const std::string& path);
-SearchOptions loadSearchOptionsString(const std::string& yaml,
-                                      const std::string& origin = "<string>");
 
 }  // namespace ape

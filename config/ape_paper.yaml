@@ -1,0 +1,22 @@
+# The paper's reference planner (Hellwig et al.; Silver & Veness 2010), for both phases:
+# uniformly random rollouts, discount 0.95, UCB c 10, R_exploration 1 and no coverage shaping,
+# two confirmations. config/ape.yaml differs in those keys, and its comments say why; every
+# key not given here is config/ape.yaml's.
+
+search:
+  rewards:
+    exploration: 1.0   # R_exploration, per candidate cell observed
+    frontier: 0.0      # no coverage shaping (the paper has none)
+  planner:
+    discount: 0.95
+    exploration_constant: 10.0    # UCB1 c
+  rollout_policy: random          # uniformly random legal rollouts
+  rollout_greedy_probability: 0.75
+  terminal_confirmations: 2       # views in a row that must see a cell as object
+
+pose:
+  planner:
+    discount: 0.95
+    exploration_constant: 10.0
+  rollout_policy: random
+  rollout_greedy_probability: 0.75

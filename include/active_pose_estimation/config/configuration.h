@@ -1,0 +1,69 @@
+// The one configuration of the package: every parameter of the search, the pose estimation
+// and perception, loaded from one YAML file (config/ape.yaml documents each key and is the
+// compiled-in default), checked in one place, and used alike by ape_experiment and the nodes.
+//
+//   grid, camera, error      shared by both phases (and the simulator in ape_experiment)
+//   search                   the 2D search: observation, placement, rewards, planner, stop rules
+//   pose                     the 3D pose estimation: placement, rewards, planner, stop rules
+//   perception               colour classes, cell and voxel decisions, ICP
+//
+// A file may hold any subset of the keys: a missing key keeps its default, an unknown key or
+// a bad value throws ConfigError "<file>: <section.key>: <problem>". Overrides (the tool's
+// command line, a node's parameters) go through ConfigOverrides, which says what it changed.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "active_pose_estimation/perception/perception.h"
+#include "active_pose_estimation/pose/pose_model.h"
+#include "active_pose_estimation/search/search_options.h"
+
+namespace ape {
+
+struct Configuration {
+  SearchOptions search;  // holds the shared grid, camera and error sections
+  PoseOptions pose;      // the same grid, camera and error; visibility is perception's
+  perception::PerceptionOptions perception;
+
+  // The compiled-in defaults (equal to config/ape.yaml; a test checks it).
+  Configuration();
+
+  // The shared sections, written into both phases.
+  const GridSpec& grid() const { return search.grid; }
+  const CameraSpec& camera() const { return search.camera; }
+  void setGrid(const GridSpec& grid);
+  void setCamera(const CameraSpec& camera);
+
+  // Each part, and that the phases agree on what they share. Throws std::invalid_argument
+  // naming the field.
+  void validate() const;
+};
+
+// Throws ConfigError naming the file and field (also for a value validate() refuses), and
+// for a file that is empty or holds no map.
+Configuration loadConfigurationFile(const std::string& path);
+Configuration loadConfigurationString(const std::string& yaml,
+                                      const std::string& origin = "<string>");
+
+// Explicit overrides of a loaded configuration, as a command line or node parameters give
+// them. Each field that is set replaces the configuration's value.
+struct ConfigOverrides {
+  std::optional<int> num_simulations;    // both phases' planners
+  std::optional<int> num_particles;      // both phases' planners
+  std::optional<double> time_budget_ms;  // both phases' planners
+  std::optional<int> search_max_steps;
+  std::optional<int> pose_max_steps;
+  std::optional<std::string> observation;       // grid | binary
+  std::optional<std::string> search_placement;  // flat | upright | any
+  std::optional<std::string> pose_placement;    // flat | upright | any
+
+  // Applies the set fields and validates. Throws std::invalid_argument naming the override
+  // (with `prefix` before its name, e.g. "--" or "~") and the problem.
+  void applyTo(Configuration* config, const std::string& prefix = "") const;
+  // "n_sim=50 particles=100" for a start-up log line; empty when nothing is overridden.
+  std::string describe() const;
+};
+
+}  // namespace ape

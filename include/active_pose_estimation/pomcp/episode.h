@@ -1,0 +1,225 @@
+// One episode of a phase (the 2D search or the 3D pose estimation), step by step: the loop
+// plan -> move -> observe -> update that every caller shares. The caller owns the world (the
+// headless grid or Bullet world, or the ROS graph): it hands the episode each real
+// observation with the cell it was taken from, and carries out the action it gets back.
+//
+//   Episode<SearchModel> e(&model, planner_options, max_steps);
+//   e.startFromPrior();
+//   for (Decision d = e.observe(world.observe(), world.agentCell());
+//        !d.done; d = e.observe(world.observe(), world.agentCell()))
+//     if (!world.move(d.action, &error)) e.stop(StopReason::kMoveFailed, error);
+//
+// Stop rules, in this order, after each update: the model's terminal rule (its summarise());
+// the step budget; a stop() by the caller (a refused move, a cancel). A view taken from
+// another cell than the last action leads to (the camera moved by someone else, or a
+// simulator that restarted) relocates the real context there before the update, so the
+// belief stays right; so does every view in passive mode (plan_actions false).
+//
+// A Model here is a pomcp::Planner Model (planner.h) with, in addition:
+//   pomcp::BeliefSummary summarise(const Belief<State>&) const;  // its terminal rule
+//   int agentIndex() const;  Cell2 agentCell() const;  void setAgent(int cell);
+//   const GridSpec& grid() const;
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "active_pose_estimation/core/grid.h"
+#include "active_pose_estimation/core/grid_moves.h"
+#include "active_pose_estimation/pomcp/hypothesis_belief.h"
+#include "active_pose_estimation/pomcp/planner.h"
+
+namespace ape {
+namespace pomcp {
+
+enum class StopReason {
+  kNone,        // still running
+  kTerminal,    // the model's terminal rule holds
+  kBudget,      // the step budget is spent
+  kMoveFailed,  // the world refused or could not carry out a move
+  kCancelled,   // the caller ended it (e.g. an action's cancel)
+  kError,       // something else ended it; see Episode::stopMessage()
+};
+const char* toString(StopReason r);
+
+// One used view.
+struct StepRecord {
+  int step = 0;              // 0: the first view; then one per move (or used view, passive)
+  int action = -1;           // the move that led to this view; -1: none
+  Cell2 agent;               // the cell the view was taken from
+  bool relocated = false;    // not where `action` leads: the real context was moved there
+  UpdateStats update;        // what the belief update did
+  BeliefSummary belief;      // the belief after it
+  double planning_ms = 0.0;  // the plan that chose `action`
+  int simulations = 0;
+};
+
+// What to do next: stop, or carry out `action` (-1 in passive mode: just send the next view).
+struct Decision {
+  bool done = false;
+  int action = -1;
+};
+
+template <class Model>
+class Episode {
+ public:
+  using State = typename Model::State;
+  using Observation = typename Model::Observation;
+
+  // `model` must outlive the episode. max_steps >= 1: moves (active) or views after the
+  // first (passive) before the budget ends it. plan_actions false: passive, never plans.
+  Episode(Model* model, const PlannerOptions& options, int max_steps, bool plan_actions = true)
+      : model_(model),
+        planner_(model, options),
+        max_steps_(max_steps),
+        plan_actions_(plan_actions) {
+    if (max_steps_ < 1) throw std::invalid_argument("episode: max_steps must be >= 1");
+  }
+
+  // Called with each step's record as it is made (e.g. to print progress).
+  void setOnStep(std::function<void(const StepRecord&)> on_step) { on_step_ = std::move(on_step); }
+
+  // The prior: the model's consistent states, or a given belief (the hand-off).
+  void startFromPrior() { planner_.initialiseBelief(); }
+  void startFrom(Belief<State> belief) { planner_.setBelief(std::move(belief)); }
+
+  // The real observation `o`, taken from `agent` (the camera's cell). Updates the belief,
+  // applies the stop rules and returns the next move, or done.
+  Decision observe(const Observation& o, Cell2 agent) {
+    if (done()) return Decision{true, -1};
+    const GridSpec& grid = model_->grid();
+    if (!grid.contains(agent)) {
+      stop(StopReason::kError, "a view from off the grid (" + std::to_string(agent.x) + ", " +
+                                   std::to_string(agent.y) + ")");
+      return Decision{true, -1};
+    }
+    StepRecord r;
+    r.step = records_.empty() ? 0 : records_.back().step + 1;
+    r.action = pending_action_;
+    r.agent = agent;
+    r.planning_ms = pending_planning_ms_;
+    r.simulations = pending_simulations_;
+    int action = pending_action_;
+    const Cell2 expected =
+        action >= 0 ? moveCell(model_->agentCell(), action) : model_->agentCell();
+    if (agent != expected) {
+      model_->setAgent(grid.index(agent));
+      planner_.relocate();
+      r.relocated = true;
+      action = -1;
+    }
+    pending_action_ = -1;
+    r.update = planner_.update(action, o);
+    r.belief = model_->summarise(planner_.belief());
+    records_.push_back(r);
+    if (on_step_) on_step_(r);
+    if (r.belief.terminal) return finish(StopReason::kTerminal);
+    if (r.step >= max_steps_) return finish(StopReason::kBudget);
+    if (!plan_actions_) return Decision{false, -1};
+    const int next = planner_.plan();
+    const PlanStats& ps = planner_.lastPlanStats();
+    planning_ms_.push_back(ps.elapsed_ms);
+    pending_action_ = next;
+    pending_planning_ms_ = ps.elapsed_ms;
+    pending_simulations_ = ps.simulations;
+    return Decision{false, next};
+  }
+
+  // Ends the episode (a refused move, a cancel, an error); the belief stays as it is.
+  void stop(StopReason reason, std::string message = {}) {
+    if (done()) return;
+    reason_ = reason;
+    message_ = std::move(message);
+    pending_action_ = -1;
+  }
+
+  bool done() const { return reason_ != StopReason::kNone; }
+  StopReason stopReason() const { return reason_; }
+  const std::string& stopMessage() const { return message_; }
+  // Moves made (active) or views used after the first (passive).
+  int steps() const { return records_.empty() ? 0 : records_.back().step; }
+  int maxSteps() const { return max_steps_; }
+  // The action returned by the latest observe(), not yet followed by a view; -1: none.
+  int pendingAction() const { return pending_action_; }
+  const std::vector<StepRecord>& records() const { return records_; }
+  // The belief summary after the latest view (empty before the first).
+  BeliefSummary summary() const {
+    return records_.empty() ? BeliefSummary{} : records_.back().belief;
+  }
+  // The planning time of every plan, in order (also a last plan whose move then failed).
+  const std::vector<double>& planningMs() const { return planning_ms_; }
+
+  Model& model() { return *model_; }
+  const Model& model() const { return *model_; }
+  Planner<Model>& planner() { return planner_; }
+  const Planner<Model>& planner() const { return planner_; }
+
+ private:
+  Decision finish(StopReason reason) {
+    reason_ = reason;
+    return Decision{true, -1};
+  }
+
+  Model* model_;
+  Planner<Model> planner_;
+  int max_steps_;
+  bool plan_actions_;
+  std::function<void(const StepRecord&)> on_step_;
+  std::vector<StepRecord> records_;
+  std::vector<double> planning_ms_;
+  int pending_action_ = -1;
+  double pending_planning_ms_ = 0.0;
+  int pending_simulations_ = 0;
+  StopReason reason_ = StopReason::kNone;
+  std::string message_;
+};
+
+// The world of an episode, behind a small interface so that the headless grid and Bullet
+// worlds and the tests can stand in for each other (the ROS graph drives Episode itself).
+template <class Observation>
+class EpisodeWorld {
+ public:
+  virtual ~EpisodeWorld() = default;
+  virtual Cell2 agentCell() const = 0;
+  // Moves one cell; false (and *error set, nothing changed) when the move is refused.
+  virtual bool move(int action, std::string* error) = 0;
+  // What the camera reports from the current cell.
+  virtual Observation observe() = 0;
+};
+
+// Runs `episode` (started) in `world` until it is done; a refused move stops it.
+template <class Model>
+void runEpisode(Episode<Model>& episode, EpisodeWorld<typename Model::Observation>& world) {
+  for (;;) {
+    const typename Model::Observation o = world.observe();
+    const Decision d = episode.observe(o, world.agentCell());
+    if (d.done) return;
+    std::string error;
+    if (!world.move(d.action, &error)) {
+      episode.stop(StopReason::kMoveFailed, error);
+      return;
+    }
+  }
+}
+
+inline const char* toString(StopReason r) {
+  switch (r) {
+    case StopReason::kNone:
+      return "running";
+    case StopReason::kTerminal:
+      return "terminal";
+    case StopReason::kBudget:
+      return "budget";
+    case StopReason::kMoveFailed:
+      return "move_failed";
+    case StopReason::kCancelled:
+      return "cancelled";
+    case StopReason::kError:
+      return "error";
+  }
+  return "?";
+}
+
+}  // namespace pomcp
+}  // namespace ape
