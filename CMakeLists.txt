@@ -127,6 +127,9 @@ if(CATKIN_ENABLE_TESTING)
     test/test_camera.cpp
     test/test_config_files.cpp)
   target_link_libraries(test_core ape_config gtest_main)
+  # The planner and the episode stepper on a toy model (the tiger problem), no package model.
+  catkin_add_gtest(test_pomcp test/test_planner_toy.cpp)
+  target_link_libraries(test_pomcp ape_core gtest_main)
   catkin_add_gtest(test_search
     test/test_search_model.cpp
     test/test_planner.cpp)
