@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.16)
 # C too: PCL pulls in VTK, whose MPI target needs the C language when built standalone (colcon).
 project(active_pose_estimation C CXX)
 
-# Layers (DESIGN.md): core (Eigen + std + yaml-cpp) <- sim, perception <- nodes, tools.
+# Layers (doc/design.md section 4): core < pomcp < search < pose; core < perception, sim;
+# config; tools; nodes.
 # Nothing below the nodes layer includes a ROS header or links ${catkin_LIBRARIES}.
 
 set(CMAKE_CXX_STANDARD 17)
@@ -30,7 +31,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(benchmark QUIET)
 
-# Messages and services of the ROS interface (SPEC §5).
+# Messages and services of the ROS interface (README "ROS", doc/design.md section 10).
 add_message_files(FILES Particle.msg BeliefArray.msg GroundTruth.msg)
 add_service_files(FILES Move.srv Reset.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)

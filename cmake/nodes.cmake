@@ -1,4 +1,4 @@
-# The ROS layer (DESIGN.md "nodes"): message conversions as free functions and the *_node
+# The ROS layer (doc/design.md section 4, "nodes"): message conversions as free functions and the *_node
 # executables. Included by the top-level CMakeLists.txt after the ROS-free libraries exist and
 # catkin_package() has run; shares its scope. Only this layer links ${catkin_LIBRARIES}.
 #

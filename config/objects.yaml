@@ -1,4 +1,4 @@
-# The objects of the study: letters made of unit cubes (SPEC §2).
+# The objects of the study: letters made of unit cubes (doc/design.md section 2).
 # A glyph is a list of rows of '#' (cube) and '.' (no cube), the first row on top. It must be
 # face-connected and at most 5 x 5. Add a letter by adding an entry; nothing is compiled in.
 # Placements: flat (glyph in the table plane) or upright (glyph standing in a vertical plane,

@@ -1,11 +1,11 @@
-<!-- The simulated Panda with its down-looking RGB-D camera over the table (SPEC §1, §5).
+<!-- The simulated Panda with its down-looking RGB-D camera over the table (doc/design.md sections 1, 10).
 
      roslaunch active_pose_estimation sim.launch [scene:=flat_l] [seed:=0] [rviz:=false]
      rosservice call /sim/move "direction: 1"        # NORTH=0 EAST=1 SOUTH=2 WEST=3
      rosservice call /sim/reset "{scene: upright_t, seed: 0}"
 
-     TF: sim_node publishes world -> table (identity) and table -> panda_link0 (the SPEC base
-     pose) on /tf_static; robot_state_publisher turns sim_node's joint_states and the URDF into
+     TF: sim_node publishes world -> table (identity) and table -> panda_link0 (the base pose of
+     doc/design.md section 1) on /tf_static; robot_state_publisher turns sim_node's joint_states and the URDF into
      the arm's links, camera_link and camera_optical_frame. -->
 <launch>
   <arg name="scene" default="flat_l" doc="scene YAML path, or a name in config/scenes/"/>

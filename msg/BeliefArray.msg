@@ -1,4 +1,4 @@
-# The search's particle belief, handed to the pose estimation (SPEC §5): enough to rebuild
+# The search's particle belief, handed to the pose estimation (doc/design.md section 7): enough to rebuild
 # the exact belief and the map it was built on.
 Header header          # frame_id: table
 string object          # the target's name in the object library

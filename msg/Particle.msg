@@ -1,4 +1,4 @@
-# One pose hypothesis of the target object (SPEC §2): the anchor cell (the minimum corner of
+# One pose hypothesis of the target object (doc/design.md section 2): the anchor cell (the minimum corner of
 # the oriented cubes) and the orientation, with its weight in the belief.
 float64 weight
 int32 anchor_x

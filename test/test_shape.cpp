@@ -1,4 +1,4 @@
-// Glyph parsing and orientations (SPEC §2).
+// Glyph parsing and orientations (doc/design.md section 2).
 #include <gtest/gtest.h>
 
 #include <algorithm>

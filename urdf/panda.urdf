@@ -4,7 +4,7 @@
 
   Sources of the numbers (cited per joint below):
   [DH]  Franka Emika, "Robot and interface specifications", modified DH (Craig) table, as
-        reproduced in SPEC.md section 7 of this package. Row i gives a_{i-1}, d_i, alpha_{i-1}.
+        reproduced in doc/design.md section 12 of this package. Row i gives a_{i-1}, d_i, alpha_{i-1}.
         A modified-DH row (a, d, alpha) is the URDF joint origin
           rpy = (alpha, 0, 0),  xyz = RotX(alpha) * (a, 0, d) = (a, -d sin(alpha), d cos(alpha)).
   [FD]  frankaemika/franka_ros, franka_description/robots/panda/panda_arm (.xacro / expanded URDF)
@@ -13,7 +13,7 @@
         the limits below, velocity 2.175 rad/s (joints 1-4) / 2.61 rad/s (5-7), effort 87 Nm / 12 Nm.
         Cross-checked independently against the rai-robotModels panda description
         (panda_clean.g: joint origins as quaternions, identical limits).
-  [APE] This package (SPEC.md section 1): camera 0.10 m beyond the flange on the flange axis.
+  [APE] This package (doc/design.md section 1): camera 0.10 m beyond the flange on the flange axis.
 
   Collision and visual shapes are rough cylinders and boxes (for rviz and clearance only);
   the camera's ray caster does not see the arm.

@@ -1,5 +1,5 @@
 // Colour classification (OpenCV HSV), the grid observation of an RGB image and the 3D voxel
-// observation of a point cloud (SPEC §4). ICP lives in icp.cpp (PCL), the object frames in
+// observation of a point cloud (doc/design.md section 3). ICP lives in icp.cpp (PCL), the object frames in
 // object_geometry.cpp.
 #include "active_pose_estimation/perception/perception.h"
 

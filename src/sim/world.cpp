@@ -133,7 +133,7 @@ World::World(const WorldDescription& description) : description_(description) {
 
   // Bullet pads AABBs by these process-wide margins when objects move (updateAabbs); the
   // camera's world is static and wants exact AABBs, so that each ray visits only the boxes
-  // it can hit (DESIGN.md "Bullet traps"). Only the double-precision Bullet's copies are set.
+  // it can hit (doc/design.md section 11). Only the double-precision Bullet's copies are set.
   static std::once_flag margins_cleared;  // Worlds may be built in several threads
   std::call_once(margins_cleared, [] {
     gContactBreakingThreshold = 0.0;

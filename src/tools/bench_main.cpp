@@ -1,4 +1,4 @@
-// ape_bench: Google Benchmark microbenchmarks of the package (SPEC §6).
+// ape_bench: Google Benchmark microbenchmarks of the package (README "ape_bench").
 //   ape_bench --benchmark_format=json
 #include <benchmark/benchmark.h>
 

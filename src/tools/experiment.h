@@ -77,7 +77,7 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records);
 
 void writeCsvHeader(std::ostream& out);
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r);
-// The one-line JSON summary (SPEC §6).
+// The one-line JSON summary (README "ape_experiment").
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
                         double wall_s);
 

@@ -1,5 +1,5 @@
-// Panda kinematics: the URDF against the modified DH table of SPEC.md §7, and the IK over
-// the whole reference grid (SPEC.md §1).
+// Panda kinematics: the URDF against the modified DH table of doc/design.md section 12, and the IK over
+// the whole reference grid (doc/design.md section 1).
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -28,7 +28,7 @@ Eigen::Isometry3d mdh(double a, double d, double alpha, double q) {
   return T;
 }
 
-// The flange pose in the base frame straight from the SPEC §7 table.
+// The flange pose in the base frame straight from the doc/design.md section 12 table.
 Eigen::Isometry3d flangeFromDh(const Joints& q) {
   const double table[7][3] = {{0, 0.333, 0},           {0, 0, -M_PI / 2},
                               {0, 0.316, M_PI / 2},    {0.0825, 0, M_PI / 2},
@@ -105,7 +105,7 @@ TEST(PandaKinematics, ReachesEveryCellOfTheReferenceGrid) {
   std::cout << "[ sim     ] 400 cells: worst joint-limit margin " << worst_margin
             << " rad, worst position error " << worst_pos << " m, worst angle error " << worst_ang
             << " rad\n";
-  EXPECT_GE(worst_margin, 0.365);  // SPEC.md §1
+  EXPECT_GE(worst_margin, 0.365);  // doc/design.md section 1
 }
 
 TEST(PandaKinematics, MarginDoesNotDependOnAPoorSeed) {

@@ -33,7 +33,7 @@ struct CameraSpec {
   double height_m = 0.20;  // optical centre above the table top
 };
 
-// The reference camera of SPEC §1: 64 x 64 px, a 5 x 5 cell footprint at 0.20 m.
+// The reference camera (doc/design.md section 1): 64 x 64 px, a 5 x 5 cell footprint at 0.20 m.
 CameraSpec referenceCamera(const GridSpec& grid);
 
 // The pose of a camera above the centre of `cell` at `height_m`, looking straight down, with
@@ -59,7 +59,7 @@ std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& cam
 std::vector<int> voxelCandidates(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
                                  const Intrinsics& K);
 
-// When a voxel counts as seen (SPEC §4: a core cell has points in all four quadrants of its
+// When a voxel counts as seen (doc/design.md section 3: a core cell has points in all four quadrants of its
 // top face or of a side face, as seen by the camera).
 struct VisibilityOptions {
   double min_face_area_px = 16.0;  // a face seen edge-on gives no usable points

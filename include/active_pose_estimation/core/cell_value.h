@@ -1,4 +1,4 @@
-// The value of one map cell or voxel (SPEC §4).
+// The value of one map cell or voxel (doc/design.md section 3).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Dense 2D and 3D grids of cell values over the table (SPEC §1).
+// Dense 2D and 3D grids of cell values over the table (doc/design.md sections 1, 9).
 //
 // The table frame has its origin at the outer corner of cell (0, 0), x and y along the grid,
 // z up. Cell (x, y) covers [x c, (x+1) c) x [y c, (y+1) c) with c = cell_size_m; voxel level z

@@ -1,4 +1,4 @@
-// The objects a scene may use, loaded from YAML (config/objects.yaml, SPEC §2).
+// The objects a scene may use, loaded from YAML (config/objects.yaml, doc/design.md section 2).
 //
 //   objects:
 //     - name: L

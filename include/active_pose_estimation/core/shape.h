@@ -1,4 +1,4 @@
-// Objects made of unit cubes, defined by a glyph, and their orientations (SPEC §2).
+// Objects made of unit cubes, defined by a glyph, and their orientations (doc/design.md section 2).
 #pragma once
 
 #include <string>

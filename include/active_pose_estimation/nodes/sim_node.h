@@ -1,4 +1,4 @@
-// sim_node: the ROS face of the ROS-free simulator (ape::sim::Simulator), SPEC §5.
+// sim_node: the ROS face of the ROS-free simulator (ape::sim::Simulator).
 //
 // Publishes (names relative to the node's namespace, ~ = private):
 //   camera/rgb/image_raw      sensor_msgs/Image rgb8, frame camera_optical_frame
@@ -12,7 +12,7 @@
 //   sim/ground_truth          active_pose_estimation/GroundTruth, latched, frame table
 //   ~markers                  visualization_msgs/MarkerArray, latched, frame table
 //   /tf_static                world -> table (identity: the table frame is the world here)
-//                              and table -> panda_link0 (the SPEC §1 base pose)
+//                              and table -> panda_link0 (the base pose of doc/design.md section 1)
 // Services:
 //   sim/move   active_pose_estimation/Move: one cell NORTH/EAST/SOUTH/WEST. A refused move
 //              (bad direction, off the grid, out of reach) changes nothing. A successful one

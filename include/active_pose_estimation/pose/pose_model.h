@@ -28,7 +28,7 @@
 
 namespace ape {
 
-// Every pose of one object on the grid with its voxels (SPEC §2: resting on the table).
+// Every pose of one object on the grid with its voxels (resting on the table).
 struct PoseHypothesis3D {
   PlacedObject pose;
   VoxelMask voxels;

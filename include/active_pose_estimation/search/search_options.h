@@ -20,7 +20,7 @@ RolloutPolicy rolloutPolicyFromString(const std::string& s);
 // R_2D = P_action + P_re-observe + R_terminal + R_exploration + R_discovery (paper §IV-A).
 struct SearchRewards {
   double action = -1.0;       // P_action, every step
-  double exploration = 2.0;   // R_exploration, per candidate cell observed (SPEC: 1)
+  double exploration = 2.0;   // R_exploration, per candidate cell observed (the paper's reference: 1)
   double discovery = 5.0;     // R_discovery, per object cell observed (on top of exploration)
   double reobserve = -2.0;    // P_re-observe, when a step observes no new cell
   double terminal = 100.0;    // R_terminal, on reaching a terminal state

@@ -1,4 +1,4 @@
-// Kinematic model of the Franka Emika Panda carrying a down-looking camera (SPEC.md §1, §7).
+// Kinematic model of the Franka Emika Panda carrying a down-looking camera (doc/design.md sections 1, 12).
 //
 // Frames: `table` (REP 105 style, origin at the outer corner of grid cell (0, 0), z up),
 // `panda_link0` (the arm base, placed in the table frame by `table_T_base`), and
@@ -55,7 +55,7 @@ class PandaKinematics {
   PandaKinematics& operator=(PandaKinematics&&) noexcept;
 
   /// Base pose for the reference scenario: base at `position_m` in the table frame, rotated
-  /// by `yaw_rad` about table z (pi/2: base x axis = table +y, SPEC.md §1).
+  /// by `yaw_rad` about table z (pi/2: base x axis = table +y, doc/design.md section 1).
   static Eigen::Isometry3d basePose(const Eigen::Vector3d& position_m, double yaw_rad);
 
   /// The camera pose "over (x, y) at height h, looking straight down": optical z = table -z,

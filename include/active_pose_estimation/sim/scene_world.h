@@ -1,4 +1,4 @@
-// Turns a core Scene (SPEC §3) into the simulator's world of axis-aligned boxes.
+// Turns a core Scene into the simulator's world of axis-aligned boxes.
 //
 // Frame: `table` (origin at the outer corner of grid cell (0, 0), x and y along the grid, z up,
 // table top at z = 0). Units: metres; colours linear RGB in [0, 1].
@@ -21,7 +21,7 @@
 namespace ape::sim {
 
 struct SceneColours {
-  Eigen::Vector3f target{0.85f, 0.10f, 0.10f};  ///< red (SPEC §2)
+  Eigen::Vector3f target{0.85f, 0.10f, 0.10f};  ///< red (doc/design.md section 2)
   /// Cycled over the distractors: blue, green, yellow, purple.
   std::vector<Eigen::Vector3f> distractors{{0.10f, 0.25f, 0.85f},
                                            {0.10f, 0.70f, 0.20f},

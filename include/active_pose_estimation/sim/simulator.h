@@ -1,5 +1,5 @@
 // Facade of the ROS-free simulator: a Panda (kinematics only) carrying a down-looking RGB-D
-// camera over a grid of cells on a table (SPEC.md §1).
+// camera over a grid of cells on a table (doc/design.md section 1).
 //
 // Frames: `table` (origin at the outer corner of cell (0, 0), x and y along the grid, z up);
 // the camera's REP 103 optical frame. Cell (i, j) has its centre at
