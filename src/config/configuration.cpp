@@ -122,12 +122,29 @@ void readPlanner(const YAML::Node& p, const std::string& path, const std::string
   readField(p, "seed", path, origin, &pl->seed);
 }
 
+// The keys both phases have (PhaseOptions), under `path` ("search" or "pose").
+void readPhase(const YAML::Node& s, const std::string& path, const std::string& origin,
+               PhaseOptions* o) {
+  if (const YAML::Node p = s["planner"]) readPlanner(p, path + ".planner", origin, &o->planner);
+  readEnum(s, "rollout_policy", path, origin, rolloutPolicyFromString, &o->rollout_policy);
+  readField(s, "rollout_greedy_probability", path, origin, &o->rollout_greedy_probability);
+  readField(s, "terminal_belief_share", path, origin, &o->terminal_belief_share);
+  readField(s, "terminal_confirmations", path, origin, &o->terminal_confirmations);
+  readField(s, "max_steps", path, origin, &o->max_steps);
+}
+const std::set<std::string> kPhaseKeys = {"planner",
+                                          "rollout_policy",
+                                          "rollout_greedy_probability",
+                                          "terminal_belief_share",
+                                          "terminal_confirmations",
+                                          "max_steps"};
+std::set<std::string> withPhaseKeys(std::set<std::string> own) {
+  own.insert(kPhaseKeys.begin(), kPhaseKeys.end());
+  return own;
+}
+
 void readSearch(const YAML::Node& s, const std::string& origin, SearchOptions* o) {
-  checkKeys(s,
-            {"observation", "placement", "rewards", "planner", "rollout_policy",
-             "rollout_greedy_probability", "terminal_belief_share", "terminal_confirmations",
-             "max_steps"},
-            "search", origin);
+  checkKeys(s, withPhaseKeys({"observation", "placement", "rewards"}), "search", origin);
   readEnum(s, "observation", "search", origin, observationKindFromString, &o->observation);
   readEnum(s, "placement", "search", origin, placementSetFromString, &o->placement);
   if (const YAML::Node r = s["rewards"]) {
@@ -141,19 +158,11 @@ void readSearch(const YAML::Node& s, const std::string& origin, SearchOptions* o
     readField(r, "terminal", path, origin, &o->rewards.terminal);
     readField(r, "frontier", path, origin, &o->rewards.frontier);
   }
-  if (const YAML::Node p = s["planner"]) readPlanner(p, "search.planner", origin, &o->planner);
-  readEnum(s, "rollout_policy", "search", origin, rolloutPolicyFromString, &o->rollout_policy);
-  readField(s, "rollout_greedy_probability", "search", origin, &o->rollout_greedy_probability);
-  readField(s, "terminal_belief_share", "search", origin, &o->terminal_belief_share);
-  readField(s, "terminal_confirmations", "search", origin, &o->terminal_confirmations);
-  readField(s, "max_steps", "search", origin, &o->max_steps);
+  readPhase(s, "search", origin, o);
 }
 
 void readPose(const YAML::Node& s, const std::string& origin, PoseOptions* o) {
-  checkKeys(s,
-            {"placement", "rewards", "planner", "rollout_policy", "rollout_greedy_probability",
-             "terminal_belief_share", "terminal_confirmations", "max_steps"},
-            "pose", origin);
+  checkKeys(s, withPhaseKeys({"placement", "rewards"}), "pose", origin);
   readEnum(s, "placement", "pose", origin, placementSetFromString, &o->placement);
   if (const YAML::Node r = s["rewards"]) {
     const std::string path = "pose.rewards";
@@ -163,12 +172,7 @@ void readPose(const YAML::Node& s, const std::string& origin, PoseOptions* o) {
     readField(r, "terminal", path, origin, &o->rewards.terminal);
     readField(r, "refinement", path, origin, &o->rewards.refinement);
   }
-  if (const YAML::Node p = s["planner"]) readPlanner(p, "pose.planner", origin, &o->planner);
-  readEnum(s, "rollout_policy", "pose", origin, rolloutPolicyFromString, &o->rollout_policy);
-  readField(s, "rollout_greedy_probability", "pose", origin, &o->rollout_greedy_probability);
-  readField(s, "terminal_belief_share", "pose", origin, &o->terminal_belief_share);
-  readField(s, "terminal_confirmations", "pose", origin, &o->terminal_confirmations);
-  readField(s, "max_steps", "pose", origin, &o->max_steps);
+  readPhase(s, "pose", origin, o);
 }
 
 void readPerception(const YAML::Node& root, const std::string& origin,

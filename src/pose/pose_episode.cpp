@@ -67,18 +67,13 @@ PoseResult runPoseEpisode(const PoseOptions& options, const ObjectLibrary& lib, 
   if (on_step) pose.episode().setOnStep(on_step);
   pomcp::runEpisode(pose.episode(), *world);
 
-  const auto& e = pose.episode();
   PoseResult result;
-  result.stop = e.stopReason();
+  static_cast<pomcp::EpisodeOutcome&>(result) = pomcp::outcomeOf(pose.episode());
   result.true_voxels = scene.target.voxels(lib);
   std::sort(result.true_voxels.begin(), result.true_voxels.end());
-  result.steps = e.steps();
-  result.planning_ms = e.planningMs();
-  result.terminal = e.stopReason() == pomcp::StopReason::kTerminal;
   result.estimate = pose.estimatedPose();
   result.estimated_voxels = pose.estimatedVoxels(lib);
   result.success = result.terminal && result.estimated_voxels == result.true_voxels;
-  if (e.stopReason() == pomcp::StopReason::kMoveFailed) result.error = e.stopMessage();
   return result;
 }
 

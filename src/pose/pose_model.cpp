@@ -38,28 +38,16 @@ int PoseSpace3D::find(const PlacedObject& p) const {
 }
 
 void PoseOptions::validate() const {
-  grid.validate();
-  camera.intrinsics.validate();
-  try {
-    planner.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("pose.") + e.what());
-  }
+  validatePhase("pose");
   if (!(camera.height_m > grid.levels * grid.cell_size_m))
     throw std::invalid_argument("camera.height_m: must be above the top voxel level");
-  error.validate();
   if (rollout_policy != RolloutPolicy::kRandom &&
       rollout_policy != RolloutPolicy::kTowardsHypothesis)
     throw std::invalid_argument("pose.rollout_policy: must be random or towards_hypothesis");
-  if (!(rollout_greedy_probability >= 0.0 && rollout_greedy_probability <= 1.0))
-    throw std::invalid_argument("pose.rollout_greedy_probability: must be in [0, 1]");
-  if (!(terminal_belief_share > 0.0 && terminal_belief_share <= 1.0))
-    throw std::invalid_argument("pose.terminal_belief_share: must be in (0, 1]");
-  if (terminal_confirmations < 1)
-    throw std::invalid_argument("pose.terminal_confirmations: must be >= 1");
-  if (max_steps < 1) throw std::invalid_argument("pose.max_steps: must be >= 1");
-  if (!(visibility.min_face_area_px >= 0.0))
-    throw std::invalid_argument("pose.min_face_area_px: must be >= 0");
+  if (!(visibility.min_face_area_px >= 0.0) || !std::isfinite(visibility.min_face_area_px))
+    throw std::invalid_argument("perception.voxels.min_face_area_px: must be >= 0");
+  for (double r : {rewards.action, rewards.reobserve, rewards.terminal, rewards.refinement})
+    if (!std::isfinite(r)) throw std::invalid_argument("pose.rewards: every reward must be finite");
 }
 
 namespace {
@@ -75,16 +63,15 @@ PoseRollout makePoseRollout(RolloutPolicy p) {
 
 PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2 agent_start,
                      const Grid2D& map2d)
-    : options_(validated(options)),
+    : GridHypothesisModel(validated(options).grid, agent_start),
+      options_(options),
       poses_(poses),
       num_cells_(options.grid.numCells()),
       active_words_((options.grid.numVoxels() + 63) / 64),
-      moves_(options.grid),
       log_ratios_(options.error),
       rollout_(makePoseRollout(options.rollout_policy)) {
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("pose model: no pose space");
   const GridSpec& g = options_.grid;
-  if (!g.contains(agent_start)) throw std::invalid_argument("pose model: agent_start off the grid");
   camera_pose_.resize(num_cells_);
   in_view_.resize(num_cells_);
   for (int i = 0; i < num_cells_; ++i) {
@@ -101,15 +88,7 @@ PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2
     for (int i = 0; i < num_cells_; ++i)
       if (map2d[i] == CellValue::kObject) prior_object_.set(i);
   }
-  agent_ = g.index(agent_start);
   evidence_ = CellEvidence<VoxelMask>(g.numVoxels(), options_.terminal_confirmations);
-}
-
-void PoseModel::setAgent(int cell) {
-  if (cell < 0 || cell >= num_cells_)
-    throw std::invalid_argument("pose model: setAgent: cell " + std::to_string(cell) +
-                                " is off the grid");
-  agent_ = cell;
 }
 
 const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
@@ -126,7 +105,7 @@ const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
 }
 
 pomcp::StepResult PoseModel::step(const State& s, int action, State* next, Rng&) const {
-  const int nb = moves_.next(s.agent, action);
+  const int nb = moves().next(s.agent, action);
   const View& v = view(nb, s.hypothesis);
   const VoxelMask& obj = (*poses_)[s.hypothesis].voxels;
   next->hypothesis = s.hypothesis;
@@ -174,14 +153,11 @@ int TowardsUnseenVoxelRollout::operator()(const PoseModel& m, const PoseState& s
 }
 
 int PoseModel::rolloutAction(const State& s, Rng& rng) const {
-  int legal[kNumMoves];
-  const int n = moves_.legalActions(s.agent, legal);
-  if (n == 0) return -1;
-  int act = -1;
-  if (!std::holds_alternative<RandomPoseRollout>(rollout_) &&
-      rng.bernoulli(options_.rollout_greedy_probability))
-    act = std::visit([&](const auto& policy) { return policy(*this, s); }, rollout_);
-  return act >= 0 ? act : legal[rng.uniformInt(n)];
+  return rolloutWith(s, std::holds_alternative<RandomPoseRollout>(rollout_),
+                     options_.rollout_greedy_probability, rng, [&](const int*, int) {
+                       return std::visit([&](const auto& policy) { return policy(*this, s); },
+                                         rollout_);
+                     });
 }
 
 namespace {
@@ -200,8 +176,7 @@ void observationMasks(const PoseObservation& o, int num_voxels, VoxelMask* seen,
 }  // namespace
 
 double PoseModel::observationLogLikelihood(const State& s, int action, const Observation& o) const {
-  int agent = s.agent;
-  if (action >= 0 && moves_.isLegal(agent, action)) agent = moves_.next(agent, action);
+  const int agent = after(s.agent, action);
   VoxelMask seen, object;
   observationMasks(o, options_.grid.numVoxels(), &seen, &object);
   // Soft equality: only core (object) voxels are compared, on the voxels both views share.
@@ -220,7 +195,7 @@ uint64_t PoseModel::observationKey(const Observation& o) const {
 void PoseModel::commit(int action, const Observation& o) {
   VoxelMask seen, object;
   observationMasks(o, options_.grid.numVoxels(), &seen, &object);  // validates
-  if (action >= 0 && moves_.isLegal(agent_, action)) agent_ = moves_.next(agent_, action);
+  agent_ = after(agent_, action);
   for (size_t i = 0; i < o.voxels.size(); ++i) {
     const int v = o.voxels[i];
     const CellValue value = o.values[i];

@@ -44,20 +44,15 @@ SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary&
   if (on_step) search.episode().setOnStep(on_step);
   pomcp::runEpisode(search.episode(), *world);
 
-  const auto& e = search.episode();
   SearchResult result;
-  result.stop = e.stopReason();
+  static_cast<pomcp::EpisodeOutcome&>(result) = pomcp::outcomeOf(search.episode());
   result.truth = scene.target.footprint(lib);
-  result.steps = e.steps();
-  result.planning_ms = e.planningMs();
-  result.terminal = e.stopReason() == pomcp::StopReason::kTerminal;
   result.estimate = search.estimatedCells();
   result.estimated_pose = search.estimatedPose();
   for (const Cell2& c : result.truth)
     result.truth_cells_seen += search.model().map().at(c) == CellValue::kObject;
-  result.final_top_share = e.summary().top_share;
+  result.final_top_share = search.episode().summary().top_share;
   result.success = result.terminal && result.estimate == result.truth;
-  if (e.stopReason() == pomcp::StopReason::kMoveFailed) result.error = e.stopMessage();
   if (on_end) on_end(search);
   return result;
 }

@@ -18,16 +18,14 @@ const SearchOptions& validated(const SearchOptions& o) {
 
 SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, Cell2 agent_start,
                          const std::vector<Cell2>& known_blocked)
-    : options_(validated(options)),
+    : GridHypothesisModel(validated(options).grid, agent_start),
+      options_(options),
       poses_(poses),
       num_cells_(options.grid.numCells()),
       active_words_((num_cells_ + 63) / 64),
-      moves_(options.grid),
       log_ratios_(options.error),
       rollout_(makeSearchRollout(options.rollout_policy, options.observation)) {
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("search model: no pose space");
-  if (!options_.grid.contains(agent_start))
-    throw std::invalid_argument("search model: agent_start is off the grid");
   const GridSpec& g = options_.grid;
   footprint_.resize(num_cells_);
   footprint_cells_.resize(num_cells_);
@@ -37,7 +35,6 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
     for (int v : footprint_cells_[i]) footprint_[i].set(v);
   }
   map_ = Grid2D(g.width, g.height, CellValue::kCandidate);
-  agent_ = g.index(agent_start);
   for (const Cell2& b : known_blocked) {
     if (!g.contains(b)) continue;
     map_.at(b) = CellValue::kBlocked;
@@ -48,15 +45,8 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
   evidence_ = CellEvidence<CellMask>(num_cells_, options_.terminal_confirmations);
 }
 
-void SearchModel::setAgent(int cell) {
-  if (cell < 0 || cell >= num_cells_)
-    throw std::invalid_argument("search model: setAgent: cell " + std::to_string(cell) +
-                                " is off the grid");
-  agent_ = cell;
-}
-
 pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng&) const {
-  const int nb = moves_.next(s.agent, action);
+  const int nb = moves().next(s.agent, action);
   const CellMask& fp = footprint_[nb];
   const CellMask& obj = (*poses_)[s.hypothesis].footprint;
   int n_new = 0, n_disc = 0;
@@ -91,7 +81,7 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
       for (uint64_t w = fresh_words[k]; w; w &= w - 1) {
         const int c = k * 64 + __builtin_ctzll(w);
         for (int a = 0; a < kNumMoves; ++a) {
-          const int n = moves_.next(c, a);
+          const int n = moves().next(c, a);
           if (n < 0) continue;
           const uint64_t bit = uint64_t{1} << (n & 63);
           if ((known_.words[n >> 6] | s.seen.words[n >> 6]) & bit) --delta;
@@ -116,14 +106,12 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
 }
 
 int SearchModel::rolloutAction(const State& s, Rng& rng) const {
-  int legal[kNumMoves];
-  const int n = moves_.legalActions(s.agent, legal);
-  if (n == 0) return -1;
-  int act = -1;
-  if (!std::holds_alternative<RandomRollout>(rollout_) &&
-      rng.bernoulli(options_.rollout_greedy_probability))
-    act = std::visit([&](const auto& policy) { return policy(*this, s, legal, n, rng); }, rollout_);
-  return act >= 0 ? act : legal[rng.uniformInt(n)];
+  return rolloutWith(s, std::holds_alternative<RandomRollout>(rollout_),
+                     options_.rollout_greedy_probability, rng, [&](const int* legal, int n) {
+                       return std::visit(
+                           [&](const auto& policy) { return policy(*this, s, legal, n, rng); },
+                           rollout_);
+                     });
 }
 
 int SearchModel::freshCells(int agent, const State& s) const {
@@ -155,8 +143,7 @@ void observationMasks(const SearchObservation& o, CellMask* seen, CellMask* obje
 }  // namespace
 
 double SearchModel::observationLogLikelihood(const State& s, int action, const Observation& o) const {
-  int agent = s.agent;
-  if (action >= 0 && moves_.isLegal(agent, action)) agent = moves_.next(agent, action);
+  const int agent = after(s.agent, action);
   const CellMask& obj = (*poses_)[s.hypothesis].footprint;
   if (o.kind == ObservationKind::kBinary) {
     return obj.intersects(footprint_[agent]) == o.target_seen ? 0.0 : log_ratios_.binary;
@@ -177,7 +164,7 @@ uint64_t SearchModel::observationKey(const Observation& o) const {
 void SearchModel::commit(int action, const Observation& o) {
   if (o.cells.size() != o.values.size())
     throw std::invalid_argument("search observation: cells and values differ in length");
-  if (action >= 0 && moves_.isLegal(agent_, action)) agent_ = moves_.next(agent_, action);
+  agent_ = after(agent_, action);
   const CellMask& fp = footprint_[agent_];
   if (o.kind == ObservationKind::kBinary) {
     views_.push_back(View{fp, o.target_seen});
@@ -221,7 +208,7 @@ void SearchModel::updateViewDistance() {
   for (size_t head = 0; head < queue.size(); ++head) {
     const int c = queue[head];
     for (int a = 0; a < kNumMoves; ++a) {
-      const int nb = moves_.next(c, a);
+      const int nb = moves().next(c, a);
       if (nb >= 0 && view_distance_[nb] < 0) {
         view_distance_[nb] = view_distance_[c] + 1;
         queue.push_back(nb);

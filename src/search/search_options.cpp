@@ -23,26 +23,33 @@ RolloutPolicy rolloutPolicyFromString(const std::string& s) {
                               "' (random, greedy_exploration, towards_hypothesis, coverage)");
 }
 
-void SearchOptions::validate() const {
+void PhaseOptions::validatePhase(const std::string& phase) const {
   grid.validate();
-  if (grid.numCells() > CellMask::kCapacity)
-    throw std::invalid_argument("grid: width * height must be at most " +
-                                std::to_string(CellMask::kCapacity) + " cells");
   camera.intrinsics.validate();
-  if (!(camera.height_m > 0)) throw std::invalid_argument("camera.height_m: must be > 0");
+  if (!(camera.height_m > 0) || !std::isfinite(camera.height_m))
+    throw std::invalid_argument("camera.height_m: must be > 0");
   try {
     planner.validate();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("search.") + e.what());
+    throw std::invalid_argument(phase + "." + e.what());
   }
   error.validate();
-  if (!(terminal_belief_share > 0.0 && terminal_belief_share <= 1.0))
-    throw std::invalid_argument("search.terminal_belief_share: must be in (0, 1]");
+  auto fail = [&](const std::string& field, const std::string& why) {
+    throw std::invalid_argument(phase + "." + field + ": " + why);
+  };
   if (!(rollout_greedy_probability >= 0.0 && rollout_greedy_probability <= 1.0))
-    throw std::invalid_argument("search.rollout_greedy_probability: must be in [0, 1]");
-  if (terminal_confirmations < 1)
-    throw std::invalid_argument("search.terminal_confirmations: must be >= 1");
-  if (max_steps < 1) throw std::invalid_argument("search.max_steps: must be >= 1");
+    fail("rollout_greedy_probability", "must be in [0, 1]");
+  if (!(terminal_belief_share > 0.0 && terminal_belief_share <= 1.0))
+    fail("terminal_belief_share", "must be in (0, 1]");
+  if (terminal_confirmations < 1) fail("terminal_confirmations", "must be >= 1");
+  if (max_steps < 1) fail("max_steps", "must be >= 1");
+}
+
+void SearchOptions::validate() const {
+  validatePhase("search");
+  if (grid.numCells() > CellMask::kCapacity)
+    throw std::invalid_argument("grid: width * height must be at most " +
+                                std::to_string(CellMask::kCapacity) + " cells");
   for (double r : {rewards.action, rewards.exploration, rewards.discovery, rewards.reobserve,
                    rewards.terminal, rewards.frontier})
     if (!std::isfinite(r))

@@ -175,6 +175,26 @@ class Episode {
   std::string message_;
 };
 
+// What every phase's result holds, read off a finished episode.
+struct EpisodeOutcome {
+  StopReason stop = StopReason::kNone;
+  bool terminal = false;            // ended by the model's terminal rule (not the budget)
+  int steps = 0;                    // moves made (views used after the first, passive)
+  std::vector<double> planning_ms;  // every plan
+  std::string error;                // why a refused move or an error ended it
+};
+
+template <class Model>
+EpisodeOutcome outcomeOf(const Episode<Model>& e) {
+  EpisodeOutcome o;
+  o.stop = e.stopReason();
+  o.terminal = o.stop == StopReason::kTerminal;
+  o.steps = e.steps();
+  o.planning_ms = e.planningMs();
+  if (o.stop == StopReason::kMoveFailed || o.stop == StopReason::kError) o.error = e.stopMessage();
+  return o;
+}
+
 // The world of an episode, behind a small interface so that the headless grid and Bullet
 // worlds and the tests can stand in for each other (the ROS graph drives Episode itself).
 template <class Observation>

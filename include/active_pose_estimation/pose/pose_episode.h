@@ -66,15 +66,10 @@ class PoseEpisode {
   std::unique_ptr<pomcp::Episode<PoseModel>> episode_;
 };
 
-struct PoseResult {
-  pomcp::StopReason stop = pomcp::StopReason::kNone;
-  bool terminal = false;
+struct PoseResult : pomcp::EpisodeOutcome {
   bool success = false;  // terminal, and the estimated voxels equal the true voxels
-  int steps = 0;
   PlacedObject estimate;
   std::vector<Cell3> estimated_voxels, true_voxels;
-  std::vector<double> planning_ms;
-  std::string error;
 };
 
 enum class PosePrior { kHandOff, kUniform };

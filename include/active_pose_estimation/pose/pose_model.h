@@ -22,6 +22,7 @@
 #include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/pomcp/grid_hypothesis_model.h"
 #include "active_pose_estimation/pomcp/hypothesis_belief.h"
 #include "active_pose_estimation/pomcp/planner.h"
 #include "active_pose_estimation/search/search_options.h"
@@ -60,28 +61,18 @@ struct PoseRewards {
   double refinement = 2.0;   // per voxel the map holds as object that is seen empty
 };
 
-struct PoseOptions {
+struct PoseOptions : PhaseOptions {
   PoseOptions() {  // config/ape.yaml explains these choices
-    planner.discount = 0.90;
-    planner.exploration_constant = 20.0;
-    planner.reinvigoration_fraction = 0.5;
     planner.reinvigoration_log_ratio = -20.7;
   }
 
-  GridSpec grid;
-  CameraSpec camera;
-  VisibilityOptions visibility;
+  VisibilityOptions visibility;  // perception's (the configuration sets both)
   PlacementSet placement = PlacementSet::kAny;
   PoseRewards rewards;
-  ErrorModel error;  // per-voxel flips
-  pomcp::PlannerOptions planner;
-  // Rollouts: random, or towards_hypothesis (with rollout_greedy_probability): a move towards
-  // the particle's nearest unseen voxel while it is more than two cells away, else random.
-  RolloutPolicy rollout_policy = RolloutPolicy::kTowardsHypothesis;
-  double rollout_greedy_probability = 1.0;
-  double terminal_belief_share = 0.9;
-  int terminal_confirmations = 2;
-  int max_steps = 50;
+  // rollout_policy: random, or towards_hypothesis (with rollout_greedy_probability): a move
+  // towards the particle's nearest unseen voxel while it is more than two cells away.
+  // The terminal rule: one voxel set holds terminal_belief_share and all its voxels are
+  // confirmed object.
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
@@ -98,37 +89,27 @@ struct TowardsUnseenVoxelRollout {
 };
 using PoseRollout = std::variant<RandomPoseRollout, TowardsUnseenVoxelRollout>;
 
-class PoseModel {
+class PoseModel : public pomcp::GridHypothesisModel<PoseModel, VoxelMask> {
  public:
-  using State = PoseState;
   using Observation = PoseObservation;
-  static constexpr int kNumActions = kNumMoves;
 
   // `poses` must outlive the model. `map2d` is the search's map (level 0 of the 3D map);
   // an empty Grid2D starts every level as candidate.
   PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2 agent_start,
             const Grid2D& map2d = {});
 
-  // ---- the Model interface of pomcp::Planner
-  bool isLegal(const State& s, int action) const { return moves_.isLegal(s.agent, action); }
+  // ---- the Model interface of pomcp::Planner (isLegal, rebase and sampleConsistentStates:
+  // the base)
   pomcp::StepResult step(const State& s, int action, State* next, Rng& rng) const;
   int rolloutAction(const State& s, Rng& rng) const;
   double observationLogLikelihood(const State& s, int action, const Observation& o) const;
   uint64_t observationKey(const Observation& o) const;
   void commit(int action, const Observation& o);
-  State rebase(const State& s) const { return pomcp::rebased(s, agent_); }
-  void sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const {
-    pomcp::sampleStates(hypothesisLogLikelihoods(), agent_, n, rng, out);
-  }
 
-  // ---- the pomcp::Episode interface
+  // ---- the pomcp::Episode interface (and the agent's cell: the base)
   // The terminal rule: one voxel set holds terminal_belief_share and all its voxels are
   // confirmed object.
   pomcp::BeliefSummary summarise(const pomcp::Belief<State>& belief) const;
-  Cell2 agentCell() const { return options_.grid.cell2(agent_); }
-  int agentIndex() const { return agent_; }
-  void setAgent(int cell);  // the camera was moved there by something else
-  const GridSpec& grid() const { return options_.grid; }
 
   // ---- the real context
   const Grid3D& map() const { return map_; }
@@ -144,8 +125,7 @@ class PoseModel {
   void setPrior(std::vector<double> log_prior);
   std::vector<double> hypothesisLogLikelihoods() const;
 
-  // ---- what the rollout policies look at
-  const GridMoves& moves() const { return moves_; }
+  // ---- what the rollout policies look at (and moves(): the base)
   const VoxelMask& confirmed() const { return evidence_.confirmed(); }
 
  private:
@@ -153,7 +133,6 @@ class PoseModel {
   const PoseSpace3D* poses_;
   int num_cells_;
   int active_words_;
-  GridMoves moves_;
   std::vector<Eigen::Isometry3d> camera_pose_;  // per agent cell
   std::vector<std::vector<int>> in_view_;       // per agent cell: voxels in the image
   mutable std::unordered_map<uint64_t, View> views_;  // (agent, hypothesis) -> view
@@ -161,8 +140,7 @@ class PoseModel {
   PoseRollout rollout_;
   std::vector<double> log_prior_;
 
-  Grid3D map_;
-  int agent_;
+  Grid3D map_;                 // the real context (and the agent's cell: the base)
   VoxelMask known_;            // voxels seen in real observations
   VoxelMask prior_object_;     // level-0 voxels the 2D map holds as object (for R_refinement)
   // Per-voxel reports; a voxel is confirmed object after terminal_confirmations in a row.

@@ -47,18 +47,13 @@ class SearchEpisode {
   std::unique_ptr<pomcp::Episode<SearchModel>> episode_;
 };
 
-struct SearchResult {
-  pomcp::StopReason stop = pomcp::StopReason::kNone;
-  bool terminal = false;  // the belief reached the terminal test within the budget
-  bool success = false;   // terminal, and the believed footprint equals the true one
-  int steps = 0;          // real moves made
-  std::vector<Cell2> estimate;  // the believed footprint
-  std::vector<Cell2> truth;     // the true footprint
-  PlacedObject estimated_pose;  // the top hypothesis
-  std::vector<double> planning_ms;
-  int truth_cells_seen = 0;     // true footprint cells that the final map holds as object
-  double final_top_share = 0.0; // the belief share of the believed footprint at the end
-  std::string error;      // a refused move, if the episode stopped on one
+struct SearchResult : pomcp::EpisodeOutcome {
+  bool success = false;          // terminal, and the believed footprint equals the true one
+  std::vector<Cell2> estimate;   // the believed footprint
+  std::vector<Cell2> truth;      // the true footprint
+  PlacedObject estimated_pose;   // the top hypothesis
+  int truth_cells_seen = 0;      // true footprint cells that the final map holds as object
+  double final_top_share = 0.0;  // the belief share of the believed footprint at the end
 };
 
 // Runs an episode of the scene's target in `world` (which starts where the scene says).

@@ -18,6 +18,7 @@
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/rng.h"
+#include "active_pose_estimation/pomcp/grid_hypothesis_model.h"
 #include "active_pose_estimation/pomcp/hypothesis_belief.h"
 #include "active_pose_estimation/pomcp/planner.h"
 #include "active_pose_estimation/search/pose_space.h"
@@ -28,37 +29,27 @@ namespace ape {
 
 using SearchState = pomcp::HypothesisState<CellMask>;
 
-class SearchModel {
+class SearchModel : public pomcp::GridHypothesisModel<SearchModel, CellMask> {
  public:
-  using State = SearchState;
   using Observation = SearchObservation;
-  static constexpr int kNumActions = kNumMoves;
 
   // `poses` must outlive the model. Throws std::invalid_argument on bad options.
   SearchModel(const SearchOptions& options, const PoseSpace* poses, Cell2 agent_start,
               const std::vector<Cell2>& known_blocked = {});
 
-  // ---- the Model interface of pomcp::Planner
-  bool isLegal(const State& s, int action) const { return moves_.isLegal(s.agent, action); }
+  // ---- the Model interface of pomcp::Planner (isLegal, rebase and sampleConsistentStates:
+  // the base)
   pomcp::StepResult step(const State& s, int action, State* next, Rng& rng) const;
   int rolloutAction(const State& s, Rng& rng) const;
   double observationLogLikelihood(const State& s, int action, const Observation& o) const;
   uint64_t observationKey(const Observation& o) const;
   void commit(int action, const Observation& o);
-  State rebase(const State& s) const { return pomcp::rebased(s, agent_); }
-  void sampleConsistentStates(int n, Rng& rng, std::vector<State>* out) const {
-    pomcp::sampleStates(hypothesisLogLikelihoods(), agent_, n, rng, out);
-  }
 
-  // ---- the pomcp::Episode interface
+  // ---- the pomcp::Episode interface (and the agent's cell: the base)
   // The real terminal test on a belief (SearchOptions::terminal_belief_share): one footprint
   // holds the share and (grid) all its cells are confirmed object, or (binary) it lies in the
   // latest view, which saw the target.
   pomcp::BeliefSummary summarise(const pomcp::Belief<State>& belief) const;
-  Cell2 agentCell() const { return options_.grid.cell2(agent_); }
-  int agentIndex() const { return agent_; }
-  void setAgent(int cell);  // the camera was moved there by something else
-  const GridSpec& grid() const { return options_.grid; }
 
   // ---- the real context
   const Grid2D& map() const { return map_; }
@@ -72,8 +63,7 @@ class SearchModel {
   // every report of every cell so far, not only the latest.
   std::vector<double> hypothesisLogLikelihoods() const;
 
-  // ---- what the rollout policies (rollout_policies.h) look at
-  const GridMoves& moves() const { return moves_; }
+  // ---- what the rollout policies (rollout_policies.h) look at (and moves(): the base)
   // Cells of the view from `agent` that neither the real map nor the simulation has seen.
   int freshCells(int agent, const State& s) const;
   // An object cell of the state's hypothesis not yet observed as object (in this simulation,
@@ -96,16 +86,14 @@ class SearchModel {
   SearchOptions options_;
   const PoseSpace* poses_;
   int num_cells_;
-  int active_words_;  // mask words that hold grid cells
-  GridMoves moves_;
+  int active_words_;                 // mask words that hold grid cells
   std::vector<CellMask> footprint_;  // per agent cell
   std::vector<std::vector<int>> footprint_cells_;
   ErrorLogRatios log_ratios_;
   SearchRollout rollout_;
 
-  // Real context.
+  // Real context (and the agent's cell: the base).
   Grid2D map_;
-  int agent_;
   CellMask known_;  // cells not candidate
   // Per-cell reports; a cell is confirmed object after terminal_confirmations in a row.
   CellEvidence<CellMask> evidence_;

@@ -38,37 +38,54 @@ struct SearchRewards {
   double frontier = 0.0;
 };
 
-struct SearchOptions {
-  SearchOptions() {  // config/ape.yaml explains these choices
+// What the options of both phases hold: the shared sections (grid, camera, error), the
+// planner, the rollouts and the stop rules. Each phase's struct sets its own defaults.
+struct PhaseOptions {
+  PhaseOptions() {  // config/ape.yaml explains these choices
     planner.discount = 0.90;
     planner.exploration_constant = 20.0;
     planner.reinvigoration_fraction = 0.5;
-    rewards.frontier = 4.0;
   }
 
   GridSpec grid;
   CameraSpec camera;
+  ErrorModel error;
+  pomcp::PlannerOptions planner;
+  // The rollout policy (with probability rollout_greedy_probability, else uniformly random).
+  RolloutPolicy rollout_policy = RolloutPolicy::kTowardsHypothesis;
+  double rollout_greedy_probability = 1.0;
+  // The phase ends when one prediction (footprint, voxel set) holds at least this share of
+  // the belief and its cells are confirmed (the phase's terminal rule).
+  double terminal_belief_share = 0.9;
+  // A cell (voxel) counts as found object after this many consecutive object reports, so
+  // that a flipped cell or two cannot end a phase on a wrong pose.
+  int terminal_confirmations = 2;
+  int max_steps = 50;  // budget of real steps
+
+  // Throws std::invalid_argument naming the bad field, "<phase>.<field>" for the phase's own.
+  void validatePhase(const std::string& phase) const;
+};
+
+struct SearchOptions : PhaseOptions {
+  SearchOptions() {  // config/ape.yaml explains these choices
+    rewards.frontier = 4.0;
+    rollout_policy = RolloutPolicy::kCoverage;
+    terminal_confirmations = 3;
+    max_steps = 100;
+  }
+
   ObservationKind observation = ObservationKind::kGrid;
   PlacementSet placement = PlacementSet::kAny;  // the pose hypotheses the belief admits
   SearchRewards rewards;
-  ErrorModel error;
-  pomcp::PlannerOptions planner;
-  // Rollout policy (with probability rollout_greedy_probability, else uniformly random):
+  // rollout_policy:
   //   random: uniformly random legal moves (the paper's rollouts);
   //   greedy_exploration: the move that observes the most unobserved cells (a preferred
   //     rollout in the sense of Silver & Veness 2010);
   //   towards_hypothesis: a move towards the particle's nearest unobserved object cell;
   //   coverage: greedy_exploration, and where no move observes anything new, a move along
   //     the shortest path to the nearest view that would (rather than a random one).
-  RolloutPolicy rollout_policy = RolloutPolicy::kCoverage;
-  double rollout_greedy_probability = 1.0;
-  // The search ends when one footprint holds at least this share of the belief and (grid)
-  // all its cells are observed as object, or (binary) it lies in a view that saw the target.
-  double terminal_belief_share = 0.9;
-  // A cell counts as found object after this many consecutive observations as object, so
-  // that two flipped cells in one view cannot end the search on a wrong footprint.
-  int terminal_confirmations = 3;
-  int max_steps = 100;
+  // The terminal rule: one footprint holds terminal_belief_share and (grid) all its cells
+  // are confirmed object, or (binary) it lies in a view that saw the target.
 
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
