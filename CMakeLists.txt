@@ -56,6 +56,7 @@ add_library(ape_core
   src/core/camera.cpp
   src/core/grid_moves.cpp
   src/core/observation.cpp
+  src/core/view_raster.cpp
   src/core/yaml_util.cpp)
 target_include_directories(ape_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(ape_core PUBLIC yaml-cpp)

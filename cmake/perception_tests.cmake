@@ -4,3 +4,9 @@ catkin_add_gtest(test_perception test/test_perception.cpp)
 if(TARGET test_perception)
   target_link_libraries(test_perception ape_perception ape_sim gtest_main)
 endif()
+
+# The camera model (view raster, search model, grid world) against rendered frames.
+catkin_add_gtest(test_camera_model test/test_camera_model.cpp)
+if(TARGET test_camera_model)
+  target_link_libraries(test_camera_model ape_config ape_sim gtest_main)
+endif()

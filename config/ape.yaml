@@ -121,6 +121,10 @@ perception:            # RGB image -> grid observation or the binary bit; point 
                                   # it, so it is dropped (no stray points beyond edges)
     min_face_area_px: 16.0        # a face seen edge-on gives no usable points; the pose model
                                   # uses the same visibility rule
+    min_face_width_px: 2.0        # nor one narrower than this across (a sliver at a grazing
+                                  # angle has too few pixel columns for points in both halves)
+    min_border_px: 1.0            # a face quadrant's centre must land this far inside the image
+                                  # (at the border it has no pixel, and no point, of its own)
   icp:                            # point-to-point ICP (PCL) of the final estimate's model cloud
     max_iterations: 100           # point-to-point ICP converges slowly along flat faces
     max_correspondence_m: 0.01    # observed/model pairs farther apart are ignored

@@ -97,13 +97,15 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.colours.target_hue_tolerance_deg, pd.colours.target_hue_tolerance_deg);
   EXPECT_EQ(pf.colours.min_saturation, pd.colours.min_saturation);
   EXPECT_EQ(pf.colours.max_table_value_drop, pd.colours.max_table_value_drop);
-  EXPECT_EQ(pf.min_cell_share, pd.min_cell_share);
-  EXPECT_EQ(pf.min_pixels_per_cell, pd.min_pixels_per_cell);
-  EXPECT_EQ(pf.min_target_pixels, pd.min_target_pixels);
+  EXPECT_EQ(pf.grid_rules.min_cell_share, pd.grid_rules.min_cell_share);
+  EXPECT_EQ(pf.grid_rules.min_pixels_per_cell, pd.grid_rules.min_pixels_per_cell);
+  EXPECT_EQ(pf.grid_rules.min_target_pixels, pd.grid_rules.min_target_pixels);
   EXPECT_EQ(pf.min_points_per_quadrant, pd.min_points_per_quadrant);
   EXPECT_EQ(pf.min_points_per_voxel, pd.min_points_per_voxel);
   EXPECT_EQ(pf.edge_margin_m, pd.edge_margin_m);
   EXPECT_EQ(pf.visibility.min_face_area_px, pd.visibility.min_face_area_px);
+  EXPECT_EQ(pf.visibility.min_border_px, pd.visibility.min_border_px);
+  EXPECT_EQ(pf.visibility.min_face_width_px, pd.visibility.min_face_width_px);
   EXPECT_EQ(pf.icp.max_iterations, pd.icp.max_iterations);
   EXPECT_EQ(pf.icp.max_correspondence_m, pd.icp.max_correspondence_m);
   EXPECT_EQ(pf.icp.downsample_leaf_m, pd.icp.downsample_leaf_m);

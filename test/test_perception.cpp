@@ -103,7 +103,7 @@ TEST(Perception, ClassifiesTheSceneColoursUnderEveryShade) {
 
 TEST(Perception, BadOptionsAreRefused) {
   PerceptionOptions bad;
-  bad.min_pixels_per_cell = 0;
+  bad.grid_rules.min_pixels_per_cell = 0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 

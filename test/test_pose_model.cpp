@@ -167,5 +167,79 @@ TEST(PoseModel, HandOffNeedsFewerStepsThanAUniformPrior) {
   EXPECT_LT(handoff_steps, uniform_steps);
 }
 
+TEST(PoseSpace, PlacementsWithTheSameVoxelsAreOneHypothesis) {
+  // An O turned by 180 deg, or an upright I turned by 90, occupies the same cubes: one pose
+  // per set of voxels, in the 2D and the 3D pose spaces, and a duplicate orientation handed
+  // over by the search finds the one that stands for it.
+  Fixture f;
+  const GridSpec& g = f.pose.grid;
+  for (const auto& name : f.lib.names()) {
+    const Shape& shape = f.lib.get(name);
+    const PoseSpace3D poses(shape, PlacementSet::kAny, g, {});
+    std::set<std::vector<int>> distinct;
+    for (int o = 0; o < Shape::kNumOrientations; ++o)
+      for (int y = 0; y < g.height; ++y)
+        for (int x = 0; x < g.width; ++x) {
+          std::vector<int> v;
+          bool fits = true;
+          for (const Cell3& c : shape.orientation(o).cells) {
+            const Cell3 w{x + c.x, y + c.y, c.z};
+            fits = fits && g.contains(w);
+            if (fits) v.push_back(g.index(w));
+          }
+          if (!fits) continue;
+          std::sort(v.begin(), v.end());
+          distinct.insert(v);
+        }
+    EXPECT_EQ(poses.size(), static_cast<int>(distinct.size())) << name;
+    EXPECT_EQ(PoseSpace(shape, PlacementSet::kAny, g, {}).size(), poses.size()) << name;
+  }
+  const Shape& o = f.lib.get("O");
+  EXPECT_EQ(o.distinctOrientations(PlacementSet::kFlat), (std::vector<int>{0}));
+  EXPECT_EQ(o.distinctOrientations(PlacementSet::kUpright), (std::vector<int>{4, 5}));
+  const PoseSpace3D poses(o, PlacementSet::kAny, g, {});
+  const int canonical = poses.find(PlacedObject{"O", 0, Cell2{3, 3}});
+  ASSERT_GE(canonical, 0);
+  EXPECT_EQ(poses.find(PlacedObject{"O", 2, Cell2{3, 3}}), canonical);
+  EXPECT_EQ(poses.find(PlacedObject{"O", 6, Cell2{3, 3}}),
+            poses.find(PlacedObject{"O", 4, Cell2{3, 3}}));
+}
+
+TEST(PoseModel, VoxelsNoViewCanShowDoNotHoldThePhaseUp) {
+  // An upright I (three cubes in one column) between four obstacle columns as tall as the
+  // voxel levels: only its top cube can be seen, from above. The terminal rule asks for the
+  // observable voxels only, so the phase ends on it, by that rule, with the right pose.
+  Fixture f;
+  const GridSpec& g = f.pose.grid;
+  Scene scene;
+  scene.target = PlacedObject{"I", 4, Cell2{10, 10}};
+  scene.obstacles = {Cell2{9, 10}, Cell2{11, 10}, Cell2{10, 9}, Cell2{10, 11}};
+  ASSERT_NO_THROW(scene.validate(f.lib));
+  BeliefHandOff h;
+  h.object = "I";
+  h.grid = g;
+  h.map = Grid2D(g.width, g.height, CellValue::kEmpty);  // as a finished search leaves it
+  h.map.at(scene.target.anchor) = CellValue::kObject;
+  for (const Cell2& c : scene.obstacles) h.map.at(c) = CellValue::kBlocked;
+  h.particles = {{1.0, scene.target}};
+  const PoseSpace3D poses(f.lib.get("I"), f.pose.placement, g, scene.obstacles);
+  const PoseModel model(f.pose, &poses, Cell2{10, 12}, h.map);
+  const int i = poses.find(scene.target);
+  ASSERT_GE(i, 0);
+  VoxelMask top;
+  top.set(g.index(Cell3{10, 10, 2}));
+  EXPECT_EQ(model.observable(i), top);
+  // In the open the whole column is observable.
+  const PoseSpace3D open(f.lib.get("I"), f.pose.placement, g, {});
+  const PoseModel open_model(f.pose, &open, Cell2{10, 12}, Grid2D(g.width, g.height));
+  EXPECT_EQ(open_model.observable(open.find(scene.target)), open[open.find(scene.target)].voxels);
+
+  PoseGridWorld world(scene, f.lib, f.pose, Cell2{10, 12}, 3);
+  const PoseResult r = runPoseEpisode(f.pose, f.lib, scene, &world, h, PosePrior::kHandOff, 5);
+  EXPECT_EQ(r.stop, pomcp::StopReason::kTerminal) << "steps " << r.steps;
+  EXPECT_TRUE(r.success);
+  EXPECT_LT(r.steps, f.pose.max_steps);
+}
+
 }  // namespace
 }  // namespace ape

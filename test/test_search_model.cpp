@@ -19,8 +19,10 @@ struct World2D {
   SearchOptions options;
   PoseSpace poses;
   std::unique_ptr<SearchModel> model;
-  explicit World2D(double flip = 0.03, std::vector<Cell2> blocked = {}, std::string object = "L") {
+  explicit World2D(double flip = 0.03, std::vector<Cell2> blocked = {}, std::string object = "L",
+                   ObservationKind kind = ObservationKind::kGrid) {
     options.error.cell_flip_probability = flip;
+    options.observation = kind;
     poses = PoseSpace(objects.get(object), PlacementSet::kFlat, options.grid, blocked);
     model = std::make_unique<SearchModel>(options, &poses, Cell2{0, 0}, blocked);
   }
@@ -229,7 +231,7 @@ TEST(SearchModel, ReinvigoratesWhenEveryParticleDies) {
 }
 
 TEST(SearchModel, BinaryObservationLikelihood) {
-  World2D s(0.03);
+  World2D s(0.03, {}, "L", ObservationKind::kBinary);
   const GridSpec& g = s.options.grid;
   SearchObservation seen;
   seen.kind = ObservationKind::kBinary;
@@ -239,6 +241,9 @@ TEST(SearchModel, BinaryObservationLikelihood) {
   EXPECT_EQ(s.model->observationLogLikelihood(near, -1, seen), 0.0);
   EXPECT_NEAR(s.model->observationLogLikelihood(far, -1, seen), std::log(0.03 / 0.97), 1e-12);
   EXPECT_NE(s.model->observationKey(seen), 0u);
+  // A grid observation is refused by a binary model, with the kinds named.
+  SearchObservation grid;
+  EXPECT_THROW(s.model->observationLogLikelihood(near, -1, grid), std::invalid_argument);
 }
 
 }  // namespace

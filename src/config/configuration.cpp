@@ -16,6 +16,7 @@ Configuration::Configuration() {
   pose.camera = search.camera;
   pose.error = search.error;
   pose.visibility = perception.visibility;
+  search.grid_rules = perception.grid_rules;
 }
 
 void Configuration::setGrid(const GridSpec& grid) {
@@ -52,7 +53,15 @@ void Configuration::validate() const {
   if (search.error.cell_flip_probability != pose.error.cell_flip_probability ||
       search.error.num_classes != pose.error.num_classes)
     fail("error");
-  if (pose.visibility.min_face_area_px != perception.visibility.min_face_area_px)
+  const GridDecisionRules& ra = search.grid_rules;
+  const GridDecisionRules& rb = perception.grid_rules;
+  if (ra.min_cell_share != rb.min_cell_share || ra.min_pixels_per_cell != rb.min_pixels_per_cell ||
+      ra.min_target_pixels != rb.min_target_pixels)
+    throw std::invalid_argument(
+        "perception.grid: the search model must predict with perception's cell decisions");
+  if (pose.visibility.min_face_area_px != perception.visibility.min_face_area_px ||
+      pose.visibility.min_border_px != perception.visibility.min_border_px ||
+      pose.visibility.min_face_width_px != perception.visibility.min_face_width_px)
     throw std::invalid_argument(
         "perception.voxels.min_face_area_px: the pose model must use the same visibility");
 }
@@ -191,23 +200,26 @@ void readPerception(const YAML::Node& root, const std::string& origin,
   if (const YAML::Node n = root["grid"]) {
     const std::string path = "perception.grid";
     checkKeys(n, {"min_cell_share", "min_pixels_per_cell"}, path, origin);
-    readField(n, "min_cell_share", path, origin, &o->min_cell_share);
-    readField(n, "min_pixels_per_cell", path, origin, &o->min_pixels_per_cell);
+    readField(n, "min_cell_share", path, origin, &o->grid_rules.min_cell_share);
+    readField(n, "min_pixels_per_cell", path, origin, &o->grid_rules.min_pixels_per_cell);
   }
   if (const YAML::Node n = root["binary"]) {
     const std::string path = "perception.binary";
     checkKeys(n, {"min_target_pixels"}, path, origin);
-    readField(n, "min_target_pixels", path, origin, &o->min_target_pixels);
+    readField(n, "min_target_pixels", path, origin, &o->grid_rules.min_target_pixels);
   }
   if (const YAML::Node n = root["voxels"]) {
     const std::string path = "perception.voxels";
-    checkKeys(
-        n, {"min_points_per_quadrant", "min_points_per_voxel", "edge_margin_m", "min_face_area_px"},
-        path, origin);
+    checkKeys(n,
+              {"min_points_per_quadrant", "min_points_per_voxel", "edge_margin_m",
+               "min_face_area_px", "min_face_width_px", "min_border_px"},
+              path, origin);
     readField(n, "edge_margin_m", path, origin, &o->edge_margin_m);
     readField(n, "min_points_per_quadrant", path, origin, &o->min_points_per_quadrant);
     readField(n, "min_points_per_voxel", path, origin, &o->min_points_per_voxel);
     readField(n, "min_face_area_px", path, origin, &o->visibility.min_face_area_px);
+    readField(n, "min_face_width_px", path, origin, &o->visibility.min_face_width_px);
+    readField(n, "min_border_px", path, origin, &o->visibility.min_border_px);
   }
   if (const YAML::Node n = root["icp"]) {
     const std::string path = "perception.icp";
@@ -252,6 +264,7 @@ Configuration fromNode(const YAML::Node& root, const std::string& origin) {
   c.setCamera(camera);
   c.search.error = c.pose.error = error;
   c.pose.visibility = c.perception.visibility;
+  c.search.grid_rules = c.perception.grid_rules;
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

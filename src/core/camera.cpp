@@ -184,7 +184,15 @@ std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& ca
           const auto& p1 = uv[(q + 1) % 4];
           area += p0.x() * p1.y() - p1.x() * p0.y();
         }
-        if (std::abs(0.5 * area) < options.min_face_area_px) continue;
+        area = std::abs(0.5 * area);
+        if (area < options.min_face_area_px) continue;
+        // Its width across each pair of sides: a sliver seen at a grazing angle has too few
+        // pixel columns for points in both of its halves.
+        const double len_a1 = 0.5 * ((uv[1] - uv[0]).norm() + (uv[2] - uv[3]).norm());
+        const double len_a2 = 0.5 * ((uv[3] - uv[0]).norm() + (uv[2] - uv[1]).norm());
+        if (std::min(area / std::max(len_a1, 1e-9), area / std::max(len_a2, 1e-9)) <
+            options.min_face_width_px)
+          continue;
         bool all = true;
         for (int q = 0; q < 4 && all; ++q) {
           Eigen::Vector3d p;
@@ -192,8 +200,9 @@ std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& ca
           p[a1] = lo[a1] + c * ((q & 1) ? 0.75 : 0.25);
           p[a2] = lo[a2] + c * ((q & 2) ? 0.75 : 0.25);
           Eigen::Vector2d px;
-          if (!project(p, &px) || px.x() < 0 || px.y() < 0 || px.x() >= K.width ||
-              px.y() >= K.height) {
+          const double m = options.min_border_px;
+          if (!project(p, &px) || px.x() < m || px.y() < m || px.x() >= K.width - m ||
+              px.y() >= K.height - m) {
             all = false;
             break;
           }

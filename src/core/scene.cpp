@@ -94,7 +94,7 @@ std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet p
                                               const GridSpec& grid,
                                               const std::vector<bool>& occupied) {
   std::vector<PlacedObject> out;
-  for (int o : Shape::orientationIndices(placement)) {
+  for (int o : shape.distinctOrientations(placement)) {
     const Orientation& ori = shape.orientation(o);
     if (ori.extent.z > grid.levels) continue;
     for (int y = 0; y + ori.extent.y <= grid.height; ++y)

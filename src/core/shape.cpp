@@ -118,6 +118,25 @@ Shape::Shape(std::string name, std::vector<std::string> glyph)
       orientations_.push_back(std::move(o));
     }
   }
+  for (int i = 0; i < kNumOrientations; ++i) {
+    canonical_[i] = i;
+    for (int j = 0; j < i; ++j)
+      if (orientations_[j].cells == orientations_[i].cells) {
+        canonical_[i] = j;
+        break;
+      }
+  }
+}
+
+std::vector<int> Shape::distinctOrientations(PlacementSet set) const {
+  std::vector<int> out;
+  bool kept[kNumOrientations] = {};  // per canonical orientation
+  for (int o : orientationIndices(set)) {
+    if (kept[canonical_[o]]) continue;
+    kept[canonical_[o]] = true;
+    out.push_back(o);
+  }
+  return out;
 }
 
 std::vector<int> Shape::orientationIndices(PlacementSet set) {

@@ -64,14 +64,16 @@ void PerceptionOptions::validate() const {
     fail("colours.min_saturation", "must be in (0, 1]");
   if (!(colours.max_table_value_drop >= 0 && colours.max_table_value_drop <= 1))
     fail("colours.max_table_value_drop", "must be in [0, 1]");
-  if (!(min_cell_share > 0 && min_cell_share <= 1))
-    fail("grid.min_cell_share", "must be in (0, 1]");
-  if (min_pixels_per_cell < 1) fail("grid.min_pixels_per_cell", "must be >= 1");
-  if (min_target_pixels < 1) fail("binary.min_target_pixels", "must be >= 1");
+  grid_rules.validate();
   if (min_points_per_quadrant < 1) fail("voxels.min_points_per_quadrant", "must be >= 1");
   if (min_points_per_voxel < 1) fail("voxels.min_points_per_voxel", "must be >= 1");
   if (!(edge_margin_m >= 0)) fail("voxels.edge_margin_m", "must be >= 0");
-  if (!(visibility.min_face_area_px >= 0)) fail("voxels.min_face_area_px", "must be >= 0");
+  if (!(visibility.min_face_area_px >= 0) || !std::isfinite(visibility.min_face_area_px))
+    fail("voxels.min_face_area_px", "must be >= 0");
+  if (!(visibility.min_face_width_px >= 0) || !std::isfinite(visibility.min_face_width_px))
+    fail("voxels.min_face_width_px", "must be >= 0");
+  if (!(visibility.min_border_px >= 0) || !std::isfinite(visibility.min_border_px))
+    fail("voxels.min_border_px", "must be >= 0");
   if (icp.max_iterations < 1) fail("icp.max_iterations", "must be >= 1");
   if (!(icp.max_correspondence_m > 0)) fail("icp.max_correspondence_m", "must be > 0");
   if (!(icp.downsample_leaf_m >= 0)) fail("icp.downsample_leaf_m", "must be >= 0 (0: off)");
@@ -129,18 +131,19 @@ SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isomet
     }
   }
   if (kind == ObservationKind::kBinary) {
-    obs.target_seen = target_pixels >= options.min_target_pixels;
+    obs.target_seen = target_pixels >= options.grid_rules.min_target_pixels;
     return obs;
   }
   for (size_t i = 0; i < cells.size(); ++i) {
     const auto& k = counts[i];
     const int total = k[0] + k[1] + k[2];
-    if (total < options.min_pixels_per_cell) continue;
+    if (total < options.grid_rules.min_pixels_per_cell) continue;
     const int target = k[static_cast<int>(PixelClass::kTarget)];
     const int other = k[static_cast<int>(PixelClass::kOther)];
     CellValue value = CellValue::kEmpty;
-    if (target >= other && target >= options.min_cell_share * total) value = CellValue::kObject;
-    else if (other > target && other >= options.min_cell_share * total)
+    if (target >= other && target >= options.grid_rules.min_cell_share * total)
+      value = CellValue::kObject;
+    else if (other > target && other >= options.grid_rules.min_cell_share * total)
       value = CellValue::kOtherObject;
     obs.cells.push_back(cells[i]);
     obs.values.push_back(value);

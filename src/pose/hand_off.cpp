@@ -54,17 +54,16 @@ pomcp::Belief<PoseState> handOffBelief(const BeliefHandOff& handoff, const PoseS
 
 std::vector<double> footprintLogPrior(const BeliefHandOff& handoff, const PoseSpace3D& poses,
                                       const ErrorModel& error) {
-  CellMask object, nonobject;
-  for (int i = 0; i < handoff.map.size(); ++i) {
-    const CellValue v = handoff.map[i];
-    if (v == CellValue::kObject) object.set(i);
-    else if (v != CellValue::kCandidate) nonobject.set(i);
-  }
+  // A cell the search saw empty has no object standing in it (its pixels reached the table);
+  // a cell it saw as the target may be the footprint or, for a tall object, a cell its top
+  // appears in, and a cell seen as something else may hide it: neither tells against a pose.
+  CellMask empty;
+  for (int i = 0; i < handoff.map.size(); ++i)
+    if (handoff.map[i] == CellValue::kEmpty) empty.set(i);
   const ErrorLogRatios ratios(error);
   std::vector<double> out(poses.size(), 0.0);
   for (int h = 0; h < poses.size(); ++h)
-    out[h] = ratios.mismatch((poses[h].footprint & nonobject).count(),
-                             andNot(object, poses[h].footprint).count());
+    out[h] = ratios.mismatch((poses[h].footprint & empty).count(), 0);
   return out;
 }
 

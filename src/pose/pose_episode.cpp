@@ -22,7 +22,10 @@ PoseObservation PoseGridWorld::observe() {
   PoseObservation o;
   o.voxels = visibleVoxels(g, pose, options_.camera.intrinsics, candidates, occupied_,
                            options_.visibility);
-  for (int v : o.voxels) o.values.push_back(options_.error.report(truth_[v], rng_));
+  // An obstacle is grey to the camera: perception calls it another object, as here.
+  for (int v : o.voxels)
+    o.values.push_back(options_.error.report(
+        truth_[v] == CellValue::kBlocked ? CellValue::kOtherObject : truth_[v], rng_));
   return o;
 }
 

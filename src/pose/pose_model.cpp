@@ -14,6 +14,7 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
                                 std::to_string(VoxelMask::kCapacity) + " voxels");
   if (grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("pose space: the grid has more cells than a CellMask holds");
+  for (int o = 0; o < Shape::kNumOrientations; ++o) canonical_[o] = shape.canonicalOrientation(o);
   for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked_cells)) {
     PoseHypothesis3D h;
     h.pose = p;
@@ -30,8 +31,10 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
 }
 
 int PoseSpace3D::find(const PlacedObject& p) const {
+  if (p.orientation < 0 || p.orientation >= Shape::kNumOrientations) return -1;
+  const int orientation = canonical_[p.orientation];
   for (int i = 0; i < size(); ++i)
-    if (poses_[i].pose.orientation == p.orientation && poses_[i].pose.anchor == p.anchor &&
+    if (poses_[i].pose.orientation == orientation && poses_[i].pose.anchor == p.anchor &&
         poses_[i].pose.object == p.object)
       return i;
   return -1;
@@ -85,9 +88,25 @@ PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2
   map_ = Grid3D(g.width, g.height, g.levels, CellValue::kCandidate);
   if (map2d.size() == num_cells_) {
     map_.setLevel(0, map2d);
-    for (int i = 0; i < num_cells_; ++i)
+    for (int i = 0; i < num_cells_; ++i) {
       if (map2d[i] == CellValue::kObject) prior_object_.set(i);
+      if (map2d[i] == CellValue::kBlocked)  // an obstacle: a column of every level
+        for (int z = 0; z < g.levels; ++z) {
+          const Cell2 c = g.cell2(i);
+          occluders_.set(g.index(Cell3{c.x, c.y, z}));
+          obstacles_.set(g.index(Cell3{c.x, c.y, z}));
+        }
+    }
   }
+  occluders_.forEach([&](int v) { occluder_list_.push_back(v); });
+  candidate_columns_.resize(num_cells_);
+  for (int i = 0; i < num_cells_; ++i)
+    for (int v : in_view_[i]) {
+      const Cell3 c = g.cell3(v);
+      candidate_columns_[i].set(g.index(Cell2{c.x, c.y}));
+    }
+  other_reports_.assign(g.numVoxels(), 0);
+  empty_reports_.assign(g.numVoxels(), 0);
   evidence_ = CellEvidence<VoxelMask>(g.numVoxels(), options_.terminal_confirmations);
 }
 
@@ -107,7 +126,10 @@ const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
 pomcp::StepResult PoseModel::step(const State& s, int action, State* next, Rng&) const {
   const int nb = moves().next(s.agent, action);
   const View& v = view(nb, s.hypothesis);
-  const VoxelMask& obj = (*poses_)[s.hypothesis].voxels;
+  // The voxels the phase must see: those some view can show, once known for this hypothesis.
+  const VoxelMask& all = (*poses_)[s.hypothesis].voxels;
+  const VoxelMask* observable = observableIfKnown(s.hypothesis);
+  const VoxelMask& obj = observable ? *observable : all;
   next->hypothesis = s.hypothesis;
   next->agent = nb;
   next->seen = s.seen;
@@ -119,7 +141,7 @@ pomcp::StepResult PoseModel::step(const State& s, int action, State* next, Rng&)
     n_new += __builtin_popcountll(fresh);
     // Voxels the map holds as object (from the search) that this hypothesis shows empty.
     n_refined += __builtin_popcountll(v.visible.words[k] & ~s.seen.words[k] &
-                                      prior_object_.words[k] & ~obj.words[k]);
+                                      prior_object_.words[k] & ~all.words[k]);
     const uint64_t seen = s.seen.words[k] | v.visible.words[k];
     next->seen.words[k] = seen;
     miss |= obj.words[k] & ~(seen | evidence_.confirmed().words[k]);
@@ -138,8 +160,10 @@ int TowardsUnseenVoxelRollout::operator()(const PoseModel& m, const PoseState& s
   const GridSpec& g = m.grid();
   const Cell2 a = g.cell2(s.agent);
   int best = -1, best_d = 1 << 30;
+  const VoxelMask* observable = m.observableIfKnown(s.hypothesis);
   for (int v : m.poses()[s.hypothesis].voxel_list) {
     if (s.seen.test(v) || m.confirmed().test(v)) continue;
+    if (observable && !observable->test(v)) continue;  // no view shows it
     const Cell3 c = g.cell3(v);
     const int d = std::max(std::abs(c.x - a.x), std::abs(c.y - a.y));
     if (d < best_d) {
@@ -203,6 +227,19 @@ void PoseModel::commit(int action, const Observation& o) {
     map_[v] = value;
     known_.set(v);
     if (!evidence_.report(v, value)) prior_object_.reset(v);
+    if (value == CellValue::kOtherObject) ++other_reports_[v];
+    if (value == CellValue::kEmpty) ++empty_reports_[v];
+    const bool occludes =
+        obstacles_.test(v) || (other_reports_[v] >= 2 && other_reports_[v] > empty_reports_[v]);
+    if (occludes != occluders_.test(v)) {
+      if (occludes)
+        occluders_.set(v);
+      else
+        occluders_.reset(v);
+      occluder_list_.clear();
+      occluders_.forEach([&](int x) { occluder_list_.push_back(x); });
+      observable_.clear();
+    }
   }
 }
 
@@ -219,12 +256,36 @@ std::vector<double> PoseModel::hypothesisLogLikelihoods() const {
   return ll;
 }
 
+const VoxelMask& PoseModel::observable(int hypothesis) const {
+  auto it = observable_.find(hypothesis);
+  if (it != observable_.end()) return it->second;
+  const PoseHypothesis3D& h = (*poses_)[hypothesis];
+  std::vector<int> occluders = h.voxel_list;
+  occluders.insert(occluders.end(), occluder_list_.begin(), occluder_list_.end());
+  VoxelMask seen;
+  for (int a = 0; a < num_cells_; ++a) {
+    if (!h.footprint.intersects(candidate_columns_[a])) continue;
+    std::vector<int> candidates;
+    for (int v : h.voxel_list)
+      if (!seen.test(v) && std::binary_search(in_view_[a].begin(), in_view_[a].end(), v))
+        candidates.push_back(v);
+    if (candidates.empty()) continue;
+    std::sort(candidates.begin(), candidates.end());
+    for (int v : visibleVoxels(grid(), camera_pose_[a], options_.camera.intrinsics, candidates,
+                               occluders, options_.visibility))
+      seen.set(v);
+  }
+  return observable_.emplace(hypothesis, seen).first->second;
+}
+
 pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) const {
   pomcp::BeliefSummary out =
       pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].voxels.hash(); });
   if (out.top_hypothesis < 0) return out;
-  out.terminal = out.top_share + 1e-12 >= options_.terminal_belief_share &&
-                 (*poses_)[out.top_hypothesis].voxels.subsetOf(evidence_.confirmed());
+  // Known from here on for the planner too (step() asks for the observable voxels only).
+  const VoxelMask shown = (*poses_)[out.top_hypothesis].voxels & observable(out.top_hypothesis);
+  if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
+  out.terminal = shown.any() && shown.subsetOf(evidence_.confirmed());
   return out;
 }
 

@@ -1,38 +1,140 @@
 #include "active_pose_estimation/search/grid_world.h"
 
+#include <array>
+#include <cmath>
+#include <limits>
+
 #include "active_pose_estimation/core/camera.h"
 #include "active_pose_estimation/core/grid_moves.h"
 
 namespace ape {
 
+namespace {
+
+// The entry parameter of the ray o + t d (t in [0, t_max]) into the box, or +inf.
+double rayEntry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
+                const Eigen::Vector3d& hi, double t_max) {
+  double t0 = 0.0, t1 = t_max;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (o[k] < lo[k] || o[k] > hi[k]) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return std::numeric_limits<double>::infinity();
+  }
+  return t0;
+}
+
+}  // namespace
+
 GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SearchOptions& options,
                      uint64_t noise_seed)
     : grid_(scene.grid),
       camera_(options.camera),
+      rules_(options.grid_rules),
       error_(options.error),
       kind_(options.observation),
       truth_(scene.groundTruth2D(lib)),
       agent_(scene.agent_start),
-      rng_(noise_seed) {}
+      rng_(noise_seed) {
+  const double c = grid_.cell_size_m;
+  auto cube = [&](const Cell3& v, CellValue value) {
+    const Eigen::Vector3d lo(v.x * c, v.y * c, v.z * c);
+    boxes_.push_back(Box{lo, lo + Eigen::Vector3d::Constant(c), value});
+  };
+  for (const Cell3& v : scene.target.voxels(lib)) cube(v, CellValue::kObject);
+  for (const auto& d : scene.distractors)
+    for (const Cell3& v : d.voxels(lib)) cube(v, CellValue::kOtherObject);
+  for (const Cell2& o : scene.obstacles) {  // a column as tall as the voxel levels
+    const Eigen::Vector3d lo(o.x * c, o.y * c, 0.0);
+    boxes_.push_back(
+        Box{lo, lo + Eigen::Vector3d(c, c, grid_.levels * c), CellValue::kOtherObject});
+  }
+}
 
 bool GridWorld::move(int action, std::string* error) {
   return gridMove(grid_, agent_, action, &agent_, error);
 }
 
-SearchObservation GridWorld::observe() {
-  const auto pose = cameraPoseOverCell(grid_, agent_, camera_.height_m);
-  const std::vector<int> cells = visibleCells(grid_, pose, camera_.intrinsics);
-  SearchObservation o;
-  o.kind = kind_;
+SearchObservation GridWorld::exact(Cell2 agent) const {
+  const Intrinsics& K = camera_.intrinsics;
+  const Eigen::Isometry3d pose = cameraPoseOverCell(grid_, agent, camera_.height_m);
+  const std::vector<int> cells = visibleCells(grid_, pose, K);
+  std::vector<int> slot(grid_.numCells(), -1);
+  for (size_t i = 0; i < cells.size(); ++i) slot[cells[i]] = static_cast<int>(i);
+  // The boxes a ray of this view can meet: those over the cells around it.
+  const double c = grid_.cell_size_m;
+  const Eigen::Vector3d o = pose.translation();
+  double reach = 0.0;
+  for (int cell : cells)
+    reach =
+        std::max(reach, (grid_.cellCentre(grid_.cell2(cell)) - o).head<2>().cwiseAbs().maxCoeff());
+  reach += c;
+  std::vector<const Box*> near;
+  for (const Box& b : boxes_) {
+    const Eigen::Vector3d mid = 0.5 * (b.lo + b.hi);
+    if (std::abs(mid.x() - o.x()) <= reach + c && std::abs(mid.y() - o.y()) <= reach + c)
+      near.push_back(&b);
+  }
+  std::vector<std::array<int, 3>> counts(cells.size(), {0, 0, 0});  // table, target, other
+  const Eigen::Matrix3d R = pose.linear();
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const Eigen::Vector3d d =
+          R * Eigen::Vector3d((u + 0.5 - K.cx) / K.fx, (v + 0.5 - K.cy) / K.fy, 1.0);
+      if (!(d.z() < -1e-12)) continue;
+      const double t_table = -o.z() / d.z();
+      const Eigen::Vector3d q = o + t_table * d;
+      const Cell2 cell{static_cast<int>(std::floor(q.x() / c)),
+                       static_cast<int>(std::floor(q.y() / c))};
+      if (!grid_.contains(cell)) continue;
+      const int s = slot[grid_.index(cell)];
+      if (s < 0) continue;
+      double best = std::numeric_limits<double>::infinity();
+      CellValue hit = CellValue::kEmpty;
+      for (const Box* b : near) {
+        const double t = rayEntry(o, d, b->lo, b->hi, t_table);
+        if (t < best) {
+          best = t;
+          hit = b->value;
+        }
+      }
+      ++counts[s][hit == CellValue::kObject ? 1 : hit == CellValue::kOtherObject ? 2 : 0];
+    }
+  SearchObservation obs;
+  obs.kind = kind_;
   if (kind_ == ObservationKind::kBinary) {
-    bool seen = false;
-    for (int c : cells) seen |= truth_[c] == CellValue::kObject;
-    o.target_seen = rng_.bernoulli(error_.cell_flip_probability) ? !seen : seen;
+    int target = 0;
+    for (const auto& k : counts) target += k[1];
+    obs.target_seen = target >= rules_.min_target_pixels;
+    return obs;
+  }
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const int total = counts[i][0] + counts[i][1] + counts[i][2];
+    if (total < rules_.min_pixels_per_cell) continue;
+    const int target = counts[i][1], other = counts[i][2];
+    CellValue value = CellValue::kEmpty;
+    if (target >= other && target >= rules_.min_cell_share * total)
+      value = CellValue::kObject;
+    else if (other > target && other >= rules_.min_cell_share * total)
+      value = CellValue::kOtherObject;
+    obs.cells.push_back(cells[i]);
+    obs.values.push_back(value);
+  }
+  return obs;
+}
+
+SearchObservation GridWorld::observe() {
+  SearchObservation o = exact(agent_);
+  if (o.kind == ObservationKind::kBinary) {
+    if (rng_.bernoulli(error_.cell_flip_probability)) o.target_seen = !o.target_seen;
     return o;
   }
-  o.cells = cells;
-  o.values.reserve(cells.size());
-  for (int c : cells) o.values.push_back(error_.report(truth_[c], rng_));
+  for (CellValue& v : o.values) v = error_.report(v, rng_);
   return o;
 }
 

@@ -1,5 +1,6 @@
 #include "active_pose_estimation/search/pose_space.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace ape {
@@ -8,6 +9,11 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
                      const std::vector<Cell2>& blocked_cells) {
   if (grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("pose space: the grid has more cells than a CellMask holds");
+  for (int o = 0; o < Shape::kNumOrientations; ++o) {
+    const Orientation& ori = shape.orientation(o);
+    orientation_cells_.push_back(ori.cells);
+    max_extent_ = std::max({max_extent_, ori.extent.x, ori.extent.y});
+  }
   for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked_cells)) {
     const Orientation& ori = shape.orientation(p.orientation);
     PoseHypothesis h;

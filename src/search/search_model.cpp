@@ -27,13 +27,28 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
       rollout_(makeSearchRollout(options.rollout_policy, options.observation)) {
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("search model: no pose space");
   const GridSpec& g = options_.grid;
+  raster_ = sharedViewRaster(options_.camera, g.cell_size_m, g.levels, options_.grid_rules);
+  const ViewRaster& raster = *raster_;
+  const int rc = raster.numCells();
   footprint_.resize(num_cells_);
   footprint_cells_.resize(num_cells_);
+  raster_cell_.assign(static_cast<size_t>(num_cells_) * rc, -1);
   for (int i = 0; i < num_cells_; ++i) {
-    const auto pose = cameraPoseOverCell(g, g.cell2(i), options_.camera.height_m);
-    footprint_cells_[i] = visibleCells(g, pose, options_.camera.intrinsics);
-    for (int v : footprint_cells_[i]) footprint_[i].set(v);
+    const Cell2 a = g.cell2(i);
+    for (int k = 0; k < rc; ++k) {
+      const Cell2 c{a.x + raster.reportedCells()[k].x, a.y + raster.reportedCells()[k].y};
+      if (!g.contains(c)) continue;
+      raster_cell_[static_cast<size_t>(i) * rc + k] = g.index(c);
+      footprint_cells_[i].push_back(g.index(c));
+      footprint_[i].set(g.index(c));
+    }
+    std::sort(footprint_cells_[i].begin(), footprint_cells_[i].end());
   }
+  // An object matters to a view when one of its cells is within the raster's radius.
+  offset_lo_ = -(raster.radius() + poses_->maxExtent() - 1);
+  offset_side_ = 2 * raster.radius() + poses_->maxExtent();
+  apparent_.resize(static_cast<size_t>(Shape::kNumOrientations) * offset_side_ * offset_side_);
+  log_likelihood_.assign(poses_->size(), 0.0);
   map_ = Grid2D(g.width, g.height, CellValue::kCandidate);
   for (const Cell2& b : known_blocked) {
     if (!g.contains(b)) continue;
@@ -49,24 +64,25 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
   const int nb = moves().next(s.agent, action);
   const CellMask& fp = footprint_[nb];
   const CellMask& obj = (*poses_)[s.hypothesis].footprint;
+  const CellMask shown = apparentCells(nb, s.hypothesis);  // what this view reports as object
   int n_new = 0, n_disc = 0;
   next->hypothesis = s.hypothesis;
   next->agent = nb;
-  next->seen = s.seen;
   // Only the words that hold grid cells: the rest are zero in every mask.
   const int W = active_words_;
-  uint64_t visible_object[CellMask::kWords], fresh_words[CellMask::kWords];
-  uint64_t miss = 0, in_view = 0, outside_view = 0;
+  uint64_t fresh_words[CellMask::kWords];
+  uint64_t miss = 0, outside_view = 0;
   for (int k = 0; k < W; ++k) {
     const uint64_t fresh = fp.words[k] & ~known_.words[k] & ~s.seen.words[k];
     fresh_words[k] = fresh;
     n_new += __builtin_popcountll(fresh);
-    n_disc += __builtin_popcountll(fresh & obj.words[k]);
-    const uint64_t seen = s.seen.words[k] | fp.words[k];
-    next->seen.words[k] = seen;
-    miss |= obj.words[k] & ~(seen | evidence_.confirmed().words[k]);
-    visible_object[k] = obj.words[k] & fp.words[k];
-    in_view |= visible_object[k];
+    n_disc += __builtin_popcountll(fresh & shown.words[k]);
+    next->seen.words[k] = s.seen.words[k] | fp.words[k];
+    // The footprint is found where a view showed it as object (a cell under an overhang is
+    // shown only from views that see the overhang above it), or the real map confirms it.
+    const uint64_t found = s.shown.words[k] | (shown.words[k] & obj.words[k]);
+    next->shown.words[k] = found;
+    miss |= obj.words[k] & ~(found | evidence_.confirmed().words[k]);
     outside_view |= obj.words[k] & ~fp.words[k];
   }
   const SearchRewards& R = options_.rewards;
@@ -93,13 +109,13 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
   }
   if (options_.observation == ObservationKind::kGrid) {
     r.terminal = miss == 0;
-    r.observation_key = CellMask::hashWords(visible_object, W);
+    r.observation_key = CellMask::hashWords(shown.words.data(), W);
   } else {
     // A binary detector cannot say which cells are the object: the simulated search ends
     // when the hypothesis is in view and centred under the camera (visual docking), which
     // makes the planner approach and cross the hypotheses rather than stop at first sight.
     r.terminal = nb == (*poses_)[s.hypothesis].centre && outside_view == 0;
-    r.observation_key = in_view ? 1 : 2;
+    r.observation_key = apparentlySeen(nb, s.hypothesis) ? 1 : 2;
   }
   if (r.terminal) r.reward += R.terminal;
   return r;
@@ -126,48 +142,110 @@ int SearchModel::unconfirmedObjectCell(const State& s) const {
   const CellMask& obj = (*poses_)[s.hypothesis].footprint;
   const CellMask& confirmed = evidence_.confirmed();
   for (int k = 0; k < active_words_; ++k) {
-    const uint64_t todo = obj.words[k] & ~(s.seen.words[k] | confirmed.words[k]);
+    const uint64_t todo = obj.words[k] & ~(s.shown.words[k] | confirmed.words[k]);
     if (todo) return k * 64 + __builtin_ctzll(todo);
   }
   return -1;
 }
 
+const SearchModel::Apparent& SearchModel::apparent(int agent_index, int hypothesis) const {
+  static const Apparent kNothing{true, false, {}};
+  const PoseHypothesis& h = (*poses_)[hypothesis];
+  const Cell2 a = options_.grid.cell2(agent_index);
+  const int dx = h.pose.anchor.x - a.x - offset_lo_, dy = h.pose.anchor.y - a.y - offset_lo_;
+  if (dx < 0 || dy < 0 || dx >= offset_side_ || dy >= offset_side_) return kNothing;
+  Apparent& ap =
+      apparent_[(static_cast<size_t>(h.pose.orientation) * offset_side_ + dx) * offset_side_ + dy];
+  if (!ap.known) {
+    std::vector<Cell3> rel = poses_->orientationCells(h.pose.orientation);
+    for (Cell3& c : rel) {
+      c.x += dx + offset_lo_;
+      c.y += dy + offset_lo_;
+    }
+    std::vector<int> cells;
+    raster_->objectCells(rel, &cells);
+    ap.cells.assign(cells.begin(), cells.end());
+    if (options_.observation == ObservationKind::kBinary) ap.seen = raster_->targetSeen(rel);
+    ap.known = true;
+  }
+  return ap;
+}
+
+CellMask SearchModel::apparentCells(int agent_index, int hypothesis) const {
+  CellMask m;
+  const int* cell = &raster_cell_[static_cast<size_t>(agent_index) * raster_->numCells()];
+  for (int16_t k : apparent(agent_index, hypothesis).cells)
+    if (cell[k] >= 0) m.set(cell[k]);
+  return m;
+}
+
+bool SearchModel::apparentlySeen(int agent_index, int hypothesis) const {
+  return apparent(agent_index, hypothesis).seen;
+}
+
 namespace {
-// The observed cells and those reported as the target, as masks.
-void observationMasks(const SearchObservation& o, CellMask* seen, CellMask* object) {
+// The cells of a grid observation reported as the target, and as empty (other_object cells
+// are in neither: something else stands there, and the target may be hidden behind it).
+void observationMasks(const SearchObservation& o, int num_cells, CellMask* object,
+                      CellMask* empty) {
+  if (o.cells.size() != o.values.size())
+    throw std::invalid_argument("search observation: cells and values differ in length");
   for (size_t i = 0; i < o.cells.size(); ++i) {
-    seen->set(o.cells[i]);
-    if (o.values[i] == CellValue::kObject) object->set(o.cells[i]);
+    const int c = o.cells[i];
+    if (c < 0 || c >= num_cells)
+      throw std::invalid_argument("search observation: cell index " + std::to_string(c) +
+                                  " is off the grid");
+    if (o.values[i] == CellValue::kObject)
+      object->set(c);
+    else if (o.values[i] == CellValue::kEmpty)
+      empty->set(c);
   }
 }
 }  // namespace
 
+double SearchModel::viewLogRatio(int agent_index, int hypothesis, const CellMask& object,
+                                 const CellMask& empty, bool target_seen) const {
+  if (options_.observation == ObservationKind::kBinary)
+    return apparentlySeen(agent_index, hypothesis) == target_seen ? 0.0 : log_ratios_.binary;
+  // Predicted object cells reported empty are misses; object reports the hypothesis does
+  // not explain are false objects.
+  const CellMask shown = apparentCells(agent_index, hypothesis);
+  return log_ratios_.mismatch((shown & empty).count(), andNot(object, shown).count());
+}
+
+namespace {
+void checkKind(const SearchObservation& o, ObservationKind expected) {
+  if (o.kind != expected)
+    throw std::invalid_argument(std::string("search observation: a ") + toString(o.kind) +
+                                " observation for a model of " + toString(expected) +
+                                " observations");
+}
+}  // namespace
+
 double SearchModel::observationLogLikelihood(const State& s, int action, const Observation& o) const {
-  const int agent = after(s.agent, action);
-  const CellMask& obj = (*poses_)[s.hypothesis].footprint;
-  if (o.kind == ObservationKind::kBinary) {
-    return obj.intersects(footprint_[agent]) == o.target_seen ? 0.0 : log_ratios_.binary;
-  }
-  CellMask seen, object;
-  observationMasks(o, &seen, &object);
-  const CellMask predicted = obj & seen;
-  return log_ratios_.mismatch(andNot(predicted, object).count(), andNot(object, predicted).count());
+  checkKind(o, options_.observation);
+  CellMask object, empty;
+  if (o.kind == ObservationKind::kGrid) observationMasks(o, num_cells_, &object, &empty);
+  return viewLogRatio(after(s.agent, action), s.hypothesis, object, empty, o.target_seen);
 }
 
 uint64_t SearchModel::observationKey(const Observation& o) const {
   if (o.kind == ObservationKind::kBinary) return o.target_seen ? 1 : 2;
-  CellMask seen, object;
-  observationMasks(o, &seen, &object);
+  CellMask object, empty;
+  observationMasks(o, num_cells_, &object, &empty);
   return CellMask::hashWords(object.words.data(), active_words_);  // as step() does
 }
 
 void SearchModel::commit(int action, const Observation& o) {
-  if (o.cells.size() != o.values.size())
-    throw std::invalid_argument("search observation: cells and values differ in length");
+  checkKind(o, options_.observation);
+  CellMask object, empty;
+  if (o.kind == ObservationKind::kGrid) observationMasks(o, num_cells_, &object, &empty);
   agent_ = after(agent_, action);
+  for (int h = 0; h < poses_->size(); ++h)
+    log_likelihood_[h] += viewLogRatio(agent_, h, object, empty, o.target_seen);
   const CellMask& fp = footprint_[agent_];
   if (o.kind == ObservationKind::kBinary) {
-    views_.push_back(View{fp, o.target_seen});
+    last_view_saw_target_ = o.target_seen;
     known_ |= fp;
     updateViewDistance();
     if (!o.target_seen) {
@@ -177,17 +255,16 @@ void SearchModel::commit(int action, const Observation& o) {
     }
     return;
   }
+  views_.push_back(RealView{agent_, object, empty});
   for (size_t i = 0; i < o.cells.size(); ++i) {
     const int c = o.cells[i];
-    if (c < 0 || c >= num_cells_)
-      throw std::invalid_argument("search observation: cell index " + std::to_string(c) +
-                                  " is off the grid");
     if (blocked_.test(c)) continue;  // obstacles are known
-    CellValue v = o.values[i];
+    const CellValue v = o.values[i];
     if (v == CellValue::kCandidate) continue;  // "not decided" leaves the cell as it was
     map_[c] = v;
     known_.set(c);
-    evidence_.report(c, v);
+    // Something else in front neither confirms nor refutes the target here.
+    if (v != CellValue::kOtherObject) evidence_.report(c, v);
   }
   updateViewDistance();
 }
@@ -217,19 +294,29 @@ void SearchModel::updateViewDistance() {
   }
 }
 
-std::vector<double> SearchModel::hypothesisLogLikelihoods() const {
-  std::vector<double> ll(poses_->size(), 0.0);
-  for (int h = 0; h < poses_->size(); ++h) {
-    const CellMask& obj = (*poses_)[h].footprint;
-    if (options_.observation == ObservationKind::kBinary) {
-      int wrong = 0;
-      for (const View& v : views_) wrong += obj.intersects(v.footprint) != v.target_seen;
-      ll[h] = wrong ? wrong * log_ratios_.binary : 0.0;
-    } else {
-      ll[h] = evidence_.logLikelihood((*poses_)[h].cells, log_ratios_);
-    }
+bool SearchModel::footprintConfirmed(int hypothesis) const {
+  // Per footprint cell, the latest views that show it as object under this hypothesis: the
+  // last terminal_confirmations of them must have reported it as object. A view that showed
+  // something else there (other_object: the target may be hidden behind it) or did not report
+  // the cell is passed over; one that reported it empty breaks the run.
+  const CellMask& fp = (*poses_)[hypothesis].footprint;
+  const int need = options_.terminal_confirmations;
+  CellMask todo = andNot(fp, blocked_), done;
+  std::vector<int> run(num_cells_, 0);
+  for (auto it = views_.rbegin(); it != views_.rend() && todo.any(); ++it) {
+    const CellMask shown = apparentCells(it->agent, hypothesis) & todo;
+    shown.forEach([&](int c) {
+      if (it->object.test(c)) {
+        if (++run[c] >= need) {
+          done.set(c);
+          todo.reset(c);
+        }
+      } else if (it->empty.test(c)) {
+        todo.reset(c);  // the run is broken: not confirmed
+      }
+    });
   }
-  return ll;
+  return andNot(fp, blocked_).subsetOf(done);
 }
 
 pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) const {
@@ -239,10 +326,9 @@ pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) 
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
   const CellMask& top = (*poses_)[out.top_hypothesis].footprint;
   if (options_.observation == ObservationKind::kGrid) {
-    out.terminal = top.subsetOf(evidence_.confirmed());
+    out.terminal = footprintConfirmed(out.top_hypothesis);
   } else {
-    out.terminal =
-        !views_.empty() && views_.back().target_seen && top.subsetOf(views_.back().footprint);
+    out.terminal = last_view_saw_target_ && top.subsetOf(footprint_[agent_]);
   }
   return out;
 }

@@ -47,6 +47,11 @@ void PhaseOptions::validatePhase(const std::string& phase) const {
 
 void SearchOptions::validate() const {
   validatePhase("search");
+  try {
+    grid_rules.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("perception.") + e.what());
+  }
   if (grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("grid: width * height must be at most " +
                                 std::to_string(CellMask::kCapacity) + " cells");

@@ -63,11 +63,17 @@ std::vector<int> voxelCandidates(const GridSpec& grid, const Eigen::Isometry3d& 
 // top face or of a side face, as seen by the camera).
 struct VisibilityOptions {
   double min_face_area_px = 16.0;  // a face seen edge-on gives no usable points
+  double min_face_width_px = 2.0;  // nor one whose image is narrower than this either way
+  // A quadrant's centre must land this far inside the image: one at the very border has
+  // (almost) no pixel of its own, and perception would find no point in it.
+  double min_border_px = 1.0;
 };
 
 // The voxels of `candidates` that the camera sees: some face turned to the camera projects
-// to at least min_face_area_px pixels and the rays to the centres of its four quadrants land
-// in the image without passing through a voxel of `occluders` (linear indices; a voxel does
+// to at least min_face_area_px pixels and min_face_width_px across, and the rays to the
+// centres of its four quadrants land
+// in the image, min_border_px inside its border, without passing through a voxel of
+// `occluders` (linear indices; a voxel does
 // not occlude itself). An empty candidate that is seen is seen empty; an occupied one is a
 // core cell. Ascending order is kept.
 std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,

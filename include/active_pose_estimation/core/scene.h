@@ -71,7 +71,8 @@ struct RandomSceneSpec {
 Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_t seed);
 
 // Every pose of `shape` with a placement of `placement` that lies on the grid and covers no
-// cell marked in `occupied` (one flag per cell, e.g. obstacles), in a fixed order.
+// cell marked in `occupied` (one flag per cell, e.g. obstacles), in a fixed order; one pose
+// per set of voxels (Shape::distinctOrientations).
 std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet placement,
                                               const GridSpec& grid,
                                               const std::vector<bool>& occupied);

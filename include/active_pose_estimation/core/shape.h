@@ -53,12 +53,19 @@ class Shape {
   const Orientation& orientation(int index) const { return orientations_[index]; }
   // The orientation indices a placement set admits.
   static std::vector<int> orientationIndices(PlacementSet set);
+  // The same without the orientations that occupy the same cubes as an earlier one (a
+  // symmetric glyph: an O turned by 180 deg, an upright I turned by 90): one pose per set of
+  // voxels. The pose spaces and random scenes use these.
+  std::vector<int> distinctOrientations(PlacementSet set) const;
+  // The first orientation with the same cubes as `index` (itself when it is the first).
+  int canonicalOrientation(int index) const { return canonical_[index]; }
 
  private:
   std::string name_;
   std::vector<std::string> glyph_;
   std::vector<Cell2> glyph_cells_;
   std::vector<Orientation> orientations_;
+  int canonical_[kNumOrientations];
 };
 
 // Rotates cells by k quarter turns about z and normalises them to a zero minimum.

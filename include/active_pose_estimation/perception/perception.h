@@ -15,6 +15,7 @@
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/core/view_raster.h"
 
 namespace ape {
 namespace perception {
@@ -48,9 +49,7 @@ struct IcpOptions {
 
 struct PerceptionOptions {
   ColourClasses colours;
-  double min_cell_share = 0.3;      // share of a cell's pixels that makes it target / other
-  int min_pixels_per_cell = 4;      // fewer: the cell is not reported
-  int min_target_pixels = 12;       // the binary detector fires at this many target pixels
+  GridDecisionRules grid_rules;     // cell decisions (the search model predicts with the same)
   int min_points_per_quadrant = 1;  // a face quadrant counts as covered at this many points
   int min_points_per_voxel = 3;     // fewer: stray points (edges, noise), the voxel is unseen
   double edge_margin_m = 0.003;     // points this near (along the ray) to two face planes are
@@ -70,8 +69,9 @@ struct RgbImageView {
 // The grid observation (or the binary bit) of an RGB image: each table cell of the camera's
 // footprint (exactly visibleCells()) is decided from the pixels whose rays meet the table
 // plane z = 0 inside it: object / other_object when that class has the most pixels and at
-// least min_cell_share of them, else empty; a cell with fewer than min_pixels_per_cell pixels
-// is not reported. Binary kind: target_seen when at least min_target_pixels pixels that land
+// least grid_rules.min_cell_share of them, else empty; a cell with fewer than
+// grid_rules.min_pixels_per_cell pixels is not reported (core/view_raster.h predicts the same
+// without an image). Binary kind: target_seen when at least min_target_pixels pixels that land
 // in the footprint are target-coloured. Throws std::invalid_argument when the image is null or
 // does not match the intrinsics.
 SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isometry3d& camera_pose,

@@ -19,10 +19,11 @@
 namespace ape {
 namespace pomcp {
 
-template <class Derived, class Mask>
+// `StateT` has at least the members of HypothesisState (hypothesis, agent).
+template <class Derived, class StateT>
 class GridHypothesisModel {
  public:
-  using State = HypothesisState<Mask>;
+  using State = StateT;
   static constexpr int kNumActions = kNumMoves;
 
   // ---- the Model interface of pomcp::Planner (the shared part)

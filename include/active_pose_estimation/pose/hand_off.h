@@ -37,8 +37,8 @@ inline BeliefHandOff makeHandOff(const SearchEpisode& search) {
 pomcp::Belief<PoseState> handOffBelief(const BeliefHandOff& handoff, const PoseSpace3D& poses,
                                        int agent_index);
 
-// A prior log-likelihood for each 3D pose from the search's map (its footprint against the
-// cells the search saw), for re-invigoration in the pose phase.
+// A prior log-likelihood for each 3D pose from the search's map: its footprint's cells that
+// the search saw empty count against it; for re-invigoration in the pose phase.
 std::vector<double> footprintLogPrior(const BeliefHandOff& handoff, const PoseSpace3D& poses,
                                       const ErrorModel& error);
 

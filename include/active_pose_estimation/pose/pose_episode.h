@@ -18,7 +18,8 @@ namespace ape {
 using PoseWorld = pomcp::EpisodeWorld<PoseObservation>;
 
 // The `grid` world's 3D observation: the voxels the camera sees (occlusion by every object
-// and obstacle), each reported through the error model.
+// and obstacle), each reported through the error model; obstacles as other objects, as
+// perception reports their grey.
 class PoseGridWorld : public PoseWorld {
  public:
   PoseGridWorld(const Scene& scene, const ObjectLibrary& lib, const PoseOptions& options,

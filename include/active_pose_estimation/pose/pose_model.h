@@ -46,11 +46,13 @@ class PoseSpace3D {
               const std::vector<Cell2>& blocked_cells);
   int size() const { return static_cast<int>(poses_.size()); }
   const PoseHypothesis3D& operator[](int i) const { return poses_[i]; }
-  // The index of a pose, or -1.
+  // The index of a pose (or of the pose with the same voxels, for a symmetric letter's
+  // duplicate orientation), or -1.
   int find(const PlacedObject& p) const;
 
  private:
   std::vector<PoseHypothesis3D> poses_;
+  int canonical_[Shape::kNumOrientations] = {0, 1, 2, 3, 4, 5, 6, 7};
 };
 
 // R_3D = P_action + P_re-observe + R_terminal + R_refinement (paper §IV-B).
@@ -89,7 +91,7 @@ struct TowardsUnseenVoxelRollout {
 };
 using PoseRollout = std::variant<RandomPoseRollout, TowardsUnseenVoxelRollout>;
 
-class PoseModel : public pomcp::GridHypothesisModel<PoseModel, VoxelMask> {
+class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
  public:
   using Observation = PoseObservation;
 
@@ -107,8 +109,10 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, VoxelMask> {
   void commit(int action, const Observation& o);
 
   // ---- the pomcp::Episode interface (and the agent's cell: the base)
-  // The terminal rule: one voxel set holds terminal_belief_share and all its voxels are
-  // confirmed object.
+  // The terminal rule: one voxel set holds terminal_belief_share and every voxel of it that
+  // some view from the grid can show (observable()) is confirmed object. A voxel that no
+  // reachable view shows (at the grid's edge, or hidden by its neighbours or by objects the
+  // map knows) cannot change the belief any more, so it does not hold the phase up.
   pomcp::BeliefSummary summarise(const pomcp::Belief<State>& belief) const;
 
   // ---- the real context
@@ -124,6 +128,15 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, VoxelMask> {
   // A prior log-likelihood per hypothesis added to the evidence (e.g. from the search's map).
   void setPrior(std::vector<double> log_prior);
   std::vector<double> hypothesisLogLikelihoods() const;
+  // The voxels of hypothesis h that some camera cell of the grid shows, with h itself, the
+  // voxels the real map holds as another object (reported so at least twice, and more often
+  // than empty) and the known obstacles as occluders. Cached until those occluders change.
+  const VoxelMask& observable(int hypothesis) const;
+  // The same when it has been computed already, else nullptr (for the planner's inner loop).
+  const VoxelMask* observableIfKnown(int hypothesis) const {
+    const auto it = observable_.find(hypothesis);
+    return it == observable_.end() ? nullptr : &it->second;
+  }
 
   // ---- what the rollout policies look at (and moves(): the base)
   const VoxelMask& confirmed() const { return evidence_.confirmed(); }
@@ -145,6 +158,13 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, VoxelMask> {
   VoxelMask prior_object_;     // level-0 voxels the 2D map holds as object (for R_refinement)
   // Per-voxel reports; a voxel is confirmed object after terminal_confirmations in a row.
   CellEvidence<VoxelMask> evidence_;
+  // Occluders the real context knows: obstacle columns and voxels seen as other objects.
+  std::vector<int> other_reports_, empty_reports_;
+  VoxelMask obstacles_;  // the obstacle columns of the search's map (blocked cells)
+  VoxelMask occluders_;
+  std::vector<int> occluder_list_;
+  std::vector<CellMask> candidate_columns_;  // per agent cell: the columns in_view_ covers
+  mutable std::unordered_map<int, VoxelMask> observable_;  // for the current occluders
 };
 
 }  // namespace ape

@@ -1,9 +1,17 @@
-// The `grid` world of ape_experiment's search: answers from the scene's ground truth through
-// the error model (each observed cell reported as another observable class with probability
-// cell_flip_probability; the binary bit flipped with the same probability).
+// The `grid` world of ape_experiment's search: what the camera would see of the scene's
+// ground truth, without rendering colours or noise, then the error model on top. Each pixel's
+// centre ray is cast against the scene's cubes and obstacle columns (exact box tests); the
+// pixel is the target's, another object's or the table's by the first box it meets, and it
+// counts in the cell where its ray meets the table plane, as perception counts it
+// (perception/perception.h, core/view_raster.h): tall objects are seen beyond their
+// footprint and hide what stands behind them. Every reported cell is then reported as
+// another class with probability cell_flip_probability (the binary bit flipped likewise).
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/rng.h"
@@ -15,22 +23,31 @@ namespace ape {
 
 class GridWorld : public pomcp::EpisodeWorld<SearchObservation> {
  public:
-  // Observations of options.observation's kind.
+  // Observations of options.observation's kind, with options.camera and grid_rules.
   GridWorld(const Scene& scene, const ObjectLibrary& lib, const SearchOptions& options,
             uint64_t noise_seed);
 
   Cell2 agentCell() const override { return agent_; }
   bool move(int action, std::string* error) override;
   SearchObservation observe() override;
+  // The noiseless observation from `agent` (the camera over it).
+  SearchObservation exact(Cell2 agent) const;
 
   const Grid2D& truth() const { return truth_; }
 
  private:
+  struct Box {
+    Eigen::Vector3d lo, hi;
+    CellValue value;  // kObject (the target) or kOtherObject (a distractor or an obstacle)
+  };
+
   GridSpec grid_;
   CameraSpec camera_;
+  GridDecisionRules rules_;
   ErrorModel error_;
   ObservationKind kind_;
   Grid2D truth_;
+  std::vector<Box> boxes_;
   Cell2 agent_;
   Rng rng_;
 };

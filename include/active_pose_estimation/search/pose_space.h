@@ -1,6 +1,6 @@
 // The pose hypotheses of one object on a grid: every orientation of an allowed placement at
-// every anchor where the object fits and rests on no obstacle, with the masks the search
-// model needs (the footprint seen from above).
+// every anchor where the object fits and rests on no obstacle (one per set of voxels), with
+// the masks the search model needs (the footprint seen from above) and the shape's cubes.
 #pragma once
 
 #include <vector>
@@ -28,9 +28,15 @@ class PoseSpace {
   int size() const { return static_cast<int>(poses_.size()); }
   const PoseHypothesis& operator[](int i) const { return poses_[i]; }
   const std::vector<PoseHypothesis>& poses() const { return poses_; }
+  // The cubes of the shape's orientation o, relative to the anchor (Orientation::cells).
+  const std::vector<Cell3>& orientationCells(int o) const { return orientation_cells_[o]; }
+  // The largest extent of any orientation along x or y, in cells.
+  int maxExtent() const { return max_extent_; }
 
  private:
   std::vector<PoseHypothesis> poses_;
+  std::vector<std::vector<Cell3>> orientation_cells_;
+  int max_extent_ = 1;
 };
 
 }  // namespace ape

@@ -15,7 +15,14 @@
 namespace ape {
 
 class SearchModel;
-using SearchState = pomcp::HypothesisState<CellMask>;
+
+// A simulation state of the search (pomcp::HypothesisState and one mask more).
+struct SearchState {
+  int32_t hypothesis = 0;  // index into the PoseSpace
+  int32_t agent = 0;       // the camera's cell, linear index
+  CellMask seen;           // cells this simulation's views observed (beyond the real map)
+  CellMask shown;          // footprint cells this simulation's views showed as object
+};
 
 // Uniformly random legal moves (the paper's rollouts): never a preference.
 struct RandomRollout {

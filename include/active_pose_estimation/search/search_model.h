@@ -3,12 +3,18 @@
 // State s = (map M, agent cell, believed object cells). The map is the agent's knowledge and
 // the same for every particle, so the model keeps it as the real context and a simulation
 // state holds only what differs: the hypothesis (an index into the PoseSpace), the agent cell
-// and the cells observed during this simulation. A simulated cell's value follows from the
-// hypothesis: object where the hypothesis has its cells, else what the real map knows, else
-// empty. Every map operation is a bit-mask operation over precomputed camera footprints.
+// and the cells observed during this simulation.
+//
+// What a view reports for a hypothesis is what the RGB camera shows (core/view_raster.h): the
+// cells in which the object's pixels land, from that camera pose, including the height of
+// upright placements, which makes a tall object look larger the farther it stands from the
+// optical axis. A cell the real view reports as other_object may hide the target behind a
+// taller object, so it is no evidence for or against a hypothesis. Every map operation is a
+// bit-mask operation over precomputed camera footprints and apparent cells.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <variant>
 #include <vector>
 
@@ -18,6 +24,7 @@
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/rng.h"
+#include "active_pose_estimation/core/view_raster.h"
 #include "active_pose_estimation/pomcp/grid_hypothesis_model.h"
 #include "active_pose_estimation/pomcp/hypothesis_belief.h"
 #include "active_pose_estimation/pomcp/planner.h"
@@ -27,9 +34,7 @@
 
 namespace ape {
 
-using SearchState = pomcp::HypothesisState<CellMask>;
-
-class SearchModel : public pomcp::GridHypothesisModel<SearchModel, CellMask> {
+class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> {
  public:
   using Observation = SearchObservation;
 
@@ -47,8 +52,9 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, CellMask> {
 
   // ---- the pomcp::Episode interface (and the agent's cell: the base)
   // The real terminal test on a belief (SearchOptions::terminal_belief_share): one footprint
-  // holds the share and (grid) all its cells are confirmed object, or (binary) it lies in the
-  // latest view, which saw the target.
+  // holds the share and (grid) each of its cells was reported as object by the last
+  // terminal_confirmations views that, by the top hypothesis, show it as object, or (binary)
+  // it lies in the latest view, which saw the target.
   pomcp::BeliefSummary summarise(const pomcp::Belief<State>& belief) const;
 
   // ---- the real context
@@ -60,8 +66,16 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, CellMask> {
   const PoseSpace& poses() const { return *poses_; }
   const SearchOptions& options() const { return options_; }
   // The log-likelihood ratio of all real evidence for each hypothesis (0 = explains all):
-  // every report of every cell so far, not only the latest.
-  std::vector<double> hypothesisLogLikelihoods() const;
+  // every view so far, not only the latest.
+  const std::vector<double>& hypothesisLogLikelihoods() const { return log_likelihood_; }
+  // The cells the view from `agent_index` reports as object when hypothesis h is the truth
+  // (and nothing else stands in the way); a subset of footprint(agent_index).
+  CellMask apparentCells(int agent_index, int hypothesis) const;
+  // The binary detector's bit for that view and hypothesis.
+  bool apparentlySeen(int agent_index, int hypothesis) const;
+  // Whether the real views confirm hypothesis h's footprint (the terminal rule's second half).
+  bool footprintConfirmed(int hypothesis) const;
+  const ViewRaster& raster() const { return *raster_; }
 
   // ---- what the rollout policies (rollout_policies.h) look at (and moves(): the base)
   // Cells of the view from `agent` that neither the real map nor the simulation has seen.
@@ -74,10 +88,17 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, CellMask> {
   int viewDistance(int agent) const { return view_distance_[agent]; }
 
  private:
-  struct View {
-    CellMask footprint;
-    bool target_seen;
+  // The view of one orientation at one offset of its anchor from the camera's cell.
+  struct Apparent {
+    bool known = false;
+    bool seen = false;           // binary
+    std::vector<int16_t> cells;  // object cells: indices into raster().reportedCells()
   };
+  const Apparent& apparent(int agent_index, int hypothesis) const;
+  // The log-likelihood ratio of the real observation `o` (masks of its object and empty
+  // cells) from `agent_index` for hypothesis h.
+  double viewLogRatio(int agent_index, int hypothesis, const CellMask& object,
+                      const CellMask& empty, bool target_seen) const;
 
   // Recomputes view_distance_ from known_ (a breadth-first search over agent cells), for
   // the coverage rollout policy only.
@@ -87,8 +108,12 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, CellMask> {
   const PoseSpace* poses_;
   int num_cells_;
   int active_words_;                 // mask words that hold grid cells
-  std::vector<CellMask> footprint_;  // per agent cell
+  std::shared_ptr<const ViewRaster> raster_;
+  std::vector<CellMask> footprint_;  // per agent cell: the cells its view reports
   std::vector<std::vector<int>> footprint_cells_;
+  std::vector<int> raster_cell_;  // [agent * raster cells + i]: cell i's linear index, -1 off grid
+  int offset_lo_ = 0, offset_side_ = 0;     // anchor - camera cell range of apparent_
+  mutable std::vector<Apparent> apparent_;  // [(orientation * side + dx) * side + dy]
   ErrorLogRatios log_ratios_;
   SearchRollout rollout_;
 
@@ -97,8 +122,14 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, CellMask> {
   CellMask known_;  // cells not candidate
   // Per-cell reports; a cell is confirmed object after terminal_confirmations in a row.
   CellEvidence<CellMask> evidence_;
+  std::vector<double> log_likelihood_;  // per hypothesis, all views
+  struct RealView {
+    int agent;
+    CellMask object, empty;  // the cells reported as the target, and as empty
+  };
+  std::vector<RealView> views_;  // grid observations, in order
   CellMask blocked_;
-  std::vector<View> views_;  // binary evidence
+  bool last_view_saw_target_ = false;  // binary
   std::vector<int> view_distance_;
 };
 

@@ -9,6 +9,7 @@
 #include "active_pose_estimation/core/grid.h"
 #include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/shape.h"
+#include "active_pose_estimation/core/view_raster.h"
 #include "active_pose_estimation/pomcp/planner.h"
 
 namespace ape {
@@ -77,6 +78,7 @@ struct SearchOptions : PhaseOptions {
   ObservationKind observation = ObservationKind::kGrid;
   PlacementSet placement = PlacementSet::kAny;  // the pose hypotheses the belief admits
   SearchRewards rewards;
+  GridDecisionRules grid_rules;  // perception's (the configuration sets both)
   // rollout_policy:
   //   random: uniformly random legal moves (the paper's rollouts);
   //   greedy_exploration: the move that observes the most unobserved cells (a preferred
