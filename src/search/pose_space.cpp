@@ -12,6 +12,14 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
   for (int o = 0; o < Shape::kNumOrientations; ++o) {
     const Orientation& ori = shape.orientation(o);
     orientation_cells_.push_back(ori.cells);
+    std::vector<Cell2> fp;
+    for (const Cell3& c : ori.cells)
+      if (std::find(fp.begin(), fp.end(), Cell2{c.x, c.y}) == fp.end())
+        fp.push_back(Cell2{c.x, c.y});
+    if (fp.size() > 32)
+      throw std::invalid_argument("pose space: object '" + shape.name() +
+                                  "' has more than 32 footprint cells");
+    orientation_footprint_.push_back(std::move(fp));
     max_extent_ = std::max({max_extent_, ori.extent.x, ori.extent.y});
   }
   for (const PlacedObject& p : enumeratePlacements(shape, placement, grid, blocked_cells)) {

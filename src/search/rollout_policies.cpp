@@ -8,7 +8,7 @@ int GreedyExplorationRollout::operator()(const SearchModel& m, const SearchState
                                          const int* legal, int n, Rng& rng) const {
   int best[kNumMoves], nb = 0, best_new = 0;
   for (int k = 0; k < n; ++k) {
-    const int fresh = m.freshCells(m.moves().next(s.agent, legal[k]), s);
+    const int fresh = m.freshCellsAfter(s, legal[k]);
     if (fresh > best_new) {
       best_new = fresh;
       nb = 0;

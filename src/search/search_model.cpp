@@ -44,6 +44,15 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
     }
     std::sort(footprint_cells_[i].begin(), footprint_cells_[i].end());
   }
+  strip_.resize(static_cast<size_t>(num_cells_) * kNumMoves);
+  for (int i = 0; i < num_cells_; ++i)
+    for (int a = 0; a < kNumMoves; ++a) {
+      const int n = moves().next(i, a);
+      if (n >= 0)
+        andNot(footprint_[n], footprint_[i]).forEach([&](int c) {
+          strip_[i * kNumMoves + a].push_back(c);
+        });
+    }
   // An object matters to a view when one of its cells is within the raster's radius.
   offset_lo_ = -(raster.radius() + poses_->maxExtent() - 1);
   offset_side_ = 2 * raster.radius() + poses_->maxExtent();
@@ -60,30 +69,50 @@ SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, C
   evidence_ = CellEvidence<CellMask>(num_cells_, options_.terminal_confirmations);
 }
 
+namespace {
+// The observation key of a set of object cells, from their linear indices in ascending order:
+// step() and observationKey() hash the same way.
+constexpr uint64_t kKeySeed = 0x9E3779B97F4A7C15ull;
+inline uint64_t keyStep(uint64_t h, int cell) {
+  h ^= static_cast<uint64_t>(cell) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+  h ^= h >> 31;
+  h *= 0xBF58476D1CE4E5B9ull;
+  return h ^ (h >> 29);
+}
+}  // namespace
+
 pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng&) const {
   const int nb = moves().next(s.agent, action);
   const CellMask& fp = footprint_[nb];
-  const CellMask& obj = (*poses_)[s.hypothesis].footprint;
-  const CellMask shown = apparentCells(nb, s.hypothesis);  // what this view reports as object
-  int n_new = 0, n_disc = 0;
+  const PoseHypothesis& hyp = (*poses_)[s.hypothesis];
+  const CellMask& obj = hyp.footprint;
+  const Apparent& shown = apparent(nb, s.hypothesis);  // what this view reports as object
   next->hypothesis = s.hypothesis;
   next->agent = nb;
+  // The footprint is found where a view showed it as object (a cell under an overhang is
+  // shown only from views that see the overhang above it), or the real map confirms it.
+  next->shown = s.shown | shown.footprint_bits;
   // Only the words that hold grid cells: the rest are zero in every mask.
   const int W = active_words_;
   uint64_t fresh_words[CellMask::kWords];
-  uint64_t miss = 0, outside_view = 0;
+  uint64_t outside_view = 0;
+  int n_new = 0;
   for (int k = 0; k < W; ++k) {
     const uint64_t fresh = fp.words[k] & ~known_.words[k] & ~s.seen.words[k];
     fresh_words[k] = fresh;
     n_new += __builtin_popcountll(fresh);
-    n_disc += __builtin_popcountll(fresh & shown.words[k]);
     next->seen.words[k] = s.seen.words[k] | fp.words[k];
-    // The footprint is found where a view showed it as object (a cell under an overhang is
-    // shown only from views that see the overhang above it), or the real map confirms it.
-    const uint64_t found = s.shown.words[k] | (shown.words[k] & obj.words[k]);
-    next->shown.words[k] = found;
-    miss |= obj.words[k] & ~(found | evidence_.confirmed().words[k]);
     outside_view |= obj.words[k] & ~fp.words[k];
+  }
+  // The object cells of the view: the observation's key, and the newly observed ones.
+  const int* cell_of = &raster_cell_[static_cast<size_t>(nb) * raster_->numCells()];
+  uint64_t key = kKeySeed;
+  int n_disc = 0;
+  for (int16_t i : shown.cells) {
+    const int c = cell_of[i];
+    if (c < 0) continue;
+    key = keyStep(key, c);
+    n_disc += (fresh_words[c >> 6] >> (c & 63)) & 1;
   }
   const SearchRewards& R = options_.rewards;
   pomcp::StepResult r;
@@ -108,14 +137,18 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
     r.reward -= R.frontier * delta;
   }
   if (options_.observation == ObservationKind::kGrid) {
-    r.terminal = miss == 0;
-    r.observation_key = CellMask::hashWords(shown.words.data(), W);
+    bool found = true;
+    const CellMask& confirmed = evidence_.confirmed();
+    for (size_t i = 0; i < hyp.cells.size() && found; ++i)
+      found = ((next->shown >> i) & 1u) || confirmed.test(hyp.cells[i]);
+    r.terminal = found;
+    r.observation_key = key;
   } else {
     // A binary detector cannot say which cells are the object: the simulated search ends
     // when the hypothesis is in view and centred under the camera (visual docking), which
     // makes the planner approach and cross the hypotheses rather than stop at first sight.
-    r.terminal = nb == (*poses_)[s.hypothesis].centre && outside_view == 0;
-    r.observation_key = apparentlySeen(nb, s.hypothesis) ? 1 : 2;
+    r.terminal = nb == hyp.centre && outside_view == 0;
+    r.observation_key = shown.seen ? 1 : 2;
   }
   if (r.terminal) r.reward += R.terminal;
   return r;
@@ -130,21 +163,11 @@ int SearchModel::rolloutAction(const State& s, Rng& rng) const {
                      });
 }
 
-int SearchModel::freshCells(int agent, const State& s) const {
-  const CellMask& fp = footprint_[agent];
-  int fresh = 0;
-  for (int w = 0; w < active_words_; ++w)
-    fresh += __builtin_popcountll(fp.words[w] & ~(known_.words[w] | s.seen.words[w]));
-  return fresh;
-}
-
 int SearchModel::unconfirmedObjectCell(const State& s) const {
-  const CellMask& obj = (*poses_)[s.hypothesis].footprint;
+  const std::vector<int>& cells = (*poses_)[s.hypothesis].cells;
   const CellMask& confirmed = evidence_.confirmed();
-  for (int k = 0; k < active_words_; ++k) {
-    const uint64_t todo = obj.words[k] & ~(s.shown.words[k] | confirmed.words[k]);
-    if (todo) return k * 64 + __builtin_ctzll(todo);
-  }
+  for (size_t i = 0; i < cells.size(); ++i)
+    if (!((s.shown >> i) & 1u) && !confirmed.test(cells[i])) return cells[i];
   return -1;
 }
 
@@ -165,6 +188,12 @@ const SearchModel::Apparent& SearchModel::apparent(int agent_index, int hypothes
     std::vector<int> cells;
     raster_->objectCells(rel, &cells);
     ap.cells.assign(cells.begin(), cells.end());
+    const std::vector<Cell2>& fp = poses_->orientationFootprint(h.pose.orientation);
+    for (size_t i = 0; i < fp.size(); ++i) {
+      const int k = raster_->cellIndex(Cell2{fp[i].x + dx + offset_lo_, fp[i].y + dy + offset_lo_});
+      if (k >= 0 && std::binary_search(cells.begin(), cells.end(), k))
+        ap.footprint_bits |= uint32_t{1} << i;
+    }
     if (options_.observation == ObservationKind::kBinary) ap.seen = raster_->targetSeen(rel);
     ap.known = true;
   }
@@ -204,13 +233,21 @@ void observationMasks(const SearchObservation& o, int num_cells, CellMask* objec
 }  // namespace
 
 double SearchModel::viewLogRatio(int agent_index, int hypothesis, const CellMask& object,
-                                 const CellMask& empty, bool target_seen) const {
+                                 int num_object, const CellMask& empty, bool target_seen) const {
+  const Apparent& shown = apparent(agent_index, hypothesis);
   if (options_.observation == ObservationKind::kBinary)
-    return apparentlySeen(agent_index, hypothesis) == target_seen ? 0.0 : log_ratios_.binary;
+    return shown.seen == target_seen ? 0.0 : log_ratios_.binary;
   // Predicted object cells reported empty are misses; object reports the hypothesis does
   // not explain are false objects.
-  const CellMask shown = apparentCells(agent_index, hypothesis);
-  return log_ratios_.mismatch((shown & empty).count(), andNot(object, shown).count());
+  const int* cell_of = &raster_cell_[static_cast<size_t>(agent_index) * raster_->numCells()];
+  int missed = 0, explained = 0;
+  for (int16_t i : shown.cells) {
+    const int c = cell_of[i];
+    if (c < 0) continue;
+    missed += empty.test(c);
+    explained += object.test(c);
+  }
+  return log_ratios_.mismatch(missed, num_object - explained);
 }
 
 namespace {
@@ -226,14 +263,17 @@ double SearchModel::observationLogLikelihood(const State& s, int action, const O
   checkKind(o, options_.observation);
   CellMask object, empty;
   if (o.kind == ObservationKind::kGrid) observationMasks(o, num_cells_, &object, &empty);
-  return viewLogRatio(after(s.agent, action), s.hypothesis, object, empty, o.target_seen);
+  return viewLogRatio(after(s.agent, action), s.hypothesis, object, object.count(), empty,
+                      o.target_seen);
 }
 
 uint64_t SearchModel::observationKey(const Observation& o) const {
   if (o.kind == ObservationKind::kBinary) return o.target_seen ? 1 : 2;
   CellMask object, empty;
   observationMasks(o, num_cells_, &object, &empty);
-  return CellMask::hashWords(object.words.data(), active_words_);  // as step() does
+  uint64_t key = kKeySeed;  // as step() does: the object cells in ascending order
+  object.forEach([&](int c) { key = keyStep(key, c); });
+  return key;
 }
 
 void SearchModel::commit(int action, const Observation& o) {
@@ -241,8 +281,9 @@ void SearchModel::commit(int action, const Observation& o) {
   CellMask object, empty;
   if (o.kind == ObservationKind::kGrid) observationMasks(o, num_cells_, &object, &empty);
   agent_ = after(agent_, action);
+  const int num_object = object.count();
   for (int h = 0; h < poses_->size(); ++h)
-    log_likelihood_[h] += viewLogRatio(agent_, h, object, empty, o.target_seen);
+    log_likelihood_[h] += viewLogRatio(agent_, h, object, num_object, empty, o.target_seen);
   const CellMask& fp = footprint_[agent_];
   if (o.kind == ObservationKind::kBinary) {
     last_view_saw_target_ = o.target_seen;

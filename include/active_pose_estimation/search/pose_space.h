@@ -14,7 +14,7 @@ namespace ape {
 struct PoseHypothesis {
   PlacedObject pose;
   CellMask footprint;  // 2D cells under the object
-  std::vector<int> cells;  // the same cells as linear indices
+  std::vector<int> cells;  // the same cells as linear indices (at most 32: a 5 x 5 glyph)
   int centre = 0;      // linear index of the cell nearest the footprint's centre
 };
 
@@ -30,12 +30,15 @@ class PoseSpace {
   const std::vector<PoseHypothesis>& poses() const { return poses_; }
   // The cubes of the shape's orientation o, relative to the anchor (Orientation::cells).
   const std::vector<Cell3>& orientationCells(int o) const { return orientation_cells_[o]; }
+  // Its footprint cells relative to the anchor, in the order of PoseHypothesis::cells.
+  const std::vector<Cell2>& orientationFootprint(int o) const { return orientation_footprint_[o]; }
   // The largest extent of any orientation along x or y, in cells.
   int maxExtent() const { return max_extent_; }
 
  private:
   std::vector<PoseHypothesis> poses_;
   std::vector<std::vector<Cell3>> orientation_cells_;
+  std::vector<std::vector<Cell2>> orientation_footprint_;
   int max_extent_ = 1;
 };
 

@@ -4,6 +4,7 @@
 // preference; the model then moves at random (SearchModel::rolloutAction).
 #pragma once
 
+#include <cstdint>
 #include <variant>
 
 #include "active_pose_estimation/core/bit_mask.h"
@@ -21,7 +22,8 @@ struct SearchState {
   int32_t hypothesis = 0;  // index into the PoseSpace
   int32_t agent = 0;       // the camera's cell, linear index
   CellMask seen;           // cells this simulation's views observed (beyond the real map)
-  CellMask shown;          // footprint cells this simulation's views showed as object
+  uint32_t shown = 0;      // bit i: footprint cell i (PoseHypothesis::cells) a view of this
+                           // simulation showed as object
 };
 
 // Uniformly random legal moves (the paper's rollouts): never a preference.

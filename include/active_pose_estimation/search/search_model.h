@@ -78,8 +78,14 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   const ViewRaster& raster() const { return *raster_; }
 
   // ---- what the rollout policies (rollout_policies.h) look at (and moves(): the base)
-  // Cells of the view from `agent` that neither the real map nor the simulation has seen.
-  int freshCells(int agent, const State& s) const;
+  // Cells of the view after `action` that neither the real map nor the simulation has seen.
+  // The view the state is in has been seen, so only the strip the move adds can be new.
+  int freshCellsAfter(const State& s, int action) const {
+    int fresh = 0;
+    for (int c : strip_[s.agent * kNumMoves + action])
+      fresh += !((known_.words[c >> 6] | s.seen.words[c >> 6]) >> (c & 63) & 1u);
+    return fresh;
+  }
   // An object cell of the state's hypothesis not yet observed as object (in this simulation,
   // or confirmed in the real map); -1 when there is none.
   int unconfirmedObjectCell(const State& s) const;
@@ -91,13 +97,15 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   // The view of one orientation at one offset of its anchor from the camera's cell.
   struct Apparent {
     bool known = false;
-    bool seen = false;           // binary
-    std::vector<int16_t> cells;  // object cells: indices into raster().reportedCells()
+    bool seen = false;            // binary
+    uint32_t footprint_bits = 0;  // which of the orientation's footprint cells are among them
+    std::vector<int16_t> cells;   // object cells: indices into raster().reportedCells(),
+                                  // ascending (so are their linear indices)
   };
   const Apparent& apparent(int agent_index, int hypothesis) const;
   // The log-likelihood ratio of the real observation `o` (masks of its object and empty
   // cells) from `agent_index` for hypothesis h.
-  double viewLogRatio(int agent_index, int hypothesis, const CellMask& object,
+  double viewLogRatio(int agent_index, int hypothesis, const CellMask& object, int num_object,
                       const CellMask& empty, bool target_seen) const;
 
   // Recomputes view_distance_ from known_ (a breadth-first search over agent cells), for
@@ -111,6 +119,7 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   std::shared_ptr<const ViewRaster> raster_;
   std::vector<CellMask> footprint_;  // per agent cell: the cells its view reports
   std::vector<std::vector<int>> footprint_cells_;
+  std::vector<std::vector<int>> strip_;  // [agent * 4 + action]: cells the move adds to the view
   std::vector<int> raster_cell_;  // [agent * raster cells + i]: cell i's linear index, -1 off grid
   int offset_lo_ = 0, offset_side_ = 0;     // anchor - camera cell range of apparent_
   mutable std::vector<Apparent> apparent_;  // [(orientation * side + dx) * side + dy]
