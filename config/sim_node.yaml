@@ -1,7 +1,9 @@
 # Parameters of sim_node (private, ~name), loaded by launch/sim.launch. Every key is optional;
 # a wrong type or value stops the node with one message naming it.
-image_width_px: 64          # RGB and depth images, pixels; the field of view keeps the
-image_height_px: 64         # 5 x 5 cell footprint at 0.20 m (doc/design.md section 1)
+image_width_px: 64          # RGB and depth images, pixels
+image_height_px: 64
+fov_x_deg: 0.0              # horizontal field of view; 0: the view is 5 cells wide at 0.20 m
+                            # at any resolution (doc/design.md section 1)
 depth_noise_sigma_m: 0.001  # Gaussian depth noise, metres (seeded)
 colour_noise_sigma: 0.02    # Gaussian colour noise on [0, 1] channels (seeded)
 publish_rate_hz: 2.0        # re-publish the latest view for late subscribers; 0: only on moves

@@ -18,12 +18,18 @@
   <arg name="rviz" default="false" doc="start rviz with rviz/belief.rviz"/>
   <arg name="min_step_period_s" default="0.0" doc="> 0: slow the search down to watch it"/>
   <arg name="publish_rate_hz" default="2.0" doc="the sim's re-publication rate"/>
+  <arg name="image_width_px" default="64" doc="the simulated camera's image width"/>
+  <arg name="image_height_px" default="64" doc="the simulated camera's image height"/>
+  <arg name="fov_x_deg" default="0.0" doc="its field of view; 0: 5 cells wide at 0.20 m"/>
 
   <include file="$(find active_pose_estimation)/launch/sim.launch">
     <arg name="scene" value="$(arg scene)"/>
     <arg name="seed" value="$(arg sim_seed)"/>
     <arg name="rviz" value="false"/>
     <arg name="publish_rate_hz" value="$(arg publish_rate_hz)"/>
+    <arg name="image_width_px" value="$(arg image_width_px)"/>
+    <arg name="image_height_px" value="$(arg image_height_px)"/>
+    <arg name="fov_x_deg" value="$(arg fov_x_deg)"/>
   </include>
   <include file="$(find active_pose_estimation)/launch/search.launch">
     <arg name="object" value="$(arg object)"/>

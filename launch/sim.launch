@@ -12,6 +12,9 @@
   <arg name="seed" default="0" doc="0: the scene's own seed; else redraws its random fields and the noise"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/sim.rviz"/>
   <arg name="publish_rate_hz" default="2.0" doc="re-publication rate of the latest view"/>
+  <arg name="image_width_px" default="64" doc="camera image width"/>
+  <arg name="image_height_px" default="64" doc="camera image height"/>
+  <arg name="fov_x_deg" default="0.0" doc="horizontal field of view; 0: 5 cells wide at 0.20 m"/>
 
   <param name="robot_description" textfile="$(find active_pose_estimation)/urdf/panda.urdf"/>
 
@@ -22,6 +25,9 @@
     <param name="urdf" value="$(find active_pose_estimation)/urdf/panda.urdf"/>
     <rosparam command="load" file="$(find active_pose_estimation)/config/sim_node.yaml"/>
     <param name="publish_rate_hz" value="$(arg publish_rate_hz)"/>
+    <param name="image_width_px" value="$(arg image_width_px)"/>
+    <param name="image_height_px" value="$(arg image_height_px)"/>
+    <param name="fov_x_deg" value="$(arg fov_x_deg)"/>
   </node>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">

@@ -1,6 +1,7 @@
 #include "active_pose_estimation/core/scene.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "active_pose_estimation/core/yaml_util.h"
@@ -268,6 +269,42 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
   if (!randomPlacement(lib.get(spec.object), spec.placement, s.grid, occupied, rng, &s.target))
     throw std::runtime_error("random scene: no free pose for '" + spec.object + "'");
   markOccupied(s.target, lib, s.grid, &occupied);
+  // Occluders: within two cells (Chebyshev) of the target's footprint, never on it.
+  const std::vector<Cell2> footprint = s.target.footprint(lib);
+  auto nearTarget = [&](const Cell2& c) {
+    int best = 1 << 30;
+    for (const Cell2& f : footprint)
+      best = std::min(best, std::max(std::abs(f.x - c.x), std::abs(f.y - c.y)));
+    return best >= 1 && best <= 2;
+  };
+  const std::vector<std::string> names = lib.names();
+  for (int k = 0; k < spec.num_occluders; ++k) {
+    if (rng.bernoulli(0.5)) {
+      std::vector<Cell2> free;
+      for (int y = 0; y < s.grid.height; ++y)
+        for (int x = 0; x < s.grid.width; ++x) {
+          const Cell2 c{x, y};
+          if (!occupied[s.grid.index(c)] && nearTarget(c) && c != s.agent_start) free.push_back(c);
+        }
+      if (free.empty()) continue;
+      const Cell2 c = free[rng.uniformInt(static_cast<uint32_t>(free.size()))];
+      occupied[s.grid.index(c)] = true;
+      s.obstacles.push_back(c);
+    } else {
+      const Shape& shape = lib.get(names[rng.uniformInt(static_cast<uint32_t>(names.size()))]);
+      std::vector<PlacedObject> near;
+      for (const PlacedObject& p :
+           enumeratePlacements(shape, PlacementSet::kUpright, s.grid, occupied)) {
+        bool close = false;
+        for (const Cell2& c : p.footprint(lib)) close = close || nearTarget(c);
+        if (close) near.push_back(p);
+      }
+      if (near.empty()) continue;
+      const PlacedObject d = near[rng.uniformInt(static_cast<uint32_t>(near.size()))];
+      markOccupied(d, lib, s.grid, &occupied);
+      s.distractors.push_back(d);
+    }
+  }
   for (const std::string& name : spec.distractor_objects) {
     PlacedObject d;
     if (!randomPlacement(lib.get(name), PlacementSet::kAny, s.grid, occupied, rng, &d))

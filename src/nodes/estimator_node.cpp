@@ -1,5 +1,6 @@
 #include "active_pose_estimation/nodes/estimator_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -105,6 +106,31 @@ bool EstimatorNode::admit(const std_msgs::Header& header, View* view) {
     if (!mover_.call(mover_.pending()) && !mover_.hasPending()) finish();
     return false;
   }
+  return true;
+}
+
+bool EstimatorNode::adoptCamera(const View& view, std::string* why) {
+  const Eigen::Vector3d optical_z = view.camera_pose.linear().col(2);
+  const double tilt_deg = std::acos(std::clamp(-optical_z.z(), -1.0, 1.0)) * 180.0 / M_PI;
+  if (!(tilt_deg <= 2.0)) {
+    *why = "the camera's optical axis is " + std::to_string(tilt_deg) +
+           " deg from straight down; the models assume a camera looking down";
+    return false;
+  }
+  ape::CameraSpec camera;
+  camera.intrinsics = intrinsics_;
+  camera.height_m = view.camera_pose.translation().z();
+  ape::Configuration trial = config_;
+  trial.setCamera(camera);
+  try {
+    trial.validate();
+    (void)ape::ViewRaster(camera, trial.grid().cell_size_m, trial.grid().levels,
+                          trial.search.grid_rules);  // refuses a view no cell fits in
+  } catch (const std::exception& e) {
+    *why = std::string("the camera cannot be used: ") + e.what();
+    return false;
+  }
+  config_ = trial;
   return true;
 }
 

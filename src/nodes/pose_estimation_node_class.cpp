@@ -86,7 +86,14 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
     ROS_ERROR_THROTTLE(5.0, "pose_estimation_node: cloud rejected: %s", e.what());
     return;
   }
-  if (!pose_ && !start(view.cell)) return;
+  if (!pose_) {
+    std::string why;
+    if (!adoptCamera(view, &why)) {
+      ROS_ERROR_THROTTLE(5.0, "pose_estimation_node: %s", why.c_str());
+      return;
+    }
+    if (!start(view.cell)) return;
+  }
   const auto points =
       ape::perception::targetPoints(cv, view.camera_pose, config_.perception.colours);
   target_points_.insert(target_points_.end(), points.begin(), points.end());

@@ -50,11 +50,19 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
     return;
   }
   if (!search_) {
+    std::string why;
+    if (!adoptCamera(view, &why)) {
+      ROS_ERROR_THROTTLE(5.0, "search_node: %s", why.c_str());
+      return;
+    }
     search_ = std::make_unique<ape::SearchEpisode>(config_.search, library_.get(object_), view.cell,
                                                    std::vector<ape::Cell2>{},
                                                    plannerSeed(config_.search.planner));
-    ROS_INFO("search_node: start over cell (%d, %d)", view.cell.x, view.cell.y);
+    ROS_INFO("search_node: start over cell (%d, %d); camera %d x %d px, fx %.1f, %.3f m up",
+             view.cell.x, view.cell.y, intrinsics_.width, intrinsics_.height, intrinsics_.fx,
+             config_.camera().height_m);
   }
+
   proceed(search_->episode(), search_->observe(obs, view.cell), view);
 }
 

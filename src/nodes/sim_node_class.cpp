@@ -39,6 +39,7 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "seed", &o.seed);
   readParam(nh, "image_width_px", &o.image_width_px);
   readParam(nh, "image_height_px", &o.image_height_px);
+  readParam(nh, "fov_x_deg", &o.fov_x_deg);
   readParam(nh, "depth_noise_sigma_m", &o.depth_noise_sigma_m);
   readParam(nh, "colour_noise_sigma", &o.colour_noise_sigma);
   readParam(nh, "publish_rate_hz", &o.publish_rate_hz);
@@ -62,6 +63,8 @@ void SimNodeOptions::validate() const {
   if (seed < 0) fail("seed", "must be >= 0 (0: the scene's own seed)");
   if (image_width_px < 1 || image_width_px > 4096) fail("image_width_px", "must be 1..4096");
   if (image_height_px < 1 || image_height_px > 4096) fail("image_height_px", "must be 1..4096");
+  if (!(fov_x_deg >= 0.0 && fov_x_deg < 179.0))
+    fail("fov_x_deg", "must be in [0, 179) (0: a 5-cell wide view at the camera height)");
   if (!(depth_noise_sigma_m >= 0.0) || !std::isfinite(depth_noise_sigma_m))
     fail("depth_noise_sigma_m", "must be a finite value >= 0");
   if (!(colour_noise_sigma >= 0.0) || !std::isfinite(colour_noise_sigma))
@@ -150,9 +153,14 @@ std::unique_ptr<ape::sim::Simulator> SimNode::makeSimulator(const ape::Scene& sc
   so.grid_width = scene.grid.width;
   so.grid_height = scene.grid.height;
   so.cell_size_m = scene.grid.cell_size_m;
-  // The reference camera's footprint (5 cells wide at the camera height) at any resolution.
-  so.intrinsics = ape::sim::intrinsicsFromFootprint(
-      options_.image_width_px, options_.image_height_px, 5.0 * so.cell_size_m, so.camera_height_m);
+  // The reference camera's footprint (5 cells wide at the camera height) at any resolution,
+  // or the horizontal field of view given.
+  so.intrinsics =
+      options_.fov_x_deg > 0.0
+          ? ape::Intrinsics::fromFieldOfView(options_.image_width_px, options_.image_height_px,
+                                             options_.fov_x_deg * M_PI / 180.0)
+          : ape::sim::intrinsicsFromFootprint(options_.image_width_px, options_.image_height_px,
+                                              5.0 * so.cell_size_m, so.camera_height_m);
   so.noise.depth_sigma_m = options_.depth_noise_sigma_m;
   so.noise.colour_sigma = options_.colour_noise_sigma;
   so.noise.seed = noise_seed;

@@ -99,6 +99,7 @@ PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2
     }
   }
   occluders_.forEach([&](int v) { occluder_list_.push_back(v); });
+  obstacle_list_ = occluder_list_;
   candidate_columns_.resize(num_cells_);
   for (int i = 0; i < num_cells_; ++i)
     for (int v : in_view_[i]) {
@@ -116,8 +117,16 @@ const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
   if (it != views_.end()) return it->second;
   const PoseHypothesis3D& h = (*poses_)[hypothesis];
   View v;
+  // The hypothesis hides parts of itself, and the known obstacles hide what is behind them.
+  const std::vector<int>* occluders = &h.voxel_list;
+  std::vector<int> with_obstacles;
+  if (!obstacle_list_.empty()) {
+    with_obstacles = h.voxel_list;
+    with_obstacles.insert(with_obstacles.end(), obstacle_list_.begin(), obstacle_list_.end());
+    occluders = &with_obstacles;
+  }
   for (int i : visibleVoxels(options_.grid, camera_pose_[agent], options_.camera.intrinsics,
-                             in_view_[agent], h.voxel_list, options_.visibility))
+                             in_view_[agent], *occluders, options_.visibility))
     v.visible.set(i);
   v.object = v.visible & h.voxels;
   return views_.emplace(key, v).first->second;
@@ -220,6 +229,7 @@ void PoseModel::commit(int action, const Observation& o) {
   VoxelMask seen, object;
   observationMasks(o, options_.grid.numVoxels(), &seen, &object);  // validates
   agent_ = after(agent_, action);
+  real_views_.push_back(RealView{agent_, seen});
   for (size_t i = 0; i < o.voxels.size(); ++i) {
     const int v = o.voxels[i];
     const CellValue value = o.values[i];
@@ -227,7 +237,9 @@ void PoseModel::commit(int action, const Observation& o) {
     map_[v] = value;
     known_.set(v);
     if (!evidence_.report(v, value)) prior_object_.reset(v);
+    if (value == CellValue::kObject) ever_object_.set(v);
     if (value == CellValue::kOtherObject) ++other_reports_[v];
+
     if (value == CellValue::kEmpty) ++empty_reports_[v];
     const bool occludes =
         obstacles_.test(v) || (other_reports_[v] >= 2 && other_reports_[v] > empty_reports_[v]);
@@ -282,10 +294,23 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
   pomcp::BeliefSummary out =
       pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].voxels.hash(); });
   if (out.top_hypothesis < 0) return out;
-  // Known from here on for the planner too (step() asks for the observable voxels only).
-  const VoxelMask shown = (*poses_)[out.top_hypothesis].voxels & observable(out.top_hypothesis);
+  const int h = out.top_hypothesis;
+  VoxelMask need = (*poses_)[h].voxels & observable(h);
+  // A voxel the model shows the camera but which the real views, from two of the cells that
+  // should show it, neither saw as object nor saw through, and no view ever saw as object, is
+  // hidden by something the map does not know (a part of a distractor never seen): no view of
+  // it can change the belief.
+  const VoxelMask& confirmed = evidence_.confirmed();
+  andNot(need, confirmed).forEach([&](int v) {
+    if (ever_object_.test(v)) return;
+    int hidden = 0;
+    for (const RealView& rv : real_views_)
+      hidden += view(rv.agent, h).object.test(v) && !rv.listed.test(v);
+    if (hidden >= 2) need.reset(v);
+  });
+  observable_[h] = need | (observable(h) & confirmed);  // the planner asks for these only
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
-  out.terminal = shown.any() && shown.subsetOf(evidence_.confirmed());
+  out.terminal = (need & confirmed).any() && need.subsetOf(confirmed);
   return out;
 }
 

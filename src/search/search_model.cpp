@@ -339,25 +339,30 @@ bool SearchModel::footprintConfirmed(int hypothesis) const {
   // Per footprint cell, the latest views that show it as object under this hypothesis: the
   // last terminal_confirmations of them must have reported it as object. A view that showed
   // something else there (other_object: the target may be hidden behind it) or did not report
-  // the cell is passed over; one that reported it empty breaks the run.
+  // the cell is passed over; one that reported it empty breaks the run. A cell that two such
+  // views saw as something else, and none as empty since, is hidden from the views so far:
+  // it does not hold the search up, as long as another cell of the footprint is confirmed.
   const CellMask& fp = (*poses_)[hypothesis].footprint;
   const int need = options_.terminal_confirmations;
-  CellMask todo = andNot(fp, blocked_), done;
-  std::vector<int> run(num_cells_, 0);
+  CellMask todo = andNot(fp, blocked_), confirmed, hidden;
+  std::vector<int> run(num_cells_, 0), covered(num_cells_, 0);
   for (auto it = views_.rbegin(); it != views_.rend() && todo.any(); ++it) {
     const CellMask shown = apparentCells(it->agent, hypothesis) & todo;
     shown.forEach([&](int c) {
       if (it->object.test(c)) {
         if (++run[c] >= need) {
-          done.set(c);
+          confirmed.set(c);
           todo.reset(c);
         }
       } else if (it->empty.test(c)) {
         todo.reset(c);  // the run is broken: not confirmed
+      } else if (!it->object.test(c) && ++covered[c] >= 2 && run[c] == 0) {
+        hidden.set(c);  // seen as something else from two views that should show it
+        todo.reset(c);
       }
     });
   }
-  return andNot(fp, blocked_).subsetOf(done);
+  return confirmed.any() && andNot(fp, blocked_).subsetOf(confirmed | hidden);
 }
 
 pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) const {

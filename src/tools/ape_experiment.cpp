@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   app.add_option("--scene", cfg.scene_file, "scene YAML instead of random scenes");
   app.add_option("--distractors", cfg.distractors, "random distractor objects per scene")
       ->capture_default_str();
+  app.add_option("--occluders", cfg.occluders,
+                 "tall obstacles or upright distractors next to the target, per scene")
+      ->capture_default_str();
+
   app.add_option("--n-sim", over.num_simulations,
                  "simulations per planning step, both phases "
                  "(default: the config's)");
@@ -109,9 +113,11 @@ int main(int argc, char** argv) {
     };
     auto on_episode = [&](const ape::EpisodeRecord& r) {
       if (csv) ape::writeCsvRow(csv, cfg, r);
-      std::fprintf(stderr, "episode %d %s: search %s in %d steps%s\n", r.index, r.object.c_str(),
-                   r.search.success ? "found it" : (r.search.terminal ? "WRONG" : "not found"),
-                   r.search.steps, r.search.error.empty() ? "" : (" (" + r.search.error + ")").c_str());
+      std::fprintf(
+          stderr, "episode %d %s: search %s in %d steps (%s)%s\n", r.index, r.object.c_str(),
+          r.search.success ? "found it" : (r.search.terminal ? "WRONG" : "not found"),
+          r.search.steps, r.search.terminal ? "terminal rule" : ape::pomcp::toString(r.search.stop),
+          r.search.error.empty() ? "" : (" (" + r.search.error + ")").c_str());
       if (cfg.verbose) {
         std::fprintf(stderr, "  believed cells: %s\n  true cells:     %s\n",
                      cellsToString(r.search.estimate).c_str(),
@@ -121,10 +127,16 @@ int main(int argc, char** argv) {
         const auto& e = r.pose.estimate;
         const auto& t = r.scene.target;
         std::fprintf(stderr,
-                     "episode %d %s: pose %s in %d steps: %s, yaw %d deg, anchor (%d,%d); "
+                     "episode %d %s: pose %s in %d steps (%s): %s, yaw %d deg, anchor (%d,%d); "
                      "truth %s, yaw %d deg, anchor (%d,%d)\n",
-                     r.index, r.object.c_str(), r.pose.success ? "estimated" : "WRONG",
-                     r.pose.steps, e.orientation < 4 ? "flat" : "upright", 90 * (e.orientation % 4),
+                     r.index, r.object.c_str(),
+                     r.pose.success                                  ? "estimated"
+                     : r.pose.estimated_voxels == r.pose.true_voxels ? "right, but not by the rule"
+                                                                     : "WRONG",
+                     r.pose.steps,
+                     r.pose.terminal ? "terminal rule" : ape::pomcp::toString(r.pose.stop),
+                     e.orientation < 4 ? "flat" : "upright", 90 * (e.orientation % 4),
+
                      e.anchor.x, e.anchor.y, t.orientation < 4 ? "flat" : "upright",
                      90 * (t.orientation % 4), t.anchor.x, t.anchor.y);
       }

@@ -28,6 +28,8 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
   for (const auto& o : cfg.objects) lib.get(o);
   if (cfg.episodes < 1) throw std::invalid_argument("--episodes: must be >= 1");
   if (cfg.distractors < 0) throw std::invalid_argument("--distractors: must be >= 0");
+  if (cfg.occluders < 0) throw std::invalid_argument("--occluders: must be >= 0");
+
   if (cfg.shard_count < 1 || cfg.shard_index < 0 || cfg.shard_index >= cfg.shard_count)
     throw std::invalid_argument("--shard: expected i/n with 0 <= i < n");
 }
@@ -63,6 +65,8 @@ std::vector<EpisodeRecord> runExperiment(
         spec.grid = search.grid;
         spec.object = object;
         spec.placement = search.placement;
+        spec.num_occluders = cfg.occluders;
+
         Rng pick(Rng::derive(r.seed, 3));
         const auto names = lib.names();
         for (int d = 0; d < cfg.distractors; ++d)
@@ -182,7 +186,7 @@ void writeCsvHeader(std::ostream& out) {
          "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,pose_ran,pose_prior,"
          "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
          "pose_estimate_orientation,pose_mean_planning_ms,pose_error_mm,pose_error_deg,wall_s,"
-         "error\n";
+         "error,search_stop,pose_stop,occluders\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -204,8 +208,9 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << r.pose.estimate.orientation << ',' << f.mean_pose_planning_ms << ',';
   if (r.pose_refined) out << r.pose_error_mm << ',' << r.pose_error_deg << ',';
   else out << ",,";  // empty: no refined pose (grid world, or no pose phase)
-  out << r.wall_s << ',' << '"' << r.search.error
-      << r.pose.error << '"' << '\n';
+  out << r.wall_s << ',' << '"' << r.search.error << r.pose.error << '"' << ','
+      << pomcp::toString(r.search.stop) << ',' << (r.pose_ran ? pomcp::toString(r.pose.stop) : "")
+      << ',' << cfg.occluders << '\n';
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,

@@ -22,6 +22,8 @@ struct ExperimentConfig {
   std::vector<std::string> objects;  // in turn; empty = every object of the library
   std::string scene_file;         // instead of random scenes
   int distractors = 0;
+  int occluders = 0;  // tall objects next to the target (RandomSceneSpec)
+
   int episodes = 100;             // per object
   uint64_t seed = 1;
   int shard_index = 0;

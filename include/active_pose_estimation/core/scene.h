@@ -64,6 +64,11 @@ struct RandomSceneSpec {
   PlacementSet placement = PlacementSet::kFlat;
   std::vector<std::string> distractor_objects;  // one distractor each, random pose
   int num_obstacles = 0;
+  // Tall things next to the target that hide parts of it from some views: each is, at random,
+  // an obstacle column (as tall as the voxel levels) or an upright distractor (a random object
+  // of the library) within two cells of the target's footprint.
+  int num_occluders = 0;
+
   Cell2 agent_start;
 };
 

@@ -84,6 +84,12 @@ class EstimatorNode {
   /// call is retried here (and the view skipped). False when the view is not to be used.
   bool admit(const std_msgs::Header& header, View* view);
 
+  /// The models' camera for an episode that starts at `view`: camera_info's intrinsics and
+  /// the camera's height over the table from TF. It must look straight down (within 2 deg)
+  /// from above the top voxel level, and see at least a cell; else false and *why says so.
+  /// On success the configuration's camera is set to it.
+  bool adoptCamera(const View& view, std::string* why);
+
   /// After episode.observe() returned `d` for `view`: records the latency, publishes the
   /// progress, then ends the episode (finish()) or moves, paced by ~min_step_period_s. A
   /// refused move stops the episode.

@@ -31,7 +31,9 @@
 //   ~urdf (string, <pkg>/urdf/panda.urdf)         plain URDF of the Panda with the camera
 //   ~seed (int >= 0, 0)               0: the scene's own seed; else redraws the scene's random
 //                                     fields and the camera noise from it
-//   ~image_width_px, ~image_height_px (int, 64, 64)  the footprint stays 5 cells wide
+//   ~image_width_px, ~image_height_px (int, 64, 64)
+//   ~fov_x_deg (double, 0)           horizontal field of view; 0: the view is 5 cells wide at
+//                                    the camera height whatever the resolution
 //   ~depth_noise_sigma_m (double >= 0, 0.001)   Gaussian depth noise
 //   ~colour_noise_sigma (double >= 0, 0.02)     Gaussian colour noise on the [0, 1] scale
 //   ~publish_rate_hz (double >= 0, 2.0)         re-publication rate; 0 disables it
@@ -62,6 +64,7 @@ struct SimNodeOptions {
   int seed = 0;
   int image_width_px = 64;
   int image_height_px = 64;
+  double fov_x_deg = 0.0;  ///< horizontal field of view; 0: a 5-cell wide view at the camera height
   double depth_noise_sigma_m = 0.001;
   double colour_noise_sigma = 0.02;
   double publish_rate_hz = 2.0;

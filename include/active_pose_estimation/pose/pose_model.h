@@ -161,10 +161,18 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
   // Occluders the real context knows: obstacle columns and voxels seen as other objects.
   std::vector<int> other_reports_, empty_reports_;
   VoxelMask obstacles_;  // the obstacle columns of the search's map (blocked cells)
+  std::vector<int> obstacle_list_;
+  VoxelMask ever_object_;  // voxels some real view reported as the target
+
   VoxelMask occluders_;
   std::vector<int> occluder_list_;
   std::vector<CellMask> candidate_columns_;  // per agent cell: the columns in_view_ covers
   mutable std::unordered_map<int, VoxelMask> observable_;  // for the current occluders
+  struct RealView {
+    int agent;
+    VoxelMask listed;  // the voxels the observation reported (as anything)
+  };
+  std::vector<RealView> real_views_;
 };
 
 }  // namespace ape
