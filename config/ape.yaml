@@ -133,3 +133,6 @@ perception:            # RGB image -> grid observation or the binary bit; point 
                                   # (1 mm apart; sparser models let point-to-point ICP stick)
     max_correction_m: 0.01        # a correction that moves the object's centroid farther, or
     max_correction_deg: 10.0      # turns it more, is discarded (the discrete pose is kept)
+    inlier_distance_m: 0.003      # the fit's inliers (the estimate's confidence): observed
+                                  # points this near the model at the final pose
+

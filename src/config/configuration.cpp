@@ -225,7 +225,8 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     const std::string path = "perception.icp";
     checkKeys(n,
               {"max_iterations", "max_correspondence_m", "downsample_leaf_m",
-               "model_samples_per_edge", "max_correction_m", "max_correction_deg"},
+               "model_samples_per_edge", "max_correction_m", "max_correction_deg",
+               "inlier_distance_m"},
               path, origin);
     readField(n, "max_iterations", path, origin, &o->icp.max_iterations);
     readField(n, "max_correspondence_m", path, origin, &o->icp.max_correspondence_m);
@@ -233,6 +234,8 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "model_samples_per_edge", path, origin, &o->icp.model_samples_per_edge);
     readField(n, "max_correction_m", path, origin, &o->icp.max_correction_m);
     readField(n, "max_correction_deg", path, origin, &o->icp.max_correction_deg);
+    readField(n, "inlier_distance_m", path, origin, &o->icp.inlier_distance_m);
+
   }
 }
 

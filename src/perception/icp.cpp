@@ -2,9 +2,12 @@
 // translation unit of ape_perception that includes PCL.
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/icp.h>
 
+#include <cmath>
 #include <stdexcept>
+
 
 #include "active_pose_estimation/perception/perception.h"
 
@@ -106,7 +109,49 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
   out.corrected = out.icp.converged && out.shift_m <= options.max_correction_m &&
                   out.rotation_rad <= options.max_correction_deg * M_PI / 180.0;
   if (out.corrected) out.pose = out.icp.correction * out.discrete;
+  std::vector<Eigen::Vector3d> final_model = model;
+  if (out.corrected)
+    for (auto& p : final_model) p = out.icp.correction * p;
+  out.fit = fitQuality(downsample(observed_target_points, options.downsample_leaf_m), final_model,
+                       options.inlier_distance_m);
   return out;
+}
+
+FitQuality fitQuality(const std::vector<Eigen::Vector3d>& observed,
+                      const std::vector<Eigen::Vector3d>& model, double inlier_distance_m) {
+  if (!(inlier_distance_m > 0))
+    throw std::invalid_argument("fitQuality: inlier_distance_m must be > 0");
+  FitQuality q;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& p : model)
+    if (p.allFinite()) {
+      centre += p;
+      ++n;
+    }
+  if (n == 0) return q;
+  centre /= n;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(toCloud(model, centre));
+  std::vector<int> index(1);
+  std::vector<float> sq(1);
+  double sum_sq = 0.0;
+  int inliers = 0;
+  for (const auto& p : observed) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d c = p - centre;
+    const pcl::PointXYZ query(static_cast<float>(c.x()), static_cast<float>(c.y()),
+                              static_cast<float>(c.z()));
+    if (tree.nearestKSearch(query, 1, index, sq) < 1) continue;
+    ++q.points;
+    sum_sq += sq[0];
+    if (sq[0] <= inlier_distance_m * inlier_distance_m) ++inliers;
+  }
+  if (q.points > 0) {
+    q.rms_m = std::sqrt(sum_sq / q.points);
+    q.inlier_fraction = static_cast<double>(inliers) / q.points;
+  }
+  return q;
 }
 
 }  // namespace perception

@@ -82,6 +82,9 @@ void PerceptionOptions::validate() const {
     fail("icp.max_correction_m", "must be > 0");
   if (!(icp.max_correction_deg > 0) || !std::isfinite(icp.max_correction_deg))
     fail("icp.max_correction_deg", "must be > 0");
+  if (!(icp.inlier_distance_m > 0) || !std::isfinite(icp.inlier_distance_m))
+    fail("icp.inlier_distance_m", "must be > 0");
+
 }
 
 // ---------------------------------------------------------------- grid observation

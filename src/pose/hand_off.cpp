@@ -18,7 +18,48 @@ BeliefHandOff makeHandOff(const SearchModel& model, const pomcp::Belief<SearchSt
   return h;
 }
 
-pomcp::Belief<PoseState> handOffBelief(const BeliefHandOff& handoff, const PoseSpace3D& poses,
+void validateHandOff(const BeliefHandOff& h, const ObjectLibrary& lib, const GridSpec& grid) {
+  auto fail = [](const std::string& field, const std::string& why) {
+    throw std::invalid_argument("hand-off: " + field + ": " + why);
+  };
+  if (!lib.contains(h.object)) fail("object", "'" + h.object + "' is not in the object library");
+  if (h.grid.width != grid.width || h.grid.height != grid.height || h.grid.levels != grid.levels ||
+      !(std::abs(h.grid.cell_size_m - grid.cell_size_m) <= 1e-9))
+    fail("grid", std::to_string(h.grid.width) + " x " + std::to_string(h.grid.height) + " x " +
+                     std::to_string(h.grid.levels) + " cells of " +
+                     std::to_string(h.grid.cell_size_m) + " m, the configuration's is " +
+                     std::to_string(grid.width) + " x " + std::to_string(grid.height) + " x " +
+                     std::to_string(grid.levels) + " of " + std::to_string(grid.cell_size_m));
+  if (h.map.width() != grid.width || h.map.height() != grid.height)
+    fail("map", "its size is not the grid's");
+  if (!grid.contains(h.agent)) fail("agent", "off the grid");
+  if (h.particles.empty()) fail("particles", "none");
+  if (h.particles.size() > kMaxHandOffParticles)
+    fail("particles", std::to_string(h.particles.size()) + " particles, at most " +
+                          std::to_string(kMaxHandOffParticles) + " are accepted");
+  double sum = 0.0;
+  for (size_t i = 0; i < h.particles.size(); ++i) {
+    const HandOffParticle& p = h.particles[i];
+    const std::string name = "particles[" + std::to_string(i) + "]";
+    if (p.pose.object != h.object) fail(name + ".object", "not the hand-off's object");
+    if (p.pose.orientation < 0 || p.pose.orientation >= Shape::kNumOrientations)
+      fail(name + ".orientation", std::to_string(p.pose.orientation) + " is not 0..7");
+    if (!(p.weight >= 0.0) || !std::isfinite(p.weight))
+      fail(name + ".weight", "must be finite and >= 0");
+    for (const Cell3& v : p.pose.voxels(lib))
+      if (v.x < 0 || v.y < 0 || v.z < 0 || v.x >= grid.width || v.y >= grid.height ||
+          v.z >= grid.levels)
+        fail(name + ".anchor", "(" + std::to_string(p.pose.anchor.x) + ", " +
+                                   std::to_string(p.pose.anchor.y) + ") with orientation " +
+                                   std::to_string(p.pose.orientation) +
+                                   " puts the object off the grid");
+    sum += p.weight;
+  }
+  if (!(sum > 0.0) || !std::isfinite(sum)) fail("particles", "the weights sum to 0 (or overflow)");
+}
+
+pomcp::Belief<PoseState> handOffBelief(
+const BeliefHandOff& handoff, const PoseSpace3D& poses,
                                        int agent_index) {
   std::unordered_map<uint64_t, std::vector<int>> by_footprint;
   for (int i = 0; i < poses.size(); ++i) by_footprint[poses[i].footprint.hash()].push_back(i);

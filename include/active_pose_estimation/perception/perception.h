@@ -45,6 +45,8 @@ struct IcpOptions {
   // (the discrete pose is kept): ICP has then matched the wrong faces.
   double max_correction_m = 0.01;
   double max_correction_deg = 10.0;
+  // The fit's inliers: observed points within this distance of the model at the final pose.
+  double inlier_distance_m = 0.003;
 };
 
 struct PerceptionOptions {
@@ -112,6 +114,17 @@ Eigen::Isometry3d objectPose(const PlacedObject& pose, const ObjectLibrary& lib,
 std::vector<Eigen::Vector3d> modelCloud(const std::vector<Cell3>& voxels, double cell_size_m,
                                         int samples_per_edge = 6);
 
+// How well observed points fit a model cloud: each observed point's distance to its nearest
+// model point. rms_m over all points; inlier_fraction: the share within inlier_distance_m.
+// No observed point: points 0, rms_m 0, inlier_fraction 0.
+struct FitQuality {
+  int points = 0;
+  double rms_m = 0.0;
+  double inlier_fraction = 0.0;
+};
+FitQuality fitQuality(const std::vector<Eigen::Vector3d>& observed,
+                      const std::vector<Eigen::Vector3d>& model, double inlier_distance_m);
+
 struct IcpResult {
   Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();  // applied to the model
   bool converged = false;
@@ -139,6 +152,7 @@ struct RefinedPose {
   double shift_m = 0.0;       // how far the correction moves the centroid
   double rotation_rad = 0.0;  // and turns the object
   bool corrected = false;     // the ICP correction was used
+  FitQuality fit;             // the thinned observed points against the model at `pose`
 };
 RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& lib,
                            double cell_size_m,

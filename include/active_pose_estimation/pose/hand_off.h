@@ -25,7 +25,19 @@ struct BeliefHandOff {
   std::vector<HandOffParticle> particles;
 };
 
+// The most particles a hand-off may carry (a search's belief has K, config planner.num_particles;
+// the 3D belief multiplies each by the poses sharing its footprint).
+constexpr size_t kMaxHandOffParticles = 100000;
+
+// Checks a hand-off from outside (a message) before it is trusted: the object is in `lib`, the
+// grid is `grid`, the map has its size, the agent is on it, at most kMaxHandOffParticles
+// particles, each of the object with an orientation of 0..7, finite weight >= 0 and every voxel
+// on the grid, and the weights do not sum to 0. Throws std::invalid_argument naming the field
+// ("particles[3].anchor: ...").
+void validateHandOff(const BeliefHandOff& handoff, const ObjectLibrary& lib, const GridSpec& grid);
+
 // The search's belief as a hand-off (serialisable).
+
 BeliefHandOff makeHandOff(const SearchModel& model, const pomcp::Belief<SearchState>& belief);
 inline BeliefHandOff makeHandOff(const SearchEpisode& search) {
   return makeHandOff(search.model(), search.episode().planner().belief());
