@@ -18,7 +18,7 @@
 
   <param name="robot_description" textfile="$(find active_pose_estimation)/urdf/panda.urdf"/>
 
-  <node pkg="active_pose_estimation" type="sim_node" name="sim_node" output="screen" required="true">
+  <node pkg="active_pose_estimation" type="sim_node" name="sim_node" output="screen">
     <param name="scene" value="$(arg scene)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="objects" value="$(find active_pose_estimation)/config/objects.yaml"/>

@@ -86,8 +86,10 @@ bool waitForPose(const tf2_ros::Buffer& buffer, const std::string& target,
                  Eigen::Isometry3d* pose, std::string* error) {
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
   std::string why;
-  while (!buffer.canTransform(target, source, stamp, &why)) {
+  // canTransform appends its reason to `why` on every call: keep only the last one.
+  while (why.clear(), !buffer.canTransform(target, source, stamp, &why)) {
     if (ros::WallTime::now() >= end || !ros::ok()) {
+
       if (error) *error = why;
       return false;
     }

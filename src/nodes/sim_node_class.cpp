@@ -1,6 +1,8 @@
 #include "active_pose_estimation/nodes/sim_node.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -9,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "active_pose_estimation/core/grid_moves.h"
+#include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/sim/scene_world.h"
@@ -26,6 +29,20 @@ static_assert(int{MoveRequest::NORTH} == int{ape::kNorth} &&
 namespace {
 
 bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+std::string parentFolder(const std::string& path) {
+  const std::filesystem::path p = std::filesystem::weakly_canonical(path);
+  return p.parent_path().string();
+}
+
+std::vector<std::string> splitList(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ':'))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
 
 }  // namespace
 
@@ -47,6 +64,7 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "table_frame", &o.table_frame);
   readParam(nh, "base_frame", &o.base_frame);
   readParam(nh, "camera_frame", &o.camera_frame);
+  readParam(nh, "scene_folders", &o.scene_folders);
   if (o.objects_path.empty()) o.objects_path = packageDirectory() + "/config/objects.yaml";
   if (o.urdf_path.empty()) o.urdf_path = packageDirectory() + "/urdf/panda.urdf";
   o.validate();
@@ -115,18 +133,26 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("~objects: ") + e.what());
   }
-  std::string scene_path;
   try {
-    scene_path = resolveScenePath(options_.scene, packageDirectory());
-    scene_ = loadScene(scene_path, library_, static_cast<uint64_t>(options_.seed));
-    sim_ = makeSimulator(scene_, options_.seed != 0 ? options_.seed : scene_.seed);
+    scene_path_ = resolveScenePath(options_.scene, packageDirectory());
+    scene_folders_ = {packageDirectory() + "/config/scenes"};
+    scene_folders_.push_back(parentFolder(scene_path_));  // the operator's own choice
+    for (const std::string& f : splitList(options_.scene_folders)) scene_folders_.push_back(f);
+    scene_ = loadScene(scene_path_, library_, static_cast<uint64_t>(options_.seed));
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("~scene: ") + e.what());
+  }
+  try {
+    sim_ = makeSimulator(scene_, options_.seed != 0 ? options_.seed : scene_.seed);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot build the simulator (~urdf '" + options_.urdf_path +
+                             "', the scene's start cell): " + e.what());
   }
 
   rgb_pub_ = nh_.advertise<sensor_msgs::Image>("camera/rgb/image_raw", 2);
   info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera/rgb/camera_info", 2);
   depth_pub_ = nh_.advertise<sensor_msgs::Image>("camera/depth/image_raw", 2);
+  depth_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera/depth/camera_info", 2);
   points_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("camera/depth/points", 2);
   joints_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   truth_pub_ = nh_.advertise<active_pose_estimation::GroundTruth>("sim/ground_truth", 1, true);
@@ -141,7 +167,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / options_.publish_rate_hz),
                                  &SimNode::onTimer, this);
   ROS_INFO("sim_node: scene '%s' (target %s), camera over cell (%d, %d), %d x %d px",
-           scene_path.c_str(), scene_.target.object.c_str(), sim_->cell().i, sim_->cell().j,
+           scene_path_.c_str(), scene_.target.object.c_str(), sim_->cell().i, sim_->cell().j,
            options_.image_width_px, options_.image_height_px);
 }
 
@@ -185,6 +211,23 @@ void SimNode::publishSceneTopics() {
   static_tf_.sendTransform(statics);
 }
 
+std::string SimNode::allowedScenePath(const std::string& path) const {
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(path, ec);
+  if (ec) throw std::invalid_argument("scene: cannot resolve '" + path + "': " + ec.message());
+  for (const std::string& folder : scene_folders_) {
+    const std::filesystem::path f = std::filesystem::weakly_canonical(folder, ec);
+    if (ec) continue;
+    const auto mismatch = std::mismatch(f.begin(), f.end(), real.begin(), real.end());
+    if (mismatch.first == f.end()) return real.string();
+  }
+  std::string list;
+  for (const std::string& folder : scene_folders_) list += (list.empty() ? "" : ", ") + folder;
+  throw std::invalid_argument("scene: '" + real.string() +
+                              "' is outside the folders sim/reset loads from (" + list +
+                              "; add one with ~scene_folders)");
+}
+
 void SimNode::renderAndPublish(const ros::Time& stamp) {
   frame_ = sim_->render();
   publishView(stamp);
@@ -202,8 +245,10 @@ void SimNode::publishView(const ros::Time& requested) {
   header.stamp = stamp;
   header.frame_id = options_.camera_frame;
   rgb_pub_.publish(toRgbImage(frame_, header));
-  info_pub_.publish(toCameraInfo(frame_.K, header));
+  const sensor_msgs::CameraInfo info = toCameraInfo(frame_.K, header);
+  info_pub_.publish(info);
   depth_pub_.publish(toDepthImage(frame_, header));
+  depth_info_pub_.publish(info);  // one camera: the depth is registered to the colour image
   points_pub_.publish(toPointCloud(frame_, header));
 }
 
@@ -245,12 +290,22 @@ bool SimNode::onMove(active_pose_estimation::Move::Request& req,
 bool SimNode::onReset(active_pose_estimation::Reset::Request& req,
                       active_pose_estimation::Reset::Response& res) {
   try {
-    const std::string path = resolveScenePath(req.scene, packageDirectory());
-    ape::Scene scene = loadScene(path, library_, req.seed);
+    // An empty scene: the current one again, with the seed given or, for 0, a new seed drawn
+    // from the start-up seed and the number of such resets (reproducible).
+    const bool again = req.scene.empty();
+    const std::string path =
+        again ? scene_path_ : allowedScenePath(resolveScenePath(req.scene, packageDirectory()));
+    uint64_t seed = req.seed;
+    if (again && seed == 0)
+      seed = ape::Rng::derive(options_.seed != 0 ? static_cast<uint64_t>(options_.seed)
+                                                 : scene_.seed,
+                              ++redraws_);
+    ape::Scene scene = loadScene(path, library_, seed);
     std::unique_ptr<ape::sim::Simulator> sim =
-        makeSimulator(scene, req.seed != 0 ? req.seed : scene.seed);
+        makeSimulator(scene, seed != 0 ? seed : scene.seed);
     // Nothing below throws for a valid scene: commit.
     scene_ = std::move(scene);
+    scene_path_ = path;
     sim_ = std::move(sim);
     publishSceneTopics();
     renderAndPublish(ros::Time::now());

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <vector>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -196,7 +197,10 @@ TEST_F(SimNodeTest, ResetLoadsScenesAndRefusesBadOnes) {
   EXPECT_FALSE(r.response.success);
   EXPECT_NE(r.response.message.find("no_such_scene"), std::string::npos) << r.response.message;
 
-  const std::string bad = "/tmp/ape_test_bad_scene_" + std::to_string(::getpid()) + ".yaml";
+  // A file under an allowed folder (~scene_folders, sim_node.test) that is not a valid scene.
+  ::mkdir("/tmp/ape_test_scenes", 0755);
+  const std::string bad =
+      "/tmp/ape_test_scenes/bad_scene_" + std::to_string(::getpid()) + ".yaml";
   std::ofstream(bad) << "seed: 1\ntarget: {object: Q, placement: flat, x: 3, y: 3, yaw_deg: 0}\n"
                         "agent_start: [0, 0]\n";
   r.request.scene = bad;
@@ -204,6 +208,32 @@ TEST_F(SimNodeTest, ResetLoadsScenesAndRefusesBadOnes) {
   EXPECT_FALSE(r.response.success);
   EXPECT_NE(r.response.message.find("target"), std::string::npos) << r.response.message;
   std::remove(bad.c_str());
+
+  // Files outside the allowed folders are not read at all (a device that never ends, a
+  // system file): refused at once with the reason.
+  for (const char* outside : {"/dev/zero", "/etc/passwd", "/proc/self/mem"}) {
+    r.request.scene = outside;
+    const ros::WallTime t0 = ros::WallTime::now();
+    ASSERT_TRUE(reset_.call(r));
+    EXPECT_FALSE(r.response.success) << outside;
+    EXPECT_NE(r.response.message.find("outside the folders"), std::string::npos)
+        << r.response.message;
+    EXPECT_LT((ros::WallTime::now() - t0).toSec(), 2.0) << outside << " blocked the service";
+  }
+
+  // An empty scene: the current scene (upright_t) again, redrawn from a given or a new seed.
+  r.request.scene = "";
+  r.request.seed = 0;
+  ASSERT_TRUE(reset_.call(r));
+  EXPECT_TRUE(r.response.success) << r.response.message;
+  EXPECT_NE(r.response.message.find("upright_t"), std::string::npos) << r.response.message;
+  const std::string first = r.response.message;
+  ASSERT_TRUE(reset_.call(r));
+  EXPECT_TRUE(r.response.success) << r.response.message;
+  EXPECT_NE(r.response.message, first) << "two resets with seed 0 drew the same seed";
+  r.request.seed = 42;
+  ASSERT_TRUE(reset_.call(r));
+  EXPECT_NE(r.response.message.find("seed 42"), std::string::npos) << r.response.message;
 
   // The node still serves the last good scene.
   const Move::Response m = move(Move::Request::EAST);

@@ -4,7 +4,8 @@
 //   camera/rgb/image_raw      sensor_msgs/Image rgb8, frame camera_optical_frame
 //   camera/rgb/camera_info    sensor_msgs/CameraInfo, same stamp
 //   camera/depth/image_raw    sensor_msgs/Image 32FC1, metres along optical z, NaN = no return
-//                              (REP 118)
+//                              (REP 118), registered to the colour image
+//   camera/depth/camera_info  sensor_msgs/CameraInfo, the colour camera's (same stamp)
 //   camera/depth/points       sensor_msgs/PointCloud2 x y z rgb, organised, optical frame,
 //                              NaN for misses
 //   joint_states              sensor_msgs/JointState panda_joint1..7 (robot_state_publisher
@@ -18,8 +19,11 @@
 //              (bad direction, off the grid, out of reach) changes nothing. A successful one
 //              answers after joint_states and then the new frames are published, all with
 //              one stamp taken after the move.
-//   sim/reset  active_pose_estimation/Reset: load another scene (path or name); an invalid
-//              scene answers success = false with the validation message and keeps the old one.
+//   sim/reset  active_pose_estimation/Reset: load a scene (a name of config/scenes/, or a path
+//              under the package's scenes, the start-up scene's folder or ~scene_folders), or,
+//              with an empty scene, the current one again (seed 0: a new seed, drawn from the
+//              start-up seed and the count of such resets). An invalid scene answers
+//              success = false with the validation message and keeps the old one.
 // Every 1 / ~publish_rate_hz seconds the latest frames are re-published with a fresh stamp
 // (and joint_states with the same stamp), so that late subscribers get data and TF at each
 // image stamp exists.
@@ -39,12 +43,14 @@
 //   ~publish_rate_hz (double >= 0, 2.0)         re-publication rate; 0 disables it
 //   ~world_frame ("world"), ~table_frame ("table"), ~base_frame ("panda_link0"),
 //   ~camera_frame ("camera_optical_frame")      TF frame names
+//   ~scene_folders (string, "")       ':'-separated further folders sim/reset may load from
 //
 // Threading: all callbacks run on the single ros::spin() thread; no locking.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <ros/ros.h>
 #include <tf2_ros/static_transform_broadcaster.h>
@@ -72,6 +78,7 @@ struct SimNodeOptions {
   std::string table_frame = "table";
   std::string base_frame = "panda_link0";
   std::string camera_frame = "camera_optical_frame";
+  std::string scene_folders;  ///< ':'-separated folders sim/reset may load scenes from
 
   /// Reads the private parameters over the defaults, fills the package paths and validates.
   /// Throws std::invalid_argument naming the parameter (wrong type or bad value).
@@ -117,11 +124,18 @@ class SimNode {
   ros::NodeHandle nh_, private_nh_;
   ape::ObjectLibrary library_;
   ape::Scene scene_;
+  std::string scene_path_;                  ///< the file scene_ came from
+  std::vector<std::string> scene_folders_;  ///< where sim/reset may load scenes from
+  uint64_t redraws_ = 0;                    ///< sim/reset calls that drew a new seed
   std::unique_ptr<ape::sim::Simulator> sim_;
   ape::sim::RgbdFrame frame_;  ///< the latest rendering of the current view
 
-  ros::Publisher rgb_pub_, info_pub_, depth_pub_, points_pub_, joints_pub_, truth_pub_,
-      markers_pub_;
+  /// `path` if it lies under one of scene_folders_ (symbolic links resolved); else throws
+  /// std::invalid_argument saying so.
+  std::string allowedScenePath(const std::string& path) const;
+
+  ros::Publisher rgb_pub_, info_pub_, depth_pub_, depth_info_pub_, points_pub_, joints_pub_,
+      truth_pub_, markers_pub_;
   ros::ServiceServer move_srv_, reset_srv_;
   ros::WallTimer timer_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
