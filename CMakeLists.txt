@@ -21,8 +21,9 @@ if(APE_USE_POPCNT AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 
 set(APE_ROS_DEPS
-  roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_generation
-  tf2 tf2_ros tf2_eigen image_transport cv_bridge pcl_ros pcl_conversions urdf kdl_parser)
+  roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs diagnostic_msgs actionlib_msgs
+  actionlib message_generation tf2 tf2_ros tf2_eigen image_transport cv_bridge pcl_ros
+  pcl_conversions urdf kdl_parser)
 
 find_package(catkin REQUIRED COMPONENTS ${APE_ROS_DEPS})
 find_package(Eigen3 REQUIRED)
@@ -32,9 +33,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(benchmark QUIET)
 
 # Messages and services of the ROS interface (README "ROS", doc/design.md section 10).
-add_message_files(FILES Particle.msg BeliefArray.msg GroundTruth.msg)
+add_message_files(FILES Particle.msg BeliefArray.msg GroundTruth.msg ObjectCells.msg
+  EpisodeProgress.msg)
 add_service_files(FILES Move.srv Reset.srv)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+add_action_files(FILES FindObject.action SearchObject.action EstimatePose.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
+
 
 catkin_package(
   INCLUDE_DIRS include

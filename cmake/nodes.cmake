@@ -30,15 +30,15 @@ list(APPEND APE_INSTALL_TARGETS ape_nodes sim_node)
 
 # The estimators need perception (cmake/perception.cmake defines ape_perception).
 if(TARGET ape_perception)
-  # ape_estimator_nodes: the SearchNode and PoseEstimationNode classes, the evaluation of an
-  # estimate against the ground truth and the demo's reporter.
+  # ape_estimator_nodes: the SearchNode, PoseEstimationNode and FindObjectServer classes and
+  # the evaluation of an estimate against the ground truth.
   add_library(ape_estimator_nodes
     src/nodes/move_caller.cpp
     src/nodes/estimator_node.cpp
     src/nodes/search_node_class.cpp
     src/nodes/pose_estimation_node_class.cpp
-    src/nodes/estimate_check.cpp
-    src/nodes/estimate_reporter.cpp)
+    src/nodes/find_object_server.cpp
+    src/nodes/estimate_check.cpp)
   target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_config)
   add_dependencies(ape_estimator_nodes ${PROJECT_NAME}_generate_messages_cpp)
 
@@ -46,11 +46,13 @@ if(TARGET ape_perception)
   target_link_libraries(search_node ape_estimator_nodes)
   add_executable(pose_estimation_node src/nodes/pose_estimation_node.cpp)
   target_link_libraries(pose_estimation_node ape_estimator_nodes)
-  # estimate_report: prints progress and the estimate against sim/ground_truth (ros_demo.sh).
-  add_executable(estimate_report src/nodes/estimate_report.cpp)
-  target_link_libraries(estimate_report ape_estimator_nodes)
+  add_executable(find_object_node src/nodes/find_object_node.cpp)
+  target_link_libraries(find_object_node ape_estimator_nodes)
+  # find_object_client: one goal, its feedback and result, the estimate against the truth.
+  add_executable(find_object_client src/nodes/find_object_client.cpp)
+  target_link_libraries(find_object_client ape_estimator_nodes CLI11::CLI11)
   list(APPEND APE_INSTALL_TARGETS ape_estimator_nodes search_node pose_estimation_node
-    estimate_report)
+    find_object_node find_object_client)
 else()
   message(WARNING "ape_perception is not defined: search_node and pose_estimation_node are not built")
 endif()

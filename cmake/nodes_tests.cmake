@@ -35,16 +35,21 @@ if(TARGET search_node AND TARGET pose_estimation_node)
     add_rostest(test/ros/pose_node_io.test DEPENDENCIES test_node_io)
   endif()
 
-  # test_pipeline: sim + both estimators on three scenes, the estimate against the ground
-  # truth (test/ros/pipeline_*.test).
+  # test_pipeline: sim + the estimators + find_object_node; goals through the action, their
+  # results against the ground truth: one scene each, and 20 goals with resets and a cancel
+  # (test/ros/pipeline_*.test).
   add_rostest_gtest(test_pipeline test/ros/pipeline_flat_l.test test/ros/test_pipeline.cpp)
   if(TARGET test_pipeline)
     target_include_directories(test_pipeline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_pipeline ape_estimator_nodes ${catkin_LIBRARIES} gtest)
     add_dependencies(test_pipeline ${PROJECT_NAME}_generate_messages_cpp sim_node search_node
-      pose_estimation_node)
+      pose_estimation_node find_object_node)
     add_rostest(test/ros/pipeline_upright_t.test DEPENDENCIES test_pipeline)
     add_rostest(test/ros/pipeline_distractors.test DEPENDENCIES test_pipeline)
     add_rostest(test/ros/pipeline_occluded.test DEPENDENCIES test_pipeline)
+    add_rostest(test/ros/pipeline_goals.test DEPENDENCIES test_pipeline)
+    # Passive mode from a bag the test records (test/ros/test_passive_bag.py).
+    add_rostest(test/ros/passive_bag.test DEPENDENCIES sim_node search_node pose_estimation_node
+      find_object_node find_object_client)
   endif()
 endif()

@@ -1,15 +1,19 @@
 <!-- The whole hierarchy on the simulated Panda: sim_node + robot_state_publisher (sim.launch),
-     search_node, pose_estimation_node and, optionally, rviz with rviz/belief.rviz.
+     the estimators and find_object_node (estimators.launch), with autostart one find_object
+     goal for `object` sent by find_object_client, and optionally rviz with rviz/belief.rviz.
 
      roslaunch active_pose_estimation demo.launch [scene:=flat_l] [object:=L] [rviz:=true]
-     rostopic echo /pose/estimate ; rostopic echo /search_node/status
+     roslaunch active_pose_estimation demo.launch autostart:=false   (then send goals yourself)
 
      `object` is what the search looks for; it should be the scene's target (flat_l: L,
-     upright_t: T, distractors: Z). -->
+     upright_t: T, distractors: Z, random: U). -->
 <launch>
   <arg name="scene" default="flat_l" doc="scene YAML path, or a name in config/scenes/"/>
-  <arg name="object" default="L" doc="the letter the search looks for"/>
+  <arg name="object" default="L" doc="the letter the autostarted goal looks for"/>
+  <arg name="autostart" default="true" doc="send one find_object goal for object at start-up"/>
+  <arg name="goal_seed" default="0" doc="the autostarted goal's seed; 0: the nodes' own"/>
   <arg name="config" default="" doc="the configuration of both phases; empty: config/ape.yaml"/>
+  <arg name="active" default="true" doc="false: passive estimators (the camera never moves)"/>
   <arg name="observation" default="" doc="grid | binary; empty: the configuration's"/>
   <arg name="n_sim" default="" doc="POMCP simulations per step (both phases); empty: config's"/>
   <arg name="particles" default="" doc="particles (both phases); empty: the configuration's"/>
@@ -31,21 +35,18 @@
     <arg name="image_height_px" value="$(arg image_height_px)"/>
     <arg name="fov_x_deg" value="$(arg fov_x_deg)"/>
   </include>
-  <include file="$(find active_pose_estimation)/launch/search.launch">
-    <arg name="object" value="$(arg object)"/>
+  <include file="$(find active_pose_estimation)/launch/estimators.launch">
     <arg name="config" value="$(arg config)"/>
+    <arg name="active" value="$(arg active)"/>
     <arg name="observation" value="$(arg observation)"/>
     <arg name="n_sim" value="$(arg n_sim)"/>
     <arg name="particles" value="$(arg particles)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="min_step_period_s" value="$(arg min_step_period_s)"/>
   </include>
-  <include file="$(find active_pose_estimation)/launch/pose_estimation.launch">
-    <arg name="config" value="$(arg config)"/>
-    <arg name="n_sim" value="$(arg n_sim)"/>
-    <arg name="particles" value="$(arg particles)"/>
-    <arg name="seed" value="$(arg seed)"/>
-  </include>
+  <node if="$(arg autostart)" pkg="active_pose_estimation" type="find_object_client"
+        name="find_object_client" output="screen"
+        args="--object $(arg object) --seed $(arg goal_seed)"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find active_pose_estimation)/rviz/belief.rviz"/>

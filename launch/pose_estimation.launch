@@ -1,22 +1,36 @@
-<!-- pose_estimation_node: the 3D active pose estimation from the search's latched
-     search/belief; publishes pose/estimate and pose/estimate_cells.
+<!-- pose_estimation_node: the 3D active pose estimation, one episode per goal of its action
+     pose_estimation_node/estimate (active_pose_estimation/EstimatePose, the goal carries the
+     search's belief); publishes pose/estimate, pose/estimate_with_covariance and
+     pose/estimate_cells.
 
-     roslaunch active_pose_estimation pose_estimation.launch
+     roslaunch active_pose_estimation pose_estimation.launch [start_on_belief:=true]
 
      The overrides (n_sim, particles, seed, max_steps, placement) are set only when given:
      their defaults are the configuration's (config/ape.yaml). -->
 <launch>
   <arg name="config" default="" doc="the configuration; empty: config/ape.yaml"/>
+  <arg name="objects" default="" doc="the object library; empty: config/objects.yaml"/>
+  <arg name="move_service" default="sim/move" doc="the Move service that moves the camera"/>
+  <arg name="table_frame" default="table" doc="the frame of the grid"/>
+  <arg name="active" default="true" doc="false: passive, never move the camera"/>
+  <arg name="start_on_belief" default="false" doc="true: also start on each search/belief"/>
   <arg name="placement" default="" doc="3D pose hypotheses; empty: the configuration's"/>
   <arg name="n_sim" default="" doc="POMCP simulations per step; empty: the configuration's"/>
   <arg name="particles" default="" doc="particles of the belief; empty: the configuration's"/>
   <arg name="seed" default="" doc="planner seed; empty: the configuration's"/>
   <arg name="max_steps" default="" doc="step budget; empty: the configuration's"/>
+  <arg name="min_step_period_s" default="0.0" doc="> 0: at least this long between moves"/>
 
   <node pkg="active_pose_estimation" type="pose_estimation_node" name="pose_estimation_node"
-        output="screen" required="true">
-    <rosparam command="load" file="$(find active_pose_estimation)/config/pose_estimation_node.yaml"/>
+        output="screen">
+    <rosparam command="load" file="$(find active_pose_estimation)/config/estimator_node.yaml"/>
     <param name="config" value="$(arg config)"/>
+    <param name="objects" value="$(arg objects)"/>
+    <param name="move_service" value="$(arg move_service)"/>
+    <param name="table_frame" value="$(arg table_frame)"/>
+    <param name="active" value="$(arg active)"/>
+    <param name="start_on_belief" value="$(arg start_on_belief)"/>
+    <param name="min_step_period_s" value="$(arg min_step_period_s)"/>
     <param if="$(eval placement != '')" name="placement" value="$(arg placement)"/>
     <param if="$(eval n_sim != '')" name="n_sim" value="$(arg n_sim)"/>
     <param if="$(eval particles != '')" name="particles" value="$(arg particles)"/>

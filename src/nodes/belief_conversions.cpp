@@ -261,6 +261,21 @@ active_pose_estimation::GroundTruth toEstimateCells(const ape::PlacedObject& est
   return m;
 }
 
+active_pose_estimation::ObjectCells toObjectCells(const ape::PlacedObject& pose,
+                                                  const std::vector<ape::Cell3>& voxels) {
+  active_pose_estimation::ObjectCells m;
+  m.object = pose.object;
+  m.anchor_x = pose.anchor.x;
+  m.anchor_y = pose.anchor.y;
+  m.orientation = static_cast<uint8_t>(pose.orientation);
+  for (const ape::Cell3& v : voxels) {
+    m.voxel_x.push_back(v.x);
+    m.voxel_y.push_back(v.y);
+    m.voxel_z.push_back(v.z);
+  }
+  return m;
+}
+
 std::array<float, 3> cellColour(ape::CellValue v) {
   switch (v) {
     case ape::CellValue::kEmpty: return {0.55f, 0.85f, 0.55f};
@@ -289,22 +304,108 @@ visualization_msgs::Marker mapMarker(const ape::Grid2D& map, const ape::GridSpec
   return m;
 }
 
-visualization_msgs::Marker densityMarker(const std::vector<double>& cell_weight,
-                                         const ape::GridSpec& grid,
-                                         const std_msgs::Header& header, int id) {
-  auto m = baseMarker(header, "particle_density", id, visualization_msgs::Marker::CUBE_LIST);
+namespace {
+
+// Belief weights relative to the largest: the colour ramp and the height run from 0 to that
+// largest weight, whatever its value (a wide early belief and a sharp late one both show their
+// shape); weights below 1 % of it are left out.
+double largest(const std::vector<double>& weights) {
+  double top = 0.0;
+  for (double w : weights)
+    if (std::isfinite(w)) top = std::max(top, w);
+  return top;
+}
+
+std_msgs::ColorRGBA rampColour(double relative, float alpha_min, float alpha_span) {
+  const float s = static_cast<float>(std::clamp(relative, 0.0, 1.0));
+  return colour(0.3f + 0.7f * s, 0.1f, 1.0f - 0.3f * s, alpha_min + alpha_span * s);
+}
+
+std::string percent(double share) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * share);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<visualization_msgs::Marker> densityMarkers(const std::vector<double>& cell_weight,
+                                                       const ape::GridSpec& grid,
+                                                       const std_msgs::Header& header, int id) {
+  auto m = baseMarker(header, "belief_per_cell", id, visualization_msgs::Marker::CUBE_LIST);
   const double c = grid.cell_size_m;
   m.scale.x = m.scale.y = 0.6 * c;
   m.scale.z = 0.004;
+  const double top = largest(cell_weight);
   for (int i = 0; i < static_cast<int>(cell_weight.size()) && i < grid.numCells(); ++i) {
-    const double w = cell_weight[i];
-    if (!(w >= 0.005)) continue;
+    const double r = top > 0.0 ? cell_weight[i] / top : 0.0;
+    if (!(r >= 0.01)) continue;
     const ape::Cell2 cell = grid.cell2(i);
-    const float s = static_cast<float>(std::min(1.0, w));
-    m.points.push_back(point((cell.x + 0.5) * c, (cell.y + 0.5) * c, 0.004 + 0.04 * s));
-    m.colors.push_back(colour(0.3f + 0.7f * s, 0.1f, 1.0f - 0.3f * s, 0.5f + 0.5f * s));
+    m.points.push_back(point((cell.x + 0.5) * c, (cell.y + 0.5) * c, 0.004 + 0.04 * r));
+    m.colors.push_back(rampColour(r, 0.5f, 0.5f));
   }
+  return {m, legendMarker(grid, header, "belief_per_cell_scale", id + 100, 0,
+                          "belief per cell: tallest, magenta = " + percent(top) +
+                              " of the particles; blue = 1 % of that")};
+}
+
+std::vector<visualization_msgs::Marker> voxelDensityMarkers(const std::vector<double>& voxel_weight,
+                                                            const ape::GridSpec& grid,
+                                                            const std_msgs::Header& header,
+                                                            int id) {
+  auto m = baseMarker(header, "belief_per_voxel", id, visualization_msgs::Marker::CUBE_LIST);
+  const double c = grid.cell_size_m;
+  m.scale.x = m.scale.y = m.scale.z = 0.7 * c;
+  const double top = largest(voxel_weight);
+  for (int i = 0; i < static_cast<int>(voxel_weight.size()) && i < grid.numVoxels(); ++i) {
+    const double r = top > 0.0 ? voxel_weight[i] / top : 0.0;
+    if (!(r >= 0.01)) continue;
+    const Eigen::Vector3d p = grid.voxelCentre(grid.cell3(i));
+    m.points.push_back(point(p.x(), p.y(), p.z()));
+    m.colors.push_back(rampColour(r, 0.15f, 0.75f));
+  }
+  return {m, legendMarker(grid, header, "belief_per_voxel_scale", id + 100, 0,
+                          "belief per voxel: opaque magenta = " + percent(top) +
+                              " of the particles; faint blue = 1 % of that")};
+}
+
+visualization_msgs::Marker legendMarker(const ape::GridSpec& grid, const std_msgs::Header& header,
+                                        const std::string& ns, int id, int line,
+                                        const std::string& text) {
+  auto m = baseMarker(header, ns, id, visualization_msgs::Marker::TEXT_VIEW_FACING);
+  const double c = grid.cell_size_m;
+  // Beside the grid's far edge (+y), one line per row, left-aligned in effect by its centre.
+  m.pose.position.x = 0.5 * grid.width * c;
+  m.pose.position.y = (grid.height + 1.0 + 1.2 * line) * c;
+  m.pose.position.z = 0.01;
+  m.pose.orientation.w = 1.0;
+  m.scale.z = 0.6 * c;  // text height
+  m.color = colour(1.0f, 1.0f, 1.0f, 1.0f);
+  m.text = text;
   return m;
+}
+
+visualization_msgs::MarkerArray deleteAllMarkers() {
+  visualization_msgs::MarkerArray a;
+  visualization_msgs::Marker m;
+  m.action = visualization_msgs::Marker::DELETEALL;
+  a.markers.push_back(m);
+  return a;
+}
+
+uint64_t viewHash(const std::vector<uint8_t>& data) {
+  // FNV-1a over the size and at most 64 Ki bytes spread over the data: enough to tell a
+  // re-published copy (identical bytes) from a new view, cheap for a 10 MB cloud.
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](uint64_t b) {
+    h ^= b;
+    h *= 1099511628211ull;
+  };
+  const size_t n = data.size();
+  for (int k = 0; k < 8; ++k) mix((n >> (8 * k)) & 0xff);
+  const size_t stride = std::max<size_t>(1, n / 65536);
+  for (size_t i = 0; i < n; i += stride) mix(data[i]);
+  return h == 0 ? 1 : h;  // 0 means "no view"
 }
 
 visualization_msgs::Marker footprintMarker(const std::vector<int>& footprint_cells,
@@ -345,6 +446,32 @@ visualization_msgs::Marker footprintMarker(const std::vector<int>& footprint_cel
   return m;
 }
 
+visualization_msgs::Marker voxelWireMarker(const std::vector<ape::Cell3>& voxels,
+                                           const ape::GridSpec& grid,
+                                           const std_msgs::Header& header, const std::string& ns,
+                                           int id, const std::array<float, 4>& rgba) {
+  auto m = baseMarker(header, ns, id, visualization_msgs::Marker::LINE_LIST);
+  m.scale.x = 0.0025;  // line width, m
+  m.color = colour(rgba[0], rgba[1], rgba[2], rgba[3]);
+  const double h = 0.53 * grid.cell_size_m;  // a little outside the cube: the truth shows inside
+  for (const ape::Cell3& v : voxels) {
+    const Eigen::Vector3d p = grid.voxelCentre(v);
+    // The 12 edges: for each axis, the 4 edges along it.
+    for (int axis = 0; axis < 3; ++axis)
+      for (int corner = 0; corner < 4; ++corner) {
+        Eigen::Vector3d a = p, b = p;
+        const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+        a[u] = b[u] = p[u] + ((corner & 1) ? h : -h);
+        a[w] = b[w] = p[w] + ((corner & 2) ? h : -h);
+        a[axis] = p[axis] - h;
+        b[axis] = p[axis] + h;
+        m.points.push_back(point(a.x(), a.y(), a.z()));
+        m.points.push_back(point(b.x(), b.y(), b.z()));
+      }
+  }
+  return m;
+}
+
 visualization_msgs::Marker voxelMarker(const std::vector<ape::Cell3>& voxels,
                                        const ape::GridSpec& grid, const std_msgs::Header& header,
                                        const std::string& ns, int id,
@@ -356,23 +483,6 @@ visualization_msgs::Marker voxelMarker(const std::vector<ape::Cell3>& voxels,
   for (const ape::Cell3& v : voxels) {
     const Eigen::Vector3d p = grid.voxelCentre(v);
     m.points.push_back(point(p.x(), p.y(), p.z()));
-  }
-  return m;
-}
-
-visualization_msgs::Marker voxelDensityMarker(const std::vector<double>& voxel_weight,
-                                              const ape::GridSpec& grid,
-                                              const std_msgs::Header& header, int id) {
-  auto m = baseMarker(header, "voxel_density", id, visualization_msgs::Marker::CUBE_LIST);
-  const double c = grid.cell_size_m;
-  m.scale.x = m.scale.y = m.scale.z = 0.7 * c;
-  for (int i = 0; i < static_cast<int>(voxel_weight.size()) && i < grid.numVoxels(); ++i) {
-    const double w = voxel_weight[i];
-    if (!(w >= 0.01)) continue;
-    const Eigen::Vector3d p = grid.voxelCentre(grid.cell3(i));
-    const float s = static_cast<float>(std::min(1.0, w));
-    m.points.push_back(point(p.x(), p.y(), p.z()));
-    m.colors.push_back(colour(0.3f + 0.7f * s, 0.1f, 1.0f - 0.3f * s, 0.2f + 0.7f * s));
   }
   return m;
 }

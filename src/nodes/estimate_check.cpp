@@ -59,4 +59,21 @@ EstimateCheck checkEstimate(const active_pose_estimation::GroundTruth& estimate_
   return c;
 }
 
+EstimateCheck checkEstimate(const active_pose_estimation::ObjectCells& cells,
+                            const geometry_msgs::PoseStamped& estimate,
+                            const active_pose_estimation::GroundTruth& truth,
+                            const ape::ObjectLibrary& library, double cell_size_m) {
+  active_pose_estimation::GroundTruth as_truth;
+  as_truth.header = estimate.header;
+  as_truth.object = cells.object;
+  as_truth.anchor_x = cells.anchor_x;
+  as_truth.anchor_y = cells.anchor_y;
+  as_truth.orientation = cells.orientation;
+  as_truth.pose = estimate.pose;
+  as_truth.voxel_x = cells.voxel_x;
+  as_truth.voxel_y = cells.voxel_y;
+  as_truth.voxel_z = cells.voxel_z;
+  return checkEstimate(as_truth, estimate, truth, library, cell_size_m);
+}
+
 }  // namespace ape_nodes

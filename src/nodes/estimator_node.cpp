@@ -1,22 +1,37 @@
 #include "active_pose_estimation/nodes/estimator_node.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
+
+#include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/nodes/belief_conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
 
 namespace ape_nodes {
+namespace {
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", s);
+  return buf;
+}
+
+}  // namespace
 
 // ------------------------------------------------------------------------------ options
 
 EstimatorNodeOptions EstimatorNodeOptions::load(const ros::NodeHandle& nh, Phase phase,
                                                 const std::set<std::string>& own) {
-  std::set<std::string> known = {"config",       "objects",   "move_service",     "table_frame",
-                                 "tf_timeout_s", "n_sim",     "particles",        "seed",
-                                 "max_steps",    "placement", "min_step_period_s"};
+  std::set<std::string> known = {
+      "config",        "objects",          "move_service",   "table_frame",    "active",
+      "tf_timeout_s",  "move_timeout_s",   "move_give_up_s", "move_wait_s",    "resync_timeout_s",
+      "view_timeout_s", "min_step_period_s", "n_sim",        "particles",      "seed",
+      "max_steps",     "placement"};
   if (phase == Phase::kSearch) known.insert("observation");
   known.insert(own.begin(), own.end());
   refuseUnknownParams(nh, known);
@@ -25,37 +40,49 @@ EstimatorNodeOptions EstimatorNodeOptions::load(const ros::NodeHandle& nh, Phase
   readParam(nh, "objects", &o.objects_path);
   readParam(nh, "move_service", &o.move_service);
   readParam(nh, "table_frame", &o.table_frame);
+  readParam(nh, "active", &o.active);
   readParam(nh, "tf_timeout_s", &o.tf_timeout_s);
+  readParam(nh, "move_timeout_s", &o.move_timeout_s);
+  readParam(nh, "move_give_up_s", &o.move_give_up_s);
+  readParam(nh, "move_wait_s", &o.move_wait_s);
+  readParam(nh, "resync_timeout_s", &o.resync_timeout_s);
+  readParam(nh, "view_timeout_s", &o.view_timeout_s);
   readParam(nh, "min_step_period_s", &o.min_step_period_s);
   readOptionalParam(nh, "n_sim", &o.overrides.num_simulations);
   readOptionalParam(nh, "particles", &o.overrides.num_particles);
   readOptionalParam(nh, "seed", &o.seed);
-  readOptionalParam(
-      nh, "max_steps",
-      phase == Phase::kSearch ? &o.overrides.search_max_steps : &o.overrides.pose_max_steps);
-  readOptionalParam(
-      nh, "placement",
-      phase == Phase::kSearch ? &o.overrides.search_placement : &o.overrides.pose_placement);
+  readOptionalParam(nh, "max_steps", phase == Phase::kSearch ? &o.overrides.search_max_steps
+                                                             : &o.overrides.pose_max_steps);
+  readOptionalParam(nh, "placement", phase == Phase::kSearch ? &o.overrides.search_placement
+                                                             : &o.overrides.pose_placement);
   if (phase == Phase::kSearch) readOptionalParam(nh, "observation", &o.overrides.observation);
   o.config_path = resolveConfigPath("config", o.config_path, "config/ape.yaml");
   o.objects_path = resolveConfigPath("objects", o.objects_path, "config/objects.yaml");
   auto fail = [](const std::string& name, const std::string& why) {
     throw std::invalid_argument("~" + name + ": " + why);
   };
+  auto positive = [&](const char* name, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) fail(name, "must be a finite number > 0");
+  };
   if (o.seed && *o.seed < 0) fail("seed", "must be >= 0");
   if (o.move_service.empty()) fail("move_service", "must not be empty");
   if (o.table_frame.empty()) fail("table_frame", "must not be empty");
-  if (!(o.tf_timeout_s > 0.0) || !std::isfinite(o.tf_timeout_s))
-    fail("tf_timeout_s", "must be > 0");
+  positive("tf_timeout_s", o.tf_timeout_s);
+  positive("move_timeout_s", o.move_timeout_s);
+  positive("move_give_up_s", o.move_give_up_s);
+  positive("move_wait_s", o.move_wait_s);
+  positive("resync_timeout_s", o.resync_timeout_s);
+  positive("view_timeout_s", o.view_timeout_s);
   if (!(o.min_step_period_s >= 0.0) || !std::isfinite(o.min_step_period_s))
-    fail("min_step_period_s", "must be >= 0");
+    fail("min_step_period_s", "must be a finite number >= 0");
   return o;
 }
 
 // ------------------------------------------------------------------------------ node
 
-EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const std::string& who,
-                             Phase phase, const std::set<std::string>& own_params)
+EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh,
+                             const std::string& who, Phase phase,
+                             const std::set<std::string>& own_params)
     : who_(who),
       phase_(phase),
       options_(EstimatorNodeOptions::load(private_nh, phase, own_params)),
@@ -64,15 +91,18 @@ EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh, con
       tf_listener_(tf_buffer_) {
   config_ = ape::loadConfigurationFile(options_.config_path);
   options_.overrides.applyTo(&config_, "~");
+  base_config_ = config_;
   const std::string changed = options_.overrides.describe();
   if (!changed.empty() || options_.seed)
-    ROS_INFO("%s: %s overridden by parameters: %s%s%s", who_.c_str(), options_.config_path.c_str(),
-             changed.c_str(), changed.empty() ? "" : " ",
+    ROS_INFO("%s: %s overridden by parameters: %s%s%s", who_.c_str(),
+             options_.config_path.c_str(), changed.c_str(), changed.empty() ? "" : " ",
              options_.seed ? ("seed=" + std::to_string(*options_.seed)).c_str() : "");
   library_ = ape::ObjectLibrary::loadFile(options_.objects_path);
-  status_pub_ = private_nh_.advertise<std_msgs::String>("status", 10, true);
-  mover_ = MoveCaller(nh_, options_.move_service, who_);
+  progress_pub_ = private_nh_.advertise<active_pose_estimation::EpisodeProgress>("progress", 10);
+  diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  mover_ = MoveCaller(nh_, options_.move_service, options_.move_timeout_s);
   info_sub_ = nh_.subscribe("camera/rgb/camera_info", 1, &EstimatorNode::onCameraInfo, this);
+  timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &EstimatorNode::onTimer, this);
 }
 
 void EstimatorNode::onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info) {
@@ -84,26 +114,82 @@ void EstimatorNode::onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info) {
   }
 }
 
-bool EstimatorNode::admit(const std_msgs::Header& header, View* view) {
+uint64_t EstimatorNode::beginEpisode(uint64_t seed, int max_steps) {
+  ++episode_number_;
+  config_ = base_config_;  // each episode: its goal's budget, the camera of its first view
+  const uint64_t base = options_.seed ? static_cast<uint64_t>(*options_.seed)
+                                      : (phase_ == Phase::kSearch ? config_.search.planner.seed
+                                                                  : config_.pose.planner.seed);
+  episode_seed_ = seed != 0 ? seed
+                            : (episode_number_ == 1 ? base : ape::Rng::derive(base, episode_number_ - 1));
+  int& configured = phase_ == Phase::kSearch ? config_.search.max_steps : config_.pose.max_steps;
+  if (max_steps > 0) configured = max_steps;
+  budget_ = configured;
+  running_ = true;
+  active_ = options_.active && mover_.available(options_.move_wait_s);
+  if (options_.active && !active_)
+    ROS_WARN("%s: no %s server within %.1f s: passive episode (views used as they come)",
+             who_.c_str(), nh_.resolveName(options_.move_service).c_str(), options_.move_wait_s);
+  min_stamp_ = ros::Time(0);
+  last_used_stamp_ = ros::Time(0);
+  last_used_hash_ = 0;
+  expecting_ = mismatching_ = move_failed_ = false;
+  last_progress_ = ros::WallTime::now();
+  last_skip_.clear();
+  stop_ = ape::pomcp::StopReason::kNone;
+  stop_message_.clear();
+  latencies_ms_.clear();
+  state_ = active_ ? "running" : "running (passive)";
+  ROS_INFO("%s: episode %u (%s, seed %llu, budget %d)", who_.c_str(), episode_number_,
+           active_ ? "active" : "passive", static_cast<unsigned long long>(episode_seed_), budget_);
+  return episode_seed_;
+}
+
+void EstimatorNode::endEpisode(ape::pomcp::StopReason reason, const std::string& message) {
+  if (!running_) return;
+  running_ = false;
+  stop_ = reason;
+  stop_message_ = message;
+  using ape::pomcp::StopReason;
+  if (reason == StopReason::kMoveFailed || reason == StopReason::kError)
+    ROS_ERROR("%s: episode %u ends (%s): %s", who_.c_str(), episode_number_,
+              ape::pomcp::toString(reason), message.c_str());
+  else if (reason == StopReason::kCancelled)
+    ROS_INFO("%s: episode %u cancelled", who_.c_str(), episode_number_);
+  state_ = (reason == StopReason::kMoveFailed || reason == StopReason::kError)
+               ? "idle; the last episode ended (" + std::string(ape::pomcp::toString(reason)) +
+                     "): " + message
+               : "idle";
+  finishEpisode();
+}
+
+void EstimatorNode::skip(const std::string& why) {
+  ++skipped_;
+  last_skip_ = why;
+}
+
+bool EstimatorNode::gate(const std_msgs::Header& header, uint64_t hash, View* view) {
   view->arrival = ros::WallTime::now();
+  view->stamp = header.stamp;
+  view->hash = hash;
   if (!have_intrinsics_) {
+    skip("no camera_info yet");
     ROS_WARN_THROTTLE(5.0, "%s: no camera_info yet, view skipped", who_.c_str());
     return false;
   }
-  if (!mover_.isFresh(header.stamp)) {
-    ROS_DEBUG("%s: view stamped before the last move request, skipped", who_.c_str());
+  if (active_ ? header.stamp < min_stamp_ : header.stamp <= last_used_stamp_) {
+    skip("views older than the last move");
+    ROS_DEBUG("%s: view older than the last move or view used, skipped", who_.c_str());
     return false;
   }
-  if (!cameraViewAt(tf_buffer_, options_.table_frame, header, options_.tf_timeout_s, config_.grid(),
-                    who_.c_str(), &view->camera_pose, &view->cell))
-    return false;
-  if (!mover_.showsExpectedCell(view->cell)) {
-    ROS_DEBUG("%s: view of cell (%d, %d), waiting for (%d, %d)", who_.c_str(), view->cell.x,
-              view->cell.y, mover_.expectedCell().x, mover_.expectedCell().y);
+  if (!active_ && hash == last_used_hash_ && last_used_hash_ != 0) {
+    skip("copies of the last view");  // a re-publication of the view used last
     return false;
   }
-  if (mover_.hasPending()) {  // the last move call failed: retry before observing again
-    if (!mover_.call(mover_.pending()) && !mover_.hasPending()) finish();
+  if (!cameraViewAt(tf_buffer_, options_.table_frame, header, options_.tf_timeout_s,
+                    config_.grid(), who_.c_str(), &view->camera_pose, &view->cell)) {
+    skip("no TF " + options_.table_frame + " -> " + header.frame_id +
+         " at the view's stamp, or the camera is not over the grid");
     return false;
   }
   return true;
@@ -124,31 +210,120 @@ bool EstimatorNode::adoptCamera(const View& view, std::string* why) {
   trial.setCamera(camera);
   try {
     trial.validate();
-    (void)ape::ViewRaster(camera, trial.grid().cell_size_m, trial.grid().levels,
-                          trial.search.grid_rules);  // refuses a view no cell fits in
+    (void)ape::sharedViewRaster(camera, trial.grid().cell_size_m, trial.grid().levels,
+                                trial.search.grid_rules);  // refuses a view no cell fits in
   } catch (const std::exception& e) {
     *why = std::string("the camera cannot be used: ") + e.what();
     return false;
   }
   config_ = trial;
+  ROS_INFO("%s: start over cell (%d, %d); camera %d x %d px, fx %.1f, %.3f m up", who_.c_str(),
+           view.cell.x, view.cell.y, intrinsics_.width, intrinsics_.height, intrinsics_.fx,
+           camera.height_m);
   return true;
 }
 
-bool EstimatorNode::callMove(int action, ape::Cell2 model_cell) {
-  if (!mover_.call(action)) return false;
-  last_move_ = ros::WallTime::now();
-  const ape::Cell2 predicted = ape::moveCell(model_cell, action);
-  if (predicted != mover_.expectedCell())
-    ROS_WARN("%s: moved %s to (%d, %d), the model expected (%d, %d)", who_.c_str(),
-             ape::actionName(action), mover_.expectedCell().x, mover_.expectedCell().y, predicted.x,
-             predicted.y);
+bool EstimatorNode::reconcile(const View& view, ape::Cell2 model_cell, int pending,
+                              ape::pomcp::StopReason* stop, std::string* stop_why) {
+  const ros::WallTime now = ros::WallTime::now();
+  if (move_failed_ && pending >= 0) {
+    if (view.cell == ape::moveCell(model_cell, pending)) {
+      move_failed_ = false;  // it went through after all: the view shows its cell
+      return true;
+    }
+    if (view.cell == model_cell) {
+      if ((now - failing_since_).toSec() > options_.move_give_up_s) {
+        *stop = ape::pomcp::StopReason::kMoveFailed;
+        *stop_why = "no move for " + seconds(options_.move_give_up_s) + ": " + last_move_error_;
+        return false;
+      }
+      if ((now - last_retry_).toSec() < 0.5) return false;  // at most twice a second
+      std::string why;
+      if (!move(pending, model_cell, &why)) {
+        *stop = ape::pomcp::StopReason::kMoveFailed;
+        *stop_why = why;
+      }
+      return false;
+    }
+    // The camera is somewhere else than the move starts from: continue from there.
+    ROS_WARN("%s: the camera is over (%d, %d), not (%d, %d) where the failed move started: "
+             "continuing from there",
+             who_.c_str(), view.cell.x, view.cell.y, model_cell.x, model_cell.y);
+    move_failed_ = false;
+    ++resyncs_;
+    return true;
+  }
+  if (expecting_ && view.cell != expected_cell_) {
+    if (!mismatching_) {
+      mismatching_ = true;
+      mismatch_since_ = now;
+    }
+    if ((now - mismatch_since_).toSec() < options_.resync_timeout_s) {
+      skip("views of another cell than the move answered");
+      ROS_WARN_THROTTLE(2.0, "%s: view of cell (%d, %d), waiting for (%d, %d)", who_.c_str(),
+                        view.cell.x, view.cell.y, expected_cell_.x, expected_cell_.y);
+      return false;
+    }
+    ROS_WARN("%s: the camera stays over (%d, %d), not (%d, %d) as the move answered: "
+             "continuing from there",
+             who_.c_str(), view.cell.x, view.cell.y, expected_cell_.x, expected_cell_.y);
+    ++resyncs_;
+  }
+  mismatching_ = false;
+  expecting_ = false;
   return true;
 }
 
-void EstimatorNode::pace() {
-  if (options_.min_step_period_s <= 0.0) return;
-  const double wait_s = options_.min_step_period_s - (ros::WallTime::now() - last_move_).toSec();
-  if (wait_s > 0.0) ros::WallDuration(wait_s).sleep();
+bool EstimatorNode::move(int action, ape::Cell2 model_cell, std::string* stop_why) {
+  if (options_.min_step_period_s > 0.0) {
+    const double wait_s = options_.min_step_period_s - (ros::WallTime::now() - last_move_).toSec();
+    if (wait_s > 0.0) ros::WallDuration(wait_s).sleep();
+  }
+  min_stamp_ = ros::Time::now();
+  last_retry_ = ros::WallTime::now();
+  const MoveCaller::Answer a = mover_.call(action);
+  switch (a.outcome) {
+    case MoveCaller::Outcome::kMoved: {
+      last_move_ = ros::WallTime::now();
+      move_failed_ = false;
+      expecting_ = true;
+      mismatching_ = false;
+      expected_cell_ = a.cell;
+      const ape::Cell2 predicted = ape::moveCell(model_cell, action);
+      if (predicted != a.cell)
+        ROS_WARN("%s: moved %s to (%d, %d), the model expected (%d, %d)", who_.c_str(),
+                 ape::actionName(action), a.cell.x, a.cell.y, predicted.x, predicted.y);
+      return true;
+    }
+    case MoveCaller::Outcome::kRefused:
+      *stop_why = std::string("move ") + ape::actionName(action) + " refused: " + a.message;
+      ROS_ERROR("%s: %s", who_.c_str(), stop_why->c_str());
+      return false;
+    case MoveCaller::Outcome::kFailed:
+      ++move_failures_;
+      if (!move_failed_) failing_since_ = ros::WallTime::now();
+      move_failed_ = true;
+      last_move_error_ = a.message;
+      ROS_WARN_THROTTLE(2.0, "%s: %s; retrying on the next view", who_.c_str(), a.message.c_str());
+      if ((ros::WallTime::now() - failing_since_).toSec() > options_.move_give_up_s) {
+        *stop_why = "no move for " + seconds(options_.move_give_up_s) + ": " + a.message;
+        return false;
+      }
+      return true;
+  }
+  return true;
+}
+
+void EstimatorNode::onTimer(const ros::WallTimerEvent&) {
+  // Passive, a camera that stands still is no fault: the episode waits for the goal's cancel.
+  if (running_ && active_ &&
+      (ros::WallTime::now() - last_progress_).toSec() > options_.view_timeout_s) {
+
+    endEpisode(ape::pomcp::StopReason::kError,
+               "no usable view for " + seconds(options_.view_timeout_s) +
+                   (last_skip_.empty() ? "" : " (" + last_skip_ + ")"));
+  }
+  publishDiagnostics();
 }
 
 std_msgs::Header EstimatorNode::tableHeader() const {
@@ -158,29 +333,70 @@ std_msgs::Header EstimatorNode::tableHeader() const {
   return header;
 }
 
-void EstimatorNode::publishStatus(const std::string& line) {
-  std_msgs::String status;
-  status.data = line;
-  status_pub_.publish(status);
-  ROS_INFO_STREAM(who_ << ": " << line);
-}
-
 void EstimatorNode::publishProgress(const ape::pomcp::StepRecord& r, int particles,
-                                    double planning_ms, double latency_ms) {
-  publishMarkers(tableHeader());
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(3);
-  s << "phase=" << (phase_ == Phase::kSearch ? "search" : "pose") << " step=" << r.step << " cell=("
-    << r.agent.x << "," << r.agent.y << ") particles=" << particles
-    << " entropy_bits=" << r.belief.entropy_bits << " top_share=" << r.belief.top_share
-    << " distinct=" << r.belief.distinct << " planning_ms=" << planning_ms
-    << " latency_ms=" << latency_ms << (r.belief.terminal ? " terminal=1" : "");
-  publishStatus(s.str());
+                                    double latency_ms, const std::string& stop) {
+  const std_msgs::Header header = tableHeader();
+  publishMarkers(header);
+  active_pose_estimation::EpisodeProgress p;
+  p.header = header;
+  p.phase = phase_ == Phase::kSearch ? "search" : "pose";
+  p.episode = episode_number_;
+  p.step = r.step;
+  p.max_steps = budget_;
+  p.active = active_;
+  p.cell_x = r.agent.x;
+  p.cell_y = r.agent.y;
+  p.particles = static_cast<uint32_t>(particles);
+  p.distinct = static_cast<uint32_t>(r.belief.distinct);
+  p.top_share = r.belief.top_share;
+  p.entropy_bits = r.belief.entropy_bits;
+  p.planning_ms = r.planning_ms;
+  p.latency_ms = latency_ms;
+  p.stop = stop;
+  progress_pub_.publish(p);
+  publishFeedback(p);
+  last_progress_msg_ = p;
+  ROS_INFO("%s: episode %u step %d/%d cell (%d, %d) top share %.3f (%u distinct) entropy %.2f "
+           "bit planning %.2f ms latency %.2f ms%s%s",
+           who_.c_str(), p.episode, p.step, p.max_steps, p.cell_x, p.cell_y, p.top_share,
+           p.distinct, p.entropy_bits, p.planning_ms, p.latency_ms, stop.empty() ? "" : " stop ",
+           stop.c_str());
 }
 
-double EstimatorNode::medianLatencyMs() const {
-  return median(latencies_ms_);
+void EstimatorNode::publishDiagnostics() {
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  diagnostic_msgs::DiagnosticStatus s;
+  s.name = who_ + ": episodes";
+  s.hardware_id = "active_pose_estimation";
+  s.level = diagnostic_msgs::DiagnosticStatus::OK;
+  s.message = state_;
+  if (running_ && !last_skip_.empty() && (ros::WallTime::now() - last_progress_).toSec() > 2.0) {
+    s.level = diagnostic_msgs::DiagnosticStatus::WARN;
+    s.message = "waiting for a usable view: " + last_skip_;
+  } else if (!running_ && (stop_ == ape::pomcp::StopReason::kMoveFailed ||
+                           stop_ == ape::pomcp::StopReason::kError)) {
+    s.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+  }
+
+  auto kv = [&](const std::string& k, const std::string& v) {
+    diagnostic_msgs::KeyValue x;
+    x.key = k;
+    x.value = v;
+    s.values.push_back(x);
+  };
+  kv("episode", std::to_string(episode_number_));
+  kv("active", active_ ? "true" : "false");
+  kv("step", std::to_string(last_progress_msg_.step));
+  kv("top_share", std::to_string(last_progress_msg_.top_share));
+  kv("views_skipped", std::to_string(skipped_));
+  kv("resyncs", std::to_string(resyncs_));
+  kv("move_failures", std::to_string(move_failures_));
+  kv("latency_median_ms", std::to_string(medianLatencyMs()));
+  array.status.push_back(s);
+  diagnostics_pub_.publish(array);
 }
+
+double EstimatorNode::medianLatencyMs() const { return median(latencies_ms_); }
 
 }  // namespace ape_nodes

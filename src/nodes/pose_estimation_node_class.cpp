@@ -2,105 +2,133 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 #include <stdexcept>
 
 #include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "active_pose_estimation/GroundTruth.h"
 #include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/perception/perception.h"
 
 namespace ape_nodes {
 
 PoseEstimationNode::PoseEstimationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : EstimatorNode(nh, private_nh, "pose_estimation_node", Phase::kPose, {}) {
+    : EstimatorNode(nh, private_nh, "pose_estimation_node", Phase::kPose, {"start_on_belief"}),
+      server_(private_nh, "estimate", false) {
+  readParam(private_nh, "start_on_belief", &start_on_belief_);
   estimate_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("pose/estimate", 1, true);
+  covariance_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>(
+      "pose/estimate_with_covariance", 1, true);
   cells_pub_ = nh_.advertise<active_pose_estimation::GroundTruth>("pose/estimate_cells", 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
-  belief_sub_ = nh_.subscribe("search/belief", 1, &PoseEstimationNode::onBelief, this);
+  if (start_on_belief_)
+    belief_sub_ = nh_.subscribe("search/belief", 1, &PoseEstimationNode::onBelief, this);
   cloud_sub_ = nh_.subscribe("camera/depth/points", 2, &PoseEstimationNode::onCloud, this);
+  server_.registerGoalCallback([this] { onGoal(); });
+  server_.registerPreemptCallback([this] { onPreempt(); });
+  server_.start();
   const auto& p = config_.pose;
-  ROS_INFO(
-      "pose_estimation_node: waiting for search/belief (placement %s, N_sim %d, K %d, "
-      "seed %llu, budget %d)",
-      ape::toString(p.placement), p.planner.num_simulations, p.planner.num_particles,
-      static_cast<unsigned long long>(plannerSeed(p.planner)), p.max_steps);
+  ROS_INFO("pose_estimation_node: ready for goals on %s%s (placement %s, N_sim %d, K %d, "
+           "budget %d)",
+           private_nh_.resolveName("estimate").c_str(),
+           start_on_belief_ ? " and beliefs on search/belief" : "", ape::toString(p.placement),
+           p.planner.num_simulations, p.planner.num_particles, p.max_steps);
 }
 
-void PoseEstimationNode::onBelief(const active_pose_estimation::BeliefArrayConstPtr& msg) {
-  if (have_handoff_) {
-    ROS_WARN("pose_estimation_node: a second search/belief ignored (one episode per run)");
-    return;
-  }
+bool PoseEstimationNode::start(const active_pose_estimation::BeliefArray& msg, uint64_t seed,
+                               int max_steps, std::string* why) {
   try {
-    ape::BeliefHandOff h = fromBeliefArray(*msg);
-    if (!library_.contains(h.object))
-      throw std::invalid_argument("BeliefArray: object '" + h.object + "' is not in " +
-                                  options_.objects_path);
-    const ape::GridSpec& g = config_.grid();
-    if (h.grid.width != g.width || h.grid.height != g.height || h.grid.levels != g.levels ||
-        std::abs(h.grid.cell_size_m - g.cell_size_m) > 1e-9)
-      throw std::invalid_argument("BeliefArray: grid differs from the configuration's grid");
+    if (max_steps < 0) throw std::invalid_argument("max_steps: must be >= 0 (0: the configuration's)");
+    ape::BeliefHandOff h = fromBeliefArray(msg);
+    ape::validateHandOff(h, library_, config_.grid());
     handoff_ = std::move(h);
-    have_handoff_ = true;
-    ROS_INFO("pose_estimation_node: belief of '%s' with %zu particles received",
-             handoff_.object.c_str(), handoff_.particles.size());
   } catch (const std::exception& e) {
-    ROS_ERROR("pose_estimation_node: search/belief rejected: %s", e.what());
-  }
-}
-
-bool PoseEstimationNode::start(ape::Cell2 cell) {
-  try {
-    pose_ = std::make_unique<ape::PoseEpisode>(config_.pose, library_.get(handoff_.object), cell,
-                                               std::vector<ape::Cell2>{},
-                                               plannerSeed(config_.pose.planner), &handoff_);
-  } catch (const std::exception& e) {
-    ROS_ERROR("pose_estimation_node: cannot start from the search's belief: %s", e.what());
-    done_ = true;
+    *why = std::string("belief rejected: ") + e.what();
     return false;
   }
-  if (cell != handoff_.agent)
-    ROS_WARN("pose_estimation_node: the camera is over (%d, %d), the search ended at (%d, %d)",
-             cell.x, cell.y, handoff_.agent.x, handoff_.agent.y);
-  ROS_INFO("pose_estimation_node: start over cell (%d, %d) with %zu 3D particles", cell.x, cell.y,
-           pose_->episode().planner().belief().particles.size());
+  pose_.reset();
+  target_points_.clear();
+  markers_pub_.publish(deleteAllMarkers());
+  beginEpisode(seed, max_steps);
+  ROS_INFO("pose_estimation_node: belief of '%s' with %zu particles", handoff_.object.c_str(),
+           handoff_.particles.size());
   return true;
 }
 
-void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
-  if (done_ || !have_handoff_) return;
-  View view;
-  if (!admit(cloud->header, &view)) return;
-  CloudArrays arrays;
-  ape::PoseObservation obs;
-  ape::perception::CloudView cv;
-  try {
-    arrays = cloudArrays(*cloud);
-    cv = ape::perception::CloudView{arrays.points.data(), arrays.rgb.data(), arrays.points.size()};
-    obs = ape::perception::voxelObservation(cv, view.camera_pose, intrinsics_, config_.grid(),
-                                            config_.perception);
-  } catch (const std::exception& e) {
-    ROS_ERROR_THROTTLE(5.0, "pose_estimation_node: cloud rejected: %s", e.what());
+void PoseEstimationNode::onGoal() {
+  const auto goal = server_.acceptNewGoal();
+  if (!goal) return;
+  if (running()) endEpisode(ape::pomcp::StopReason::kCancelled, "a goal took over");
+  std::string why;
+  if (!start(goal->belief, goal->seed, goal->max_steps, &why)) {
+    ROS_ERROR("pose_estimation_node: goal refused: %s", why.c_str());
+    active_pose_estimation::EstimatePoseResult result;
+    result.stop = "error";
+    result.message = why;
+    server_.setAborted(result, why);
+  }
+}
+
+void PoseEstimationNode::onPreempt() {
+  if (running()) {
+    if (pose_) pose_->episode().stop(ape::pomcp::StopReason::kCancelled, "cancelled");
+    endEpisode(ape::pomcp::StopReason::kCancelled, "cancelled");
+  } else if (server_.isActive()) {
+    server_.setPreempted();
+  }
+}
+
+void PoseEstimationNode::onBelief(const active_pose_estimation::BeliefArrayConstPtr& msg) {
+  if (running()) {
+    ROS_WARN("pose_estimation_node: search/belief ignored: an episode is running");
     return;
   }
-  if (!pose_) {
-    std::string why;
-    if (!adoptCamera(view, &why)) {
-      ROS_ERROR_THROTTLE(5.0, "pose_estimation_node: %s", why.c_str());
-      return;
-    }
-    if (!start(view.cell)) return;
-  }
-  const auto points =
-      ape::perception::targetPoints(cv, view.camera_pose, config_.perception.colours);
-  target_points_.insert(target_points_.end(), points.begin(), points.end());
-  proceed(pose_->episode(), pose_->observe(obs, view.cell), view);
+  std::string why;
+  if (!start(*msg, 0, 0, &why))
+    ROS_ERROR("pose_estimation_node: search/belief %s; waiting for another", why.c_str());
+}
+
+void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
+  handleView(
+      pose_, cloud->header, viewHash(cloud->data),
+      [&](const View& view) {
+        auto episode = std::make_unique<ape::PoseEpisode>(
+            config_.pose, library_.get(handoff_.object), view.cell, std::vector<ape::Cell2>{},
+            episode_seed_, &handoff_, activeEpisode());
+        if (view.cell != handoff_.agent)
+          ROS_WARN("pose_estimation_node: the camera is over (%d, %d), the search ended at "
+                   "(%d, %d)",
+                   view.cell.x, view.cell.y, handoff_.agent.x, handoff_.agent.y);
+        ROS_INFO("pose_estimation_node: start over cell (%d, %d) with %zu 3D particles",
+                 view.cell.x, view.cell.y, episode->episode().planner().belief().particles.size());
+        return episode;
+      },
+      [&](const View& view, ape::PoseObservation* obs) {
+        try {
+          const CloudArrays arrays = cloudArrays(*cloud);
+          const ape::perception::CloudView cv{arrays.points.data(), arrays.rgb.data(),
+                                              arrays.points.size()};
+          *obs = ape::perception::voxelObservation(cv, view.camera_pose,
+                                                   config_.camera().intrinsics, config_.grid(),
+                                                   config_.perception);
+          const auto points =
+              ape::perception::targetPoints(cv, view.camera_pose, config_.perception.colours);
+          target_points_.insert(target_points_.end(), points.begin(), points.end());
+          return true;
+        } catch (const std::exception& e) {
+          skip(std::string("clouds rejected: ") + e.what());
+          ROS_ERROR_THROTTLE(5.0, "pose_estimation_node: cloud rejected: %s", e.what());
+          return false;
+        }
+      });
 }
 
 void PoseEstimationNode::publishMarkers(const std_msgs::Header& header) {
+  if (!pose_) return;
   const ape::GridSpec& g = config_.grid();
   const auto& belief = pose_->episode().planner().belief();
   std::vector<double> voxel_weight(g.numVoxels(), 0.0);
@@ -114,7 +142,7 @@ void PoseEstimationNode::publishMarkers(const std_msgs::Header& header) {
   const ape::Cell2 c = pose_->model().agentCell();
   visualization_msgs::MarkerArray markers;
   markers.markers.push_back(mapMarker(map.level(0), g, header, "pose_map_level0", 0));
-  markers.markers.push_back(voxelDensityMarker(voxel_weight, g, header, 1));
+  for (auto& m : voxelDensityMarkers(voxel_weight, g, header, 1)) markers.markers.push_back(m);
   markers.markers.push_back(
       voxelMarker(seen_object, g, header, "seen_object_voxels", 2, {0.95f, 0.1f, 0.1f, 0.35f}));
   const auto fp = ape::visibleCells(g, ape::cameraPoseOverCell(g, c, config_.camera().height_m),
@@ -123,55 +151,116 @@ void PoseEstimationNode::publishMarkers(const std_msgs::Header& header) {
   markers_pub_.publish(markers);
 }
 
-void PoseEstimationNode::finish() {
-  done_ = true;
-  if (!pose_ || pose_->episode().summary().top_hypothesis < 0) {
-    ROS_ERROR("pose_estimation_node: the belief is empty; no estimate");
-    return;
+void PoseEstimationNode::publishFeedback(const active_pose_estimation::EpisodeProgress& progress) {
+  if (!server_.isActive()) return;
+  active_pose_estimation::EstimatePoseFeedback f;
+  f.progress = progress;
+  server_.publishFeedback(f);
+}
+
+std::array<double, 36> PoseEstimationNode::covariance(const Eigen::Isometry3d& estimate,
+                                                      double fit_rms_m) const {
+  // The belief's second moment about the estimate: each particle's object frame against the
+  // estimate's, translation and rotation vector.
+  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
+  const auto& belief = pose_->episode().planner().belief();
+  const double cell = config_.grid().cell_size_m;
+  for (size_t i = 0; i < belief.particles.size(); ++i) {
+    const Eigen::Isometry3d p = ape::perception::objectPose(
+        pose_->poses()[belief.particles[i].hypothesis].pose, library_, cell);
+    Eigen::Matrix<double, 6, 1> d;
+    d.head<3>() = p.translation() - estimate.translation();
+    const Eigen::AngleAxisd r(estimate.linear().transpose() * p.linear());
+    d.tail<3>() = r.angle() * r.axis();
+    C += belief.weights[i] * d * d.transpose();
   }
+  const double var_t = fit_rms_m * fit_rms_m;
+  for (int k = 0; k < 3; ++k) {
+    C(k, k) += var_t;
+    C(k + 3, k + 3) += var_t / (cell * cell);
+  }
+  std::array<double, 36> out{};
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) out[6 * r + c] = C(r, c);
+  return out;
+}
+
+bool PoseEstimationNode::publishEstimate(active_pose_estimation::EstimatePoseResult* result) {
+  if (!pose_ || pose_->episode().summary().top_hypothesis < 0) return false;
   const auto& e = pose_->episode();
   const ape::GridSpec& g = config_.grid();
   const ape::PlacedObject estimate = pose_->estimatedPose();
   const std::vector<ape::Cell3> voxels = pose_->estimatedVoxels(library_);
   ape::perception::RefinedPose refined;
   refined.discrete = refined.pose = ape::perception::objectPose(estimate, library_, g.cell_size_m);
-  if (!target_points_.empty()) {
-    try {
-      refined = ape::perception::refineEstimate(estimate, library_, g.cell_size_m, target_points_,
-                                                config_.perception.icp);
-      if (!refined.corrected)
-        ROS_WARN("pose_estimation_node: ICP correction discarded (converged %d, %.4f m, %.2f deg)",
-                 refined.icp.converged ? 1 : 0, refined.shift_m, refined.rotation_rad * 180 / M_PI);
-    } catch (const std::exception& ex) {
-      ROS_WARN("pose_estimation_node: ICP failed, the discrete pose is kept: %s", ex.what());
-    }
+  try {
+    refined = ape::perception::refineEstimate(estimate, library_, g.cell_size_m, target_points_,
+                                              config_.perception.icp);
+    if (!refined.corrected && !target_points_.empty())
+      ROS_DEBUG("pose_estimation_node: ICP correction discarded (converged %d, %.4f m, %.2f deg)",
+                refined.icp.converged ? 1 : 0, refined.shift_m, refined.rotation_rad * 180 / M_PI);
+  } catch (const std::exception& ex) {
+    ROS_WARN("pose_estimation_node: ICP failed, the discrete pose is kept: %s", ex.what());
   }
   const std_msgs::Header header = tableHeader();
-  geometry_msgs::PoseStamped pose;
-  pose.header = header;
-  pose.pose = toPoseMsg(refined.pose);
+  result->steps = e.steps();
+  result->pose.header = header;
+  result->pose.pose = toPoseMsg(refined.pose);
+  result->pose_with_covariance.header = header;
+  result->pose_with_covariance.pose.pose = result->pose.pose;
+  const auto cov = covariance(refined.pose, refined.fit.rms_m);
+  std::copy(cov.begin(), cov.end(), result->pose_with_covariance.pose.covariance.begin());
+  result->confidence = e.summary().top_share * refined.fit.inlier_fraction;
+  result->icp_rms_mm = 1e3 * refined.fit.rms_m;
+  result->target_points = static_cast<uint32_t>(target_points_.size());
+  result->cells = toObjectCells(estimate, voxels);
 
   visualization_msgs::MarkerArray markers;
   markers.markers.push_back(
-      voxelMarker(voxels, g, header, "estimated_object", 4, {1.0f, 0.55f, 0.0f, 0.8f}));
+      voxelWireMarker(voxels, g, header, "estimated_object", 4, {1.0f, 0.55f, 0.0f, 1.0f}));
+  char legend[160];
+  std::snprintf(legend, sizeof legend,
+                "estimate (orange wire): %s at (%d, %d), orientation %d, confidence %.2f",
+                estimate.object.c_str(), estimate.anchor.x, estimate.anchor.y,
+                estimate.orientation, result->confidence);
+  markers.markers.push_back(legendMarker(g, header, "estimate_legend", 5, 1, legend));
   markers_pub_.publish(markers);
-
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(4);
-  s << "phase=pose_done steps=" << e.steps()
-    << " terminal=" << (e.stopReason() == ape::pomcp::StopReason::kTerminal ? 1 : 0)
-    << " stop=" << ape::pomcp::toString(e.stopReason()) << " object=" << estimate.object
-    << " anchor=(" << estimate.anchor.x << "," << estimate.anchor.y
-    << ") orientation=" << estimate.orientation << " position=(" << refined.pose.translation().x()
-    << "," << refined.pose.translation().y() << "," << refined.pose.translation().z()
-    << ") icp_rms_mm=" << 1e3 * std::sqrt(std::max(0.0, refined.icp.fitness))
-    << " target_points=" << target_points_.size() << " latency_median_ms=" << medianLatencyMs();
-  publishStatus(s.str());
-  // The estimate last: an observer that stops on it has seen the final status.
   cells_pub_.publish(toEstimateCells(estimate, voxels, refined.pose, header));
-  estimate_pub_.publish(pose);
-  ROS_INFO("pose_estimation_node: pose/estimate published");
+  covariance_pub_.publish(result->pose_with_covariance);
+  estimate_pub_.publish(result->pose);
+  ROS_INFO("pose_estimation_node: episode %u step %d: %s at (%d, %d) orientation %d, confidence "
+           "%.3f (top share %.3f, ICP rms %.2f mm over %d points, %.0f %% inliers)",
+           episodeNumber(), e.steps(), estimate.object.c_str(), estimate.anchor.x,
+           estimate.anchor.y, estimate.orientation, result->confidence, e.summary().top_share,
+           result->icp_rms_mm, refined.fit.points, 100.0 * refined.fit.inlier_fraction);
+  return true;
+}
+
+void PoseEstimationNode::publishInterim() {
+  active_pose_estimation::EstimatePoseResult interim;
+  publishEstimate(&interim);
+}
+
+void PoseEstimationNode::finishEpisode() {
+  active_pose_estimation::EstimatePoseResult result;
+  const ape::pomcp::StopReason stop = stopReason();
+  result.stop = ape::pomcp::toString(stop);
+  result.message = stopMessage().empty() ? result.stop : stopMessage();
+  if (publishEstimate(&result)) {
+    ROS_INFO("pose_estimation_node: episode %u: %s after %d steps; pose/estimate published",
+             episodeNumber(), result.stop.c_str(), result.steps);
+  } else if (pose_) {
+    result.steps = pose_->episode().steps();
+    ROS_ERROR("pose_estimation_node: episode %u: the belief is empty; no estimate",
+              episodeNumber());
+  }
+  if (!server_.isActive()) return;
+  if (stop == ape::pomcp::StopReason::kCancelled)
+    server_.setPreempted(result, result.message);
+  else if (stop == ape::pomcp::StopReason::kTerminal)
+    server_.setSucceeded(result, result.message);
+  else
+    server_.setAborted(result, result.message);
 }
 
 }  // namespace ape_nodes

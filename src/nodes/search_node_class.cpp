@@ -14,59 +14,93 @@
 namespace ape_nodes {
 
 SearchNode::SearchNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : EstimatorNode(nh, private_nh, "search_node", Phase::kSearch, {"object"}), it_(nh) {
-  readParam(private_nh, "object", &object_);
-  if (object_.empty())
-    throw std::invalid_argument("~object: must be set: the name of the target in ~objects");
-  if (!library_.contains(object_))
-    throw std::invalid_argument("~object: '" + object_ + "' is not in " + options_.objects_path);
-
+    : EstimatorNode(nh, private_nh, "search_node", Phase::kSearch, {}),
+      it_(nh),
+      server_(private_nh, "search", false) {
   belief_pub_ = nh_.advertise<active_pose_estimation::BeliefArray>("search/belief", 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   // A queue of 2: the fresh view and one re-publication may arrive during a move call.
   image_sub_ = it_.subscribe("camera/rgb/image_raw", 2, &SearchNode::onImage, this);
+  server_.registerGoalCallback([this] { onGoal(); });
+  server_.registerPreemptCallback([this] { onPreempt(); });
+  server_.start();
   const auto& s = config_.search;
-  ROS_INFO("search_node: looking for '%s' (%s observations, N_sim %d, K %d, seed %llu, budget %d)",
-           object_.c_str(), ape::toString(s.observation), s.planner.num_simulations,
-           s.planner.num_particles, static_cast<unsigned long long>(plannerSeed(s.planner)),
-           s.max_steps);
+  ROS_INFO("search_node: ready for goals on %s (%s observations, N_sim %d, K %d, budget %d)",
+           private_nh_.resolveName("search").c_str(), ape::toString(s.observation),
+           s.planner.num_simulations, s.planner.num_particles, s.max_steps);
+}
+
+void SearchNode::onGoal() {
+  const auto goal = server_.acceptNewGoal();
+  if (!goal) return;  // cancelled before it was accepted
+  search_.reset();
+  object_ = goal->object;
+  ape::ConfigOverrides goal_overrides;
+  if (!goal->observation.empty()) goal_overrides.observation = goal->observation;
+  std::string refused;
+  if (!library_.contains(object_)) {
+    refused = "goal.object: '" + object_ + "' is not in " + options_.objects_path;
+  } else if (goal->max_steps < 0) {
+    refused = "goal.max_steps: must be >= 0 (0: the configuration's budget)";
+  } else {
+    try {
+      ape::Configuration trial = config_;
+      goal_overrides.applyTo(&trial, "goal.");
+    } catch (const std::exception& e) {
+      refused = e.what();
+    }
+  }
+  if (!refused.empty()) {
+    ROS_ERROR("search_node: goal refused: %s", refused.c_str());
+    active_pose_estimation::SearchObjectResult result;
+    result.stop = "error";
+    result.message = refused;
+    server_.setAborted(result, refused);
+    return;
+  }
+  clearMarkers();
+  beginEpisode(goal->seed, goal->max_steps);
+  goal_overrides.applyTo(&config_, "goal.");
+  ROS_INFO("search_node: looking for '%s' (%s observations)", object_.c_str(),
+           ape::toString(config_.search.observation));
+}
+
+void SearchNode::onPreempt() {
+  if (running()) {
+    if (search_) search_->episode().stop(ape::pomcp::StopReason::kCancelled, "cancelled");
+    endEpisode(ape::pomcp::StopReason::kCancelled, "cancelled");
+  } else if (server_.isActive()) {
+    server_.setPreempted();
+  }
 }
 
 void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
-  if (done_) return;
-  View view;
-  if (!admit(image->header, &view)) return;
-  std::vector<uint8_t> rgb;
-  ape::SearchObservation obs;
-  try {
-    rgb = packedRgb(*image);
-    obs = ape::perception::gridObservation(
-        ape::perception::RgbImageView{static_cast<int>(image->width),
-                                      static_cast<int>(image->height), rgb.data()},
-        view.camera_pose, intrinsics_, config_.grid(), config_.perception,
-        config_.search.observation);
-  } catch (const std::exception& e) {
-    ROS_ERROR_THROTTLE(5.0, "search_node: image rejected: %s", e.what());
-    return;
-  }
-  if (!search_) {
-    std::string why;
-    if (!adoptCamera(view, &why)) {
-      ROS_ERROR_THROTTLE(5.0, "search_node: %s", why.c_str());
-      return;
-    }
-    search_ = std::make_unique<ape::SearchEpisode>(config_.search, library_.get(object_), view.cell,
-                                                   std::vector<ape::Cell2>{},
-                                                   plannerSeed(config_.search.planner));
-    ROS_INFO("search_node: start over cell (%d, %d); camera %d x %d px, fx %.1f, %.3f m up",
-             view.cell.x, view.cell.y, intrinsics_.width, intrinsics_.height, intrinsics_.fx,
-             config_.camera().height_m);
-  }
-
-  proceed(search_->episode(), search_->observe(obs, view.cell), view);
+  handleView(
+      search_, image->header, viewHash(image->data),
+      [&](const View& view) {
+        return std::make_unique<ape::SearchEpisode>(config_.search, library_.get(object_),
+                                                    view.cell, std::vector<ape::Cell2>{},
+                                                    episode_seed_, activeEpisode());
+      },
+      [&](const View& view, ape::SearchObservation* obs) {
+        try {
+          const std::vector<uint8_t> rgb = packedRgb(*image);
+          *obs = ape::perception::gridObservation(
+              ape::perception::RgbImageView{static_cast<int>(image->width),
+                                            static_cast<int>(image->height), rgb.data()},
+              view.camera_pose, config_.camera().intrinsics, config_.grid(), config_.perception,
+              config_.search.observation);
+          return true;
+        } catch (const std::exception& e) {
+          skip(std::string("images rejected: ") + e.what());
+          ROS_ERROR_THROTTLE(5.0, "search_node: image rejected: %s", e.what());
+          return false;
+        }
+      });
 }
 
 void SearchNode::publishMarkers(const std_msgs::Header& header) {
+  if (!search_) return;
   const ape::GridSpec& grid = config_.grid();
   const ape::SearchModel& model = search_->model();
   std::vector<double> cell_weight(grid.numCells(), 0.0);
@@ -79,27 +113,50 @@ void SearchNode::publishMarkers(const std_msgs::Header& header) {
   }
   visualization_msgs::MarkerArray markers;
   markers.markers.push_back(mapMarker(model.map(), grid, header, "search_map", 0));
-  markers.markers.push_back(densityMarker(cell_weight, grid, header, 1));
+  for (auto& m : densityMarkers(cell_weight, grid, header, 1)) markers.markers.push_back(m);
   markers.markers.push_back(
       footprintMarker(model.footprintCells(model.agentIndex()), grid, header, 2));
   markers_pub_.publish(markers);
 }
 
-void SearchNode::finish() {
-  done_ = true;
-  if (!search_) return;
-  const auto& e = search_->episode();
-  belief_pub_.publish(toBeliefArray(ape::makeHandOff(*search_), tableHeader()));
-  std::ostringstream fp;
-  for (const ape::Cell2& c : search_->estimatedCells()) fp << " (" << c.x << "," << c.y << ")";
-  ROS_INFO(
-      "search_node: %s after %d steps, top footprint share %.3f:%s; latency median %.3f ms; "
-      "search/belief published",
-      ape::pomcp::toString(e.stopReason()), e.steps(), e.summary().top_share, fp.str().c_str(),
-      medianLatencyMs());
-  publishStatus(std::string("phase=search_done steps=") + std::to_string(e.steps()) +
-                " terminal=" + (e.stopReason() == ape::pomcp::StopReason::kTerminal ? "1" : "0") +
-                " latency_median_ms=" + std::to_string(medianLatencyMs()));
+void SearchNode::clearMarkers() { markers_pub_.publish(deleteAllMarkers()); }
+
+void SearchNode::publishFeedback(const active_pose_estimation::EpisodeProgress& progress) {
+  if (!server_.isActive()) return;
+  active_pose_estimation::SearchObjectFeedback f;
+  f.progress = progress;
+  server_.publishFeedback(f);
+}
+
+void SearchNode::finishEpisode() {
+  active_pose_estimation::SearchObjectResult result;
+  const ape::pomcp::StopReason stop = stopReason();
+  result.stop = ape::pomcp::toString(stop);
+  result.message = stopMessage().empty() ? result.stop : stopMessage();
+  if (search_) {
+    const auto& e = search_->episode();
+    result.steps = e.steps();
+    result.top_share = e.summary().top_share;
+    for (const ape::Cell2& c : search_->estimatedCells()) {
+      result.cells_x.push_back(c.x);
+      result.cells_y.push_back(c.y);
+    }
+    result.belief = toBeliefArray(ape::makeHandOff(*search_), tableHeader());
+    belief_pub_.publish(result.belief);
+    std::ostringstream fp;
+    for (const ape::Cell2& c : search_->estimatedCells()) fp << " (" << c.x << "," << c.y << ")";
+    ROS_INFO("search_node: episode %u: %s after %d steps, top footprint share %.3f:%s; latency "
+             "median %.3f ms; search/belief published",
+             episodeNumber(), ape::pomcp::toString(stop), e.steps(), result.top_share,
+             fp.str().c_str(), medianLatencyMs());
+  }
+  if (!server_.isActive()) return;
+  if (stop == ape::pomcp::StopReason::kCancelled)
+    server_.setPreempted(result, result.message);
+  else if (stop == ape::pomcp::StopReason::kTerminal)
+    server_.setSucceeded(result, result.message);
+  else
+    server_.setAborted(result, result.message);
 }
 
 }  // namespace ape_nodes

@@ -1,88 +1,51 @@
-// rostest of each estimator node alone (test/ros/search_node_io.test, pose_node_io.test):
-// this test stands in for the simulator with a fake sim/move service, a static TF
-// table -> camera_optical_frame over a cell, camera_info and synthetic images or clouds of an
-// empty table. search_node: bad encodings and a frame without TF are survived (no move, no
-// crash), a good image is answered with a sim/move call, and the image of the new view with
-// the next. pose_estimation_node: a malformed BeliefArray is rejected, a valid one plus a
-// synthetic cloud is answered with a sim/move call.
+// rostest of each estimator node alone (test/ros/search_node_io.test, pose_node_io.test)
+// against a stand-in camera and arm: a Move service, a static TF table -> camera frame over
+// the camera's cell, camera_info, and a camera thread that publishes images and clouds of an
+// empty table (20 Hz, fresh stamps). The stand-in can also restart (the camera back at (0, 0),
+// the service gone for a while), hang (the service accepts a call and never answers), or be
+// absent (passive mode).
+//
+// What is asserted: bad goals and bad input are refused with the field named and nothing
+// moves; a good goal is answered with moves; a restart is noticed and the episode continues
+// from the camera's real cell; a hung Move server ends the episode (move_failed) within a
+// bounded time and the next goal works; a cancel ends the episode at once; without a Move
+// server the node estimates from the views as they come (passive), skipping copies; the pose
+// node refuses bad beliefs (goal and topic) and then starts from a good one.
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <limits>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <actionlib/client/simple_action_client.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
 #include "active_pose_estimation/BeliefArray.h"
+#include "active_pose_estimation/EpisodeProgress.h"
+#include "active_pose_estimation/EstimatePoseAction.h"
 #include "active_pose_estimation/Move.h"
+#include "active_pose_estimation/SearchObjectAction.h"
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/nodes/belief_conversions.h"
 #include "active_pose_estimation/nodes/conversions.h"
 
 namespace {
 
+using active_pose_estimation::EpisodeProgress;
 using active_pose_estimation::Move;
+using SearchClient = actionlib::SimpleActionClient<active_pose_estimation::SearchObjectAction>;
+using PoseClient = actionlib::SimpleActionClient<active_pose_estimation::EstimatePoseAction>;
+using GoalState = actionlib::SimpleClientGoalState;
 
 const ape::GridSpec kGrid;  // 20 x 20 x 5, 0.02 m
 const ape::CameraSpec kCamera = ape::referenceCamera(kGrid);
-
-/// The fake simulator: a move service that answers success and keeps the camera's cell, and
-/// the TF of the camera over it.
-class FakeSim {
- public:
-  explicit FakeSim(ros::NodeHandle& nh) {
-    srv_ = nh.advertiseService("sim/move", &FakeSim::onMove, this);
-    publishTf();
-  }
-  int calls() const { return calls_; }
-  ape::Cell2 cell() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return cell_;
-  }
-  bool waitForCalls(int n, double timeout_s) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-    while (ros::ok() && ros::WallTime::now() < end && calls_ < n) ros::WallDuration(0.01).sleep();
-    return calls_ >= n;
-  }
-  std_msgs::Header header() {
-    std_msgs::Header h;
-    h.frame_id = "camera_optical_frame";
-    h.stamp = ros::Time::now();
-    return h;
-  }
-
- private:
-  bool onMove(Move::Request& req, Move::Response& res) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const ape::Cell2 next = ape::moveCell(cell_, req.direction);
-    res.success = req.direction < 4 && kGrid.contains(next);
-    if (res.success) cell_ = next;
-    else res.message = "off the grid";
-    res.cell_x = cell_.x;
-    res.cell_y = cell_.y;
-    publishTfLocked();
-    ++calls_;
-    return true;
-  }
-  void publishTf() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    publishTfLocked();
-  }
-  void publishTfLocked() {
-    tf_.sendTransform(ape_nodes::toTransform(
-        ape::cameraPoseOverCell(kGrid, cell_, kCamera.height_m), "table",
-        "camera_optical_frame", ros::Time(0)));
-  }
-
-  std::mutex mutex_;
-  ape::Cell2 cell_{0, 0};
-  std::atomic<int> calls_{0};
-  ros::ServiceServer srv_;
-  tf2_ros::StaticTransformBroadcaster tf_;
-};
 
 /// An image of the empty table (light grey), `encoding` rgb8 / bgr8 / mono8.
 sensor_msgs::Image tableImage(const std_msgs::Header& header, const std::string& encoding) {
@@ -97,7 +60,7 @@ sensor_msgs::Image tableImage(const std_msgs::Header& header, const std::string&
   return img;
 }
 
-/// The organised cloud of the empty table seen from 0.20 m (x y z rgb, optical frame).
+/// The organised cloud of the empty table seen from the camera height (x y z rgb, optical).
 sensor_msgs::PointCloud2 tableCloud(const std_msgs::Header& header) {
   ape::sim::RgbdFrame frame;
   frame.K = kCamera.intrinsics;
@@ -114,12 +77,170 @@ sensor_msgs::PointCloud2 tableCloud(const std_msgs::Header& header) {
   return ape_nodes::toPointCloud(frame, header);
 }
 
-bool waitForSubscriber(const ros::Publisher& pub, double timeout_s) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (ros::ok() && ros::WallTime::now() < end && pub.getNumSubscribers() == 0)
-    ros::WallDuration(0.01).sleep();
-  return pub.getNumSubscribers() > 0;
-}
+/// The stand-in: camera, TF and Move service under `ns`, camera frame `frame`.
+class StandIn {
+ public:
+  enum class Mode { kNormal, kHang };
+
+  StandIn(const std::string& ns, const std::string& frame, bool serve_moves)
+      : nh_(ns), frame_(frame), serve_moves_(serve_moves) {
+    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera/rgb/camera_info", 1, true);
+    image_pub_ = nh_.advertise<sensor_msgs::Image>("camera/rgb/image_raw", 5);
+    cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("camera/depth/points", 5);
+    info_pub_.publish(ape_nodes::toCameraInfo(kCamera.intrinsics, header()));
+    if (serve_moves_) srv_ = nh_.advertiseService("sim/move", &StandIn::onMove, this);
+    publishTf();
+  }
+  ~StandIn() { stopCamera(); }
+
+  /// Publishes an image and a cloud of the current cell every 50 ms (fresh stamps, and the
+  /// data changes with the cell, so that a passive node takes each as a new view).
+  void startCamera() {
+    streaming_ = true;
+    camera_ = std::thread([this] {
+      while (streaming_ && ros::ok()) {
+        publishView();
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    });
+  }
+  void stopCamera() {
+    streaming_ = false;
+    if (camera_.joinable()) camera_.join();
+  }
+  void publishView() {
+    auto h = header();
+    auto img = tableImage(h, "rgb8");
+    auto cloud = tableCloud(h);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      // A distinct byte per cell: a real camera's views of two cells differ.
+      img.data[0] = static_cast<uint8_t>(200 + (cell_.x * 7 + cell_.y) % 50);
+      cloud.data[12] = img.data[0];
+    }
+    image_pub_.publish(img);
+    cloud_pub_.publish(cloud);
+  }
+  void publish(const sensor_msgs::Image& img) { image_pub_.publish(img); }
+
+  /// The camera back at (0, 0) and the Move service gone for `down_s` (a simulator restart).
+  void restart(double down_s) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      srv_.shutdown();
+      cell_ = {0, 0};
+      publishTfLocked();
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(down_s));
+    std::lock_guard<std::mutex> lock(mutex_);
+    srv_ = nh_.advertiseService("sim/move", &StandIn::onMove, this);
+  }
+  void setMode(Mode m) {
+    mode_ = m;
+    hang_cv_.notify_all();
+  }
+  void moveTo(ape::Cell2 c) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    cell_ = c;
+    publishTfLocked();
+  }
+  int calls() const { return calls_; }
+  ape::Cell2 cell() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cell_;
+  }
+  bool waitForCalls(int n, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end && calls_ < n) ros::WallDuration(0.01).sleep();
+    return calls_ >= n;
+  }
+  std_msgs::Header header() const {
+    std_msgs::Header h;
+    h.frame_id = frame_;
+    h.stamp = ros::Time::now();
+    return h;
+  }
+  bool waitForSubscriber(double timeout_s) const {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end &&
+           image_pub_.getNumSubscribers() + cloud_pub_.getNumSubscribers() == 0)
+      ros::WallDuration(0.01).sleep();
+    return image_pub_.getNumSubscribers() + cloud_pub_.getNumSubscribers() > 0;
+  }
+
+ private:
+  bool onMove(Move::Request& req, Move::Response& res) {
+    ++calls_;
+    if (mode_ == Mode::kHang) {  // accepts the call and never answers (until set back)
+      std::unique_lock<std::mutex> lock(hang_mutex_);
+      hang_cv_.wait_for(lock, std::chrono::seconds(60), [this] { return mode_ != Mode::kHang; });
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ape::Cell2 next = ape::moveCell(cell_, req.direction);
+    res.success = req.direction < 4 && kGrid.contains(next);
+    if (res.success) cell_ = next;
+    else res.message = "off the grid";
+    res.cell_x = cell_.x;
+    res.cell_y = cell_.y;
+    publishTfLocked();
+    return true;
+  }
+  void publishTf() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    publishTfLocked();
+  }
+  void publishTfLocked() {
+    tf_.sendTransform(ape_nodes::toTransform(
+        ape::cameraPoseOverCell(kGrid, cell_, kCamera.height_m), "table", frame_, ros::Time(0)));
+  }
+
+  ros::NodeHandle nh_;
+  std::string frame_;
+  bool serve_moves_;
+  std::mutex mutex_;
+  ape::Cell2 cell_{0, 0};
+  std::atomic<int> calls_{0};
+  std::atomic<Mode> mode_{Mode::kNormal};
+  std::mutex hang_mutex_;
+  std::condition_variable hang_cv_;
+  std::atomic<bool> streaming_{false};
+  std::thread camera_;
+  ros::ServiceServer srv_;
+  ros::Publisher info_pub_, image_pub_, cloud_pub_;
+  tf2_ros::StaticTransformBroadcaster tf_;
+};
+
+/// The progress messages of a node, kept.
+class Progress {
+ public:
+  Progress(ros::NodeHandle& nh, const std::string& topic)
+      : sub_(nh.subscribe<EpisodeProgress>(topic, 100, [this](const EpisodeProgress::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          all_.push_back(*m);
+        })) {}
+  std::vector<EpisodeProgress> all() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return all_;
+  }
+  size_t size() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return all_.size();
+  }
+  bool waitFor(const std::function<bool(const EpisodeProgress&)>& pred, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end) {
+      for (const auto& p : all())
+        if (pred(p)) return true;
+      ros::WallDuration(0.01).sleep();
+    }
+    return false;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<EpisodeProgress> all_;
+  ros::Subscriber sub_;
+};
 
 bool nodeAlive(const std::string& name) {
   std::vector<std::string> nodes;
@@ -129,41 +250,159 @@ bool nodeAlive(const std::string& name) {
   return false;
 }
 
-TEST(SearchNodeIo, SurvivesBadInputAndAnswersImagesWithMoves) {
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  FakeSim sim(nh);
-  auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera/rgb/camera_info", 1, true);
-  auto image_pub = nh.advertise<sensor_msgs::Image>("camera/rgb/image_raw", 5);
-  info_pub.publish(ape_nodes::toCameraInfo(kCamera.intrinsics, sim.header()));
-  ASSERT_TRUE(waitForSubscriber(image_pub, 20.0)) << "search_node did not subscribe";
-  ros::WallDuration(0.5).sleep();  // camera_info in
+active_pose_estimation::SearchObjectGoal searchGoal(const std::string& object, int max_steps) {
+  active_pose_estimation::SearchObjectGoal g;
+  g.object = object;
+  g.max_steps = max_steps;
+  g.seed = 3;
+  return g;
+}
 
-  // Wrong encoding and a frame without TF: skipped, no move, no crash.
+// ------------------------------------------------------------------------------ search_node
+
+struct SearchFixture : testing::Test {
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner{4};
+  StandIn sim{"", "camera_optical_frame", true};
+  SearchClient client{nh, "search_node/search", true};
+  Progress progress{nh, "search_node/progress"};
+  void SetUp() override {
+    spinner.start();
+    ASSERT_TRUE(client.waitForServer(ros::Duration(20.0))) << "no search_node/search server";
+    ASSERT_TRUE(sim.waitForSubscriber(10.0)) << "search_node did not subscribe";
+  }
+};
+
+TEST_F(SearchFixture, RefusesBadGoalsAndInputThenMovesOnGoodViews) {
+  // Goals naming an unknown object or observation kind: aborted, the field named.
+  client.sendGoal(searchGoal("NO_SUCH_LETTER", 5));
+  ASSERT_TRUE(client.waitForResult(ros::Duration(5.0)));
+  EXPECT_EQ(client.getState(), GoalState::ABORTED);
+  EXPECT_NE(client.getResult()->message.find("goal.object"), std::string::npos)
+      << client.getResult()->message;
+  auto bad = searchGoal("L", 5);
+  bad.observation = "telepathy";
+  client.sendGoal(bad);
+  ASSERT_TRUE(client.waitForResult(ros::Duration(5.0)));
+  EXPECT_EQ(client.getState(), GoalState::ABORTED);
+  EXPECT_NE(client.getResult()->message.find("observation"), std::string::npos)
+      << client.getResult()->message;
+
+  // A good goal; then a wrong encoding and a frame without TF: skipped, no move, no crash.
+  client.sendGoal(searchGoal("L", 3));
+  ros::WallDuration(0.3).sleep();
   for (int i = 0; i < 5; ++i) {
-    image_pub.publish(tableImage(sim.header(), "mono8"));
-    auto bad = tableImage(sim.header(), "rgb8");
-    bad.header.frame_id = "no_such_frame";
-    image_pub.publish(bad);
+    sim.publish(tableImage(sim.header(), "mono8"));
+    auto no_tf = tableImage(sim.header(), "rgb8");
+    no_tf.header.frame_id = "no_such_frame";
+    sim.publish(no_tf);
     ros::WallDuration(0.1).sleep();
   }
   ros::WallDuration(1.0).sleep();  // > the node's TF timeout
   EXPECT_EQ(sim.calls(), 0);
   EXPECT_TRUE(nodeAlive("/search_node"));
+  EXPECT_FALSE(client.getState().isDone());
 
-  // A good image: a move. bgr8 as well as rgb8 is accepted.
-  image_pub.publish(tableImage(sim.header(), "bgr8"));
+  // Good views (bgr8 is accepted too): a move per view until the budget of 3 ends it.
+  sim.publish(tableImage(sim.header(), "bgr8"));
   ASSERT_TRUE(sim.waitForCalls(1, 5.0)) << "no sim/move call after a valid image";
-  const ape::Cell2 after_first = sim.cell();
-  EXPECT_NE(after_first, (ape::Cell2{0, 0}));
-  // An image of the new view: the next move.
-  ros::WallDuration(0.05).sleep();
-  image_pub.publish(tableImage(sim.header(), "rgb8"));
-  EXPECT_TRUE(sim.waitForCalls(2, 5.0)) << "no sim/move call after the second view";
+  sim.startCamera();
+  ASSERT_TRUE(client.waitForResult(ros::Duration(20.0)));
+  sim.stopCamera();
+  EXPECT_EQ(client.getState(), GoalState::ABORTED);  // an empty table: the budget ends it
+  EXPECT_EQ(client.getResult()->stop, "budget");
+  EXPECT_EQ(client.getResult()->steps, 3);
+  EXPECT_EQ(sim.calls(), 3);
+  EXPECT_FALSE(client.getResult()->belief.particles.empty());
 }
 
-active_pose_estimation::BeliefArray sampleBelief() {
+TEST_F(SearchFixture, ContinuesFromTheRealCellAfterARestart) {
+  client.sendGoal(searchGoal("L", 500));
+  sim.startCamera();
+  ASSERT_TRUE(sim.waitForCalls(6, 20.0)) << "the search does not move";
+  const int before = sim.calls();
+  const size_t steps_before = progress.size();
+  ASSERT_NE(sim.cell(), (ape::Cell2{0, 0}));
+  sim.restart(1.0);  // camera back at (0, 0); no Move service for 1 s
+  // The node notices, continues from (0, 0) and moves on; the episode is not ended.
+  EXPECT_TRUE(sim.waitForCalls(before + 4, 20.0)) << "no moves after the restart";
+  bool resumed_at_origin = false;
+  const auto all = progress.all();
+  for (size_t i = steps_before; i < all.size(); ++i)
+    if (all[i].cell_x == 0 && all[i].cell_y == 0) resumed_at_origin = true;
+  EXPECT_TRUE(resumed_at_origin) << "no step from the camera's real cell (0, 0)";
+  EXPECT_FALSE(client.getState().isDone()) << client.getState().toString();
+  // A cancel ends it at once.
+  const ros::WallTime t = ros::WallTime::now();
+  client.cancelGoal();
+  ASSERT_TRUE(client.waitForResult(ros::Duration(5.0)));
+  EXPECT_EQ(client.getState(), GoalState::PREEMPTED);
+  EXPECT_EQ(client.getResult()->stop, "cancelled");
+  std::printf("cancel answered in %.3f s\n", (ros::WallTime::now() - t).toSec());
+  sim.stopCamera();
+}
+
+TEST_F(SearchFixture, EndsWhenTheMoveServerHangsAndServesTheNextGoal) {
+  client.sendGoal(searchGoal("L", 500));
+  sim.startCamera();
+  ASSERT_TRUE(sim.waitForCalls(2, 20.0)) << "the search does not move";
+  sim.setMode(StandIn::Mode::kHang);
+  const ros::WallTime hung = ros::WallTime::now();
+  // ~move_timeout_s 0.5 and ~move_give_up_s 2 (search_node_io.test): aborted, move_failed.
+  ASSERT_TRUE(client.waitForResult(ros::Duration(15.0))) << "the episode hangs with the server";
+  const double took_s = (ros::WallTime::now() - hung).toSec();
+  std::printf("ended %.2f s after the Move server hung: %s\n", took_s,
+              client.getResult()->message.c_str());
+  EXPECT_EQ(client.getState(), GoalState::ABORTED);
+  EXPECT_EQ(client.getResult()->stop, "move_failed");
+  sim.setMode(StandIn::Mode::kNormal);
+  // The next goal is served.
+  const int before = sim.calls();
+  client.sendGoal(searchGoal("L", 3));
+  EXPECT_TRUE(sim.waitForCalls(before + 2, 20.0)) << "no moves in the next goal";
+  ASSERT_TRUE(client.waitForResult(ros::Duration(20.0)));
+  EXPECT_EQ(client.getResult()->stop, "budget");
+  sim.stopCamera();
+}
+
+TEST(SearchPassive, UsesEveryFreshViewWithoutAMoveServer) {
+  // search_node_passive (namespace passive/) has ~move_service passive/absent: no server.
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  StandIn camera("passive", "passive_camera", false);
+  SearchClient client(nh, "passive/search_node/search", true);
+  Progress progress(nh, "passive/search_node/progress");
+  ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
+  ASSERT_TRUE(camera.waitForSubscriber(10.0));
+  client.sendGoal(searchGoal("L", 4));
+  ros::WallDuration(2.5).sleep();  // the node waits ~move_wait_s for a server, then goes passive
+  // The camera moved by someone else: views from five cells, each sent twice (the copy, the
+  // same bytes with a newer stamp, is skipped).
+  const std::vector<ape::Cell2> cells = {{0, 0}, {1, 0}, {1, 1}, {2, 1}, {3, 1}};
+  for (const ape::Cell2& c : cells) {
+    camera.moveTo(c);
+    ros::WallDuration(0.1).sleep();
+    camera.publishView();
+    ros::WallDuration(0.1).sleep();
+    camera.publishView();
+    ros::WallDuration(0.2).sleep();
+  }
+  ASSERT_TRUE(client.waitForResult(ros::Duration(10.0))) << "the passive episode does not end";
+  EXPECT_EQ(client.getResult()->stop, "budget");
+  EXPECT_EQ(client.getResult()->steps, 4);
+  const auto all = progress.all();
+  ASSERT_EQ(all.size(), cells.size());
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_FALSE(all[i].active);
+    EXPECT_EQ(all[i].cell_x, cells[i].x);
+    EXPECT_EQ(all[i].cell_y, cells[i].y);
+  }
+}
+
+// ------------------------------------------------------------------- pose_estimation_node
+
+ape::BeliefHandOff sampleHandOff() {
   ape::BeliefHandOff h;
   h.object = "L";
   h.grid = kGrid;
@@ -178,42 +417,85 @@ active_pose_estimation::BeliefArray sampleBelief() {
       p.pose.anchor = {1 + 4 * a, 1 + 3 * a};
       h.particles.push_back(p);
     }
+  return h;
+}
+
+active_pose_estimation::BeliefArray toMsg(const ape::BeliefHandOff& h) {
   std_msgs::Header header;
   header.frame_id = "table";
   header.stamp = ros::Time::now();
   return ape_nodes::toBeliefArray(h, header);
 }
 
-TEST(PoseNodeIo, RejectsMalformedBeliefAndAnswersCloudsWithMoves) {
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  FakeSim sim(nh);
-  auto belief_pub = nh.advertise<active_pose_estimation::BeliefArray>("search/belief", 2, true);
-  auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera/rgb/camera_info", 1, true);
-  auto cloud_pub = nh.advertise<sensor_msgs::PointCloud2>("camera/depth/points", 5);
-  info_pub.publish(ape_nodes::toCameraInfo(kCamera.intrinsics, sim.header()));
-  ASSERT_TRUE(waitForSubscriber(belief_pub, 20.0)) << "pose_estimation_node did not subscribe";
-  ASSERT_TRUE(waitForSubscriber(cloud_pub, 5.0));
+/// Sends an EstimatePose goal with `belief`; the final state and message.
+std::pair<GoalState, std::string> refusedGoal(PoseClient& client,
+                                              const active_pose_estimation::BeliefArray& belief) {
+  active_pose_estimation::EstimatePoseGoal g;
+  g.belief = belief;
+  client.sendGoal(g);
+  if (!client.waitForResult(ros::Duration(5.0)))
+    return {GoalState(GoalState::LOST), "no result"};
+  return {client.getState(), client.getResult()->message};
+}
 
-  auto bad = sampleBelief();
-  bad.particles[3].orientation = 9;
-  belief_pub.publish(bad);
-  ros::WallDuration(0.5).sleep();
-  for (int i = 0; i < 3; ++i) {  // no belief yet: clouds are ignored
-    cloud_pub.publish(tableCloud(sim.header()));
-    ros::WallDuration(0.1).sleep();
-  }
+TEST(PoseNodeIo, RefusesBadBeliefsThenEstimatesFromAGoodOne) {
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(4);
+  spinner.start();
+  StandIn sim("", "camera_optical_frame", true);
+  PoseClient client(nh, "pose_estimation_node/estimate", true);
+  auto belief_pub = nh.advertise<active_pose_estimation::BeliefArray>("search/belief", 2, true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
+  ASSERT_TRUE(sim.waitForSubscriber(10.0));
+  sim.startCamera();
+
+  // Through the action: each bad belief aborts its goal with the field named; nothing moves.
+  auto msg = toMsg(sampleHandOff());
+  msg.particles[3].orientation = 9;
+  auto r = refusedGoal(client, msg);
+  EXPECT_EQ(r.first, GoalState::ABORTED);
+  EXPECT_NE(r.second.find("orientation"), std::string::npos) << r.second;
+
+  ape::BeliefHandOff off = sampleHandOff();
+  for (auto& p : off.particles) p.pose.anchor = {kGrid.width + 3, 2};
+  r = refusedGoal(client, toMsg(off));
+  EXPECT_EQ(r.first, GoalState::ABORTED);
+  EXPECT_NE(r.second.find("anchor"), std::string::npos) << r.second;
+
+  msg = toMsg(sampleHandOff());
+  msg.particles.resize(1000000, msg.particles[0]);
+  r = refusedGoal(client, msg);
+  EXPECT_EQ(r.first, GoalState::ABORTED);
+  EXPECT_NE(r.second.find("at most"), std::string::npos) << r.second;
+
+  msg = toMsg(sampleHandOff());
+  msg.particles[0].weight = std::numeric_limits<double>::quiet_NaN();
+  r = refusedGoal(client, msg);
+  EXPECT_EQ(r.first, GoalState::ABORTED);
+  EXPECT_NE(r.second.find("weight"), std::string::npos) << r.second;
+  ros::WallDuration(0.3).sleep();
   EXPECT_EQ(sim.calls(), 0);
   EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
 
-  belief_pub.publish(sampleBelief());
-  ros::WallDuration(0.5).sleep();
-  cloud_pub.publish(tableCloud(sim.header()));
-  ASSERT_TRUE(sim.waitForCalls(1, 5.0)) << "no sim/move call after belief + cloud";
-  ros::WallDuration(0.05).sleep();
-  cloud_pub.publish(tableCloud(sim.header()));
-  EXPECT_TRUE(sim.waitForCalls(2, 5.0)) << "no sim/move call after the second cloud";
+  // On search/belief (~start_on_belief): a bad one is refused and the node waits for the next;
+  // a good one starts an episode, which moves the camera.
+  belief_pub.publish(toMsg(off));
+  ros::WallDuration(1.0).sleep();
+  EXPECT_EQ(sim.calls(), 0);
+  belief_pub.publish(toMsg(sampleHandOff()));
+  EXPECT_TRUE(sim.waitForCalls(2, 10.0)) << "no moves after a good search/belief";
+
+  // A goal takes over from the topic's episode, and is served.
+  active_pose_estimation::EstimatePoseGoal g;
+  g.belief = toMsg(sampleHandOff());
+  g.max_steps = 3;
+  const int before = sim.calls();
+  client.sendGoal(g);
+  ASSERT_TRUE(client.waitForResult(ros::Duration(20.0)));
+  EXPECT_GE(sim.calls(), before + 1);
+  EXPECT_GE(client.getResult()->steps, 1);
+  EXPECT_NE(client.getResult()->stop, "error") << client.getResult()->message;
+  sim.stopCamera();
   EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
 }
 

@@ -1,88 +1,197 @@
-// rostest of the whole pipeline (test/ros/pipeline_*.test): sim_node + robot_state_publisher +
-// search_node + pose_estimation_node on one scene. Waits for pose/estimate and checks that
-// the estimated cells equal sim/ground_truth's voxels and the pose is within tolerance
-// (~translation_tolerance_m, ~rotation_tolerance_rad, ~timeout_s are the .test's params).
+// rostest of the whole pipeline through its action (test/ros/pipeline_*.test): sim_node +
+// robot_state_publisher + search_node + pose_estimation_node + find_object_node, started
+// without a goal. The test sends find_object goals and checks each result against
+// sim/ground_truth: both phases ended by their terminal rules, the estimated cells equal the
+// true voxels, the refined pose within tolerance.
+//
+// Parameters (the .test's):
+//   ~object (string)            the target's name
+//   ~goals (int, 1)             goals in a row
+//   ~reset (bool, false)        before each goal, sim/reset with an empty scene and seed
+//                               ~reset_seed + k (the current scene, redrawn)
+//   ~min_successes (int, goals) results whose cells must equal the truth
+//   ~cancel (bool, false)       then: a goal cancelled mid-search must end PREEMPTED within
+//                               ~cancel_limit_s, and one more goal must succeed
+//   ~timeout_s (double, 100)    per goal
+//   ~translation_tolerance_m (0.005), ~rotation_tolerance_rad (0.05)
 #include <mutex>
 #include <string>
 
+#include <actionlib/client/simple_action_client.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-#include <std_msgs/String.h>
 
+#include "active_pose_estimation/FindObjectAction.h"
+#include "active_pose_estimation/GroundTruth.h"
+#include "active_pose_estimation/Reset.h"
+#include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/nodes/estimate_check.h"
 #include "active_pose_estimation/nodes/node_params.h"
 
 namespace {
 
 using active_pose_estimation::GroundTruth;
+using Client = actionlib::SimpleActionClient<active_pose_estimation::FindObjectAction>;
 
-double param(const std::string& name, double fallback) {
-  double v = fallback;
+template <class T>
+T param(const std::string& name, T fallback) {
+  T v = fallback;
   ros::NodeHandle("~").param(name, v, fallback);
   return v;
 }
 
-/// The number after `key=` in a status line, or -1.
-double field(const std::string& line, const std::string& key) {
-  const auto p = line.find(key + "=");
-  return p == std::string::npos ? -1.0 : std::stod(line.substr(p + key.size() + 1));
+/// The latest sim/ground_truth and how many have arrived.
+class Truth {
+ public:
+  explicit Truth(ros::NodeHandle& nh)
+      : sub_(nh.subscribe<GroundTruth>("sim/ground_truth", 1, [this](const GroundTruth::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          latest_ = m;
+          ++count_;
+        })) {}
+  int count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+  GroundTruth::ConstPtr latest() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latest_;
+  }
+  /// Waits until more than `seen` have arrived.
+  bool waitBeyond(int seen, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end && count() <= seen)
+      ros::WallDuration(0.01).sleep();
+    return count() > seen;
+  }
+
+ private:
+  std::mutex mutex_;
+  GroundTruth::ConstPtr latest_;
+  int count_ = 0;
+  ros::Subscriber sub_;
+};
+
+struct Fixture {
+  ros::NodeHandle nh;
+  Truth truth{nh};
+  Client client{nh, "find_object", true};
+  ape::ObjectLibrary library =
+      ape::ObjectLibrary::loadFile(ape_nodes::packageDirectory() + "/config/objects.yaml");
+  double cell_size_m =
+      ape::loadConfigurationFile(ape_nodes::packageDirectory() + "/config/ape.yaml")
+          .grid()
+          .cell_size_m;
+};
+
+/// Redraws the current scene with `seed` and waits for its ground truth.
+void resetScene(Fixture& f, uint64_t seed) {
+  const int seen = f.truth.count();
+  active_pose_estimation::Reset srv;
+  srv.request.scene = "";
+  srv.request.seed = seed;
+  ASSERT_TRUE(ros::service::waitForService("sim/reset", 10000));
+  ASSERT_TRUE(ros::service::call("sim/reset", srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
+  ASSERT_TRUE(f.truth.waitBeyond(seen, 5.0)) << "no ground truth after sim/reset";
 }
 
-TEST(Pipeline, EstimateMatchesGroundTruth) {
-  ros::NodeHandle nh;
-  std::mutex mutex;
-  geometry_msgs::PoseStamped::ConstPtr estimate;
-  GroundTruth::ConstPtr cells, truth;
-  std::string search_done, pose_done;
-  auto keep = [&](auto* slot) {
-    return [&, slot](const auto& m) {
-      std::lock_guard<std::mutex> lock(mutex);
-      *slot = m;
-    };
-  };
-  auto s1 = nh.subscribe<geometry_msgs::PoseStamped>("pose/estimate", 1, keep(&estimate));
-  auto s2 = nh.subscribe<GroundTruth>("pose/estimate_cells", 1, keep(&cells));
-  auto s3 = nh.subscribe<GroundTruth>("sim/ground_truth", 1, keep(&truth));
-  auto s4 = nh.subscribe<std_msgs::String>("search_node/status", 50,
-                                           [&](const std_msgs::String::ConstPtr& m) {
-                                             std::lock_guard<std::mutex> lock(mutex);
-                                             if (m->data.rfind("phase=search_done", 0) == 0)
-                                               search_done = m->data;
-                                           });
-  auto s5 = nh.subscribe<std_msgs::String>("pose_estimation_node/status", 50,
-                                           [&](const std_msgs::String::ConstPtr& m) {
-                                             std::lock_guard<std::mutex> lock(mutex);
-                                             if (m->data.rfind("phase=pose_done", 0) == 0)
-                                               pose_done = m->data;
-                                           });
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
+/// Sends a goal and checks its result; true when the cells equal the truth.
+bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeout_s) {
+  active_pose_estimation::FindObjectGoal goal;
+  goal.object = object;
+  goal.seed = seed;
   const ros::WallTime start = ros::WallTime::now();
-  const ros::WallTime end = start + ros::WallDuration(param("timeout_s", 100.0));
-  bool all = false;
-  while (ros::ok() && ros::WallTime::now() < end && !all) {
-    ros::WallDuration(0.05).sleep();
-    std::lock_guard<std::mutex> lock(mutex);
-    all = estimate && cells && truth;
+  f.client.sendGoal(goal);
+  EXPECT_TRUE(f.client.waitForResult(ros::Duration(timeout_s))) << "no result in time";
+  const auto state = f.client.getState();
+  const auto r = f.client.getResult();
+  const GroundTruth::ConstPtr truth = f.truth.latest();
+  if (!r || !truth) {
+    ADD_FAILURE() << "no result or no ground truth";
+    return false;
   }
-  ros::WallDuration(0.3).sleep();  // the final status lines
-  ASSERT_TRUE(all) << "no pose/estimate (or ground truth) within the time limit";
-  std::lock_guard<std::mutex> lock(mutex);
-  const auto library = ape::ObjectLibrary::loadFile(ape_nodes::packageDirectory() +
-                                                    "/config/objects.yaml");
-  const auto check =
-      ape_nodes::checkEstimate(*cells, *estimate, *truth, library, param("cell_size_m", 0.02));
-  std::printf("%s\nsearch: %s\npose: %s\nwall time to the estimate %.2f s\n", check.text.c_str(),
-              search_done.c_str(), pose_done.c_str(), (ros::WallTime::now() - start).toSec());
-  EXPECT_EQ(estimate->header.frame_id, "table");
-  EXPECT_TRUE(check.cells_equal) << check.text;
+  std::printf("goal %s seed %llu: %s in %.2f s: %s (search %d steps %s, pose %d steps %s, "
+              "confidence %.3f)\n",
+              object.c_str(), static_cast<unsigned long long>(seed), state.toString().c_str(),
+              (ros::WallTime::now() - start).toSec(), r->message.c_str(), r->search_steps,
+              r->search_stop.c_str(), r->pose_steps, r->pose_stop.c_str(), r->confidence);
+  if (!r->success || r->cells.voxel_x.empty()) return false;
+  EXPECT_EQ(state, actionlib::SimpleClientGoalState::SUCCEEDED);
+  EXPECT_EQ(r->search_stop, "terminal");
+  EXPECT_EQ(r->pose_stop, "terminal");
+  EXPECT_EQ(r->pose.header.frame_id, "table");
+  EXPECT_GT(r->confidence, 0.0);
+  EXPECT_LE(r->confidence, 1.0);
+  const auto check = ape_nodes::checkEstimate(r->cells, r->pose, *truth, f.library, f.cell_size_m);
+  std::printf("  %s\n", check.text.c_str());
+  if (!check.cells_equal) return false;
   EXPECT_LE(check.translation_m, param("translation_tolerance_m", 0.005)) << check.text;
   EXPECT_LE(check.rotation_rad, param("rotation_tolerance_rad", 0.05)) << check.text;
-  // Reported in the test's XML, not asserted: speed is measured (ape_bench, the experiment
-  // tool), and a loaded CI machine must not fail a correct pipeline.
-  const double latency = field(search_done, "latency_median_ms");
-  if (latency >= 0)
-    testing::Test::RecordProperty("search_latency_median_us", static_cast<int>(latency * 1e3));
+  return true;
+}
+
+TEST(Pipeline, GoalsThroughTheActionMatchTheGroundTruth) {
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  Fixture f;
+  ASSERT_TRUE(f.client.waitForServer(ros::Duration(30.0))) << "no find_object server";
+  ASSERT_TRUE(f.truth.waitBeyond(0, 10.0)) << "no sim/ground_truth";
+  const std::string object = param<std::string>("object", "");
+  ASSERT_FALSE(object.empty()) << "~object must be set";
+  const int goals = param("goals", 1);
+  const bool reset = param("reset", false);
+  const int reset_seed = param("reset_seed", 1);
+  const double timeout_s = param("timeout_s", 100.0);
+  int equal = 0;
+  for (int k = 0; k < goals && ros::ok(); ++k) {
+    if (reset) {
+      resetScene(f, static_cast<uint64_t>(reset_seed + k));
+      if (HasFatalFailure()) return;
+    }
+    if (runGoal(f, object, static_cast<uint64_t>(1000 + k), timeout_s)) ++equal;
+  }
+  std::printf("%d of %d results equal the ground truth\n", equal, goals);
+  testing::Test::RecordProperty("results_equal_to_truth", equal);
+  EXPECT_GE(equal, param("min_successes", goals));
+
+  if (!param("cancel", false)) return;
+  // A goal cancelled mid-search ends at once, and the next goal still succeeds. (The scene is
+  // redrawn first: the camera starts from its start cell, not beside the last target.)
+  if (reset) resetScene(f, static_cast<uint64_t>(reset_seed + goals));
+  active_pose_estimation::FindObjectGoal goal;
+  goal.object = object;
+  goal.seed = 77;
+  std::mutex mutex;
+  int steps_seen = 0;
+  f.client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                    [&](const active_pose_estimation::FindObjectFeedbackConstPtr& fb) {
+                      std::lock_guard<std::mutex> lock(mutex);
+                      if (fb->progress.phase == "search") steps_seen = fb->progress.step;
+                    });
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (ros::WallTime::now() < until) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (steps_seen >= 2) break;
+    }
+    ros::WallDuration(0.005).sleep();
+  }
+  ASSERT_GE(steps_seen, 2) << "the search made no progress to cancel";
+  const ros::WallTime cancelled = ros::WallTime::now();
+  f.client.cancelGoal();
+  ASSERT_TRUE(f.client.waitForResult(ros::Duration(10.0)));
+  const double took_s = (ros::WallTime::now() - cancelled).toSec();
+  std::printf("cancel answered in %.3f s: %s, %s\n", took_s, f.client.getState().toString().c_str(),
+              f.client.getResult()->message.c_str());
+  testing::Test::RecordProperty("cancel_answer_ms", static_cast<int>(took_s * 1e3));
+  EXPECT_EQ(f.client.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  EXPECT_FALSE(f.client.getResult()->success);
+  EXPECT_EQ(f.client.getResult()->search_stop, "cancelled");
+  EXPECT_LE(took_s, param("cancel_limit_s", 3.0));
+  if (reset) resetScene(f, static_cast<uint64_t>(reset_seed + goals + 1));
+  EXPECT_TRUE(runGoal(f, object, 5000, timeout_s)) << "the goal after a cancel failed";
+
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 
 #include "active_pose_estimation/BeliefArray.h"
 #include "active_pose_estimation/GroundTruth.h"
+#include "active_pose_estimation/ObjectCells.h"
 #include "active_pose_estimation/core/camera.h"
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/pose/hand_off.h"
@@ -87,11 +88,32 @@ visualization_msgs::Marker mapMarker(const ape::Grid2D& map, const ape::GridSpec
 
 /// Particle density per cell: a CUBE_LIST of columns over the cells with summed particle
 /// weight >= 0.5 %, height (up to 2 cells) and colour (blue -> magenta) by the weight.
-/// `cell_weight` is per linear cell index: the belief weight of the particles whose
-/// footprint covers the cell.
-visualization_msgs::Marker densityMarker(const std::vector<double>& cell_weight,
-                                         const ape::GridSpec& grid,
-                                         const std_msgs::Header& header, int id);
+/// The belief per cell (`cell_weight` per linear cell index: the weight of the particles whose
+/// footprint covers the cell), coloured and raised relative to the largest weight (its value
+/// is in the second marker, a legend line); cells below 1 % of it are left out.
+std::vector<visualization_msgs::Marker> densityMarkers(const std::vector<double>& cell_weight,
+                                                       const ape::GridSpec& grid,
+                                                       const std_msgs::Header& header, int id);
+/// The same per voxel (cubes, more opaque for more belief).
+std::vector<visualization_msgs::Marker> voxelDensityMarkers(const std::vector<double>& voxel_weight,
+                                                            const ape::GridSpec& grid,
+                                                            const std_msgs::Header& header,
+                                                            int id);
+/// A line of legend text beside the grid's +y edge; `line` counts the rows outward.
+visualization_msgs::Marker legendMarker(const ape::GridSpec& grid, const std_msgs::Header& header,
+                                        const std::string& ns, int id, int line,
+                                        const std::string& text);
+/// One DELETEALL marker: clears a publisher's old markers (a new episode).
+visualization_msgs::MarkerArray deleteAllMarkers();
+/// The 12 edges of each voxel's cube, drawn a little outside it (an estimate over the truth).
+visualization_msgs::Marker voxelWireMarker(const std::vector<ape::Cell3>& voxels,
+                                           const ape::GridSpec& grid,
+                                           const std_msgs::Header& header, const std::string& ns,
+                                           int id, const std::array<float, 4>& rgba);
+
+/// A hash of a view's data that tells a re-published copy (the same bytes) from a new view;
+/// never 0.
+uint64_t viewHash(const std::vector<uint8_t>& data);
 
 /// The camera footprint: a LINE_STRIP around the cells the camera sees from `agent` (table
 /// level), plus the agent cell itself as a yellow frame.
@@ -105,11 +127,9 @@ visualization_msgs::Marker voxelMarker(const std::vector<ape::Cell3>& voxels,
                                        const std::string& ns, int id,
                                        const std::array<float, 4>& rgba);
 
-/// The 3D belief per voxel: a CUBE_LIST of voxels with summed particle weight >= 1 %, alpha
-/// by the weight. `voxel_weight` is per linear voxel index.
-visualization_msgs::Marker voxelDensityMarker(const std::vector<double>& voxel_weight,
-                                              const ape::GridSpec& grid,
-                                              const std_msgs::Header& header, int id);
+/// A discrete pose and its voxels as ObjectCells (the action results' estimate).
+active_pose_estimation::ObjectCells toObjectCells(const ape::PlacedObject& pose,
+                                                  const std::vector<ape::Cell3>& voxels);
 
 /// An Eigen pose as a geometry_msgs pose.
 geometry_msgs::Pose toPoseMsg(const Eigen::Isometry3d& pose);

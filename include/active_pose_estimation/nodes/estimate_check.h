@@ -7,6 +7,7 @@
 #include <geometry_msgs/PoseStamped.h>
 
 #include "active_pose_estimation/GroundTruth.h"
+#include "active_pose_estimation/ObjectCells.h"
 #include "active_pose_estimation/core/object_library.h"
 
 namespace ape_nodes {
@@ -22,6 +23,11 @@ struct EstimateCheck {
 /// std::invalid_argument when the truth's object is not in `library`, or a message's voxel
 /// arrays differ in length.
 EstimateCheck checkEstimate(const active_pose_estimation::GroundTruth& estimate_cells,
+                            const geometry_msgs::PoseStamped& estimate,
+                            const active_pose_estimation::GroundTruth& truth,
+                            const ape::ObjectLibrary& library, double cell_size_m);
+/// The same for an action's result (ObjectCells and the refined pose).
+EstimateCheck checkEstimate(const active_pose_estimation::ObjectCells& estimate_cells,
                             const geometry_msgs::PoseStamped& estimate,
                             const active_pose_estimation::GroundTruth& truth,
                             const ape::ObjectLibrary& library, double cell_size_m);

@@ -1,26 +1,54 @@
 // What the two estimator nodes (search_node, pose_estimation_node) share: the configuration
-// and its overrides, the camera's intrinsics, the gate a view must pass (fresh, TF at its
-// stamp, over the grid, over the cell the last move answered), the step after an update
-// (progress, pacing, the move and its retry) and the latency measurement. Each node adds
-// what is its own: the view's conversion to an observation, its episode, its markers and
-// its result.
+// and its overrides, the camera, the episodes a goal starts, the gate a view must pass, the
+// step after an update (progress, pacing, the move), the recovery from a move that failed or
+// a camera that is somewhere else than expected, timeouts, progress and diagnostics. Each
+// node adds what is its own: its action, the view's conversion to an observation, its
+// episode, its markers and its result.
+//
+// Episodes. Each goal of the node's action starts one; a new goal preempts the running one,
+// a cancel stops it at once. An episode is active (the node moves the camera through the Move
+// service) when ~active is true and the service is there when it starts; else passive: every
+// fresh view that arrives is used where it was taken (the camera moved by someone else, or a
+// bag played back), and nothing is moved.
+//
+// The gate. A view is used when camera_info is known, TF gives the camera's pose in
+// ~table_frame at the view's stamp, the camera is over the grid, and the view is fresh:
+// active, stamped after the last move request; passive, stamped after the last view used and
+// not its copy (a simulator re-publishes its latest frame). In active mode the view must also
+// show the cell the last move answered; one of another cell is waited for ~resync_timeout_s
+// (views in flight), then believed: the episode continues from where the camera really is
+// (a simulator that restarted, a robot moved by hand). A move whose call failed is retried on
+// the next view of the cell it starts from, and given up after ~move_give_up_s: the episode
+// ends (stop move_failed). No usable view for ~view_timeout_s ends an active episode too
+// (stop error), with the reason the views were skipped; a passive one waits (the camera may
+// stand still) until its goal is cancelled.
+
 //
 // Parameters (private, read once, checked at start-up; a bad or unknown one stops the node
 // with one message naming it). ROS wiring:
 //   ~config (string, <pkg>/config/ape.yaml)    the configuration (config/configuration.h)
 //   ~objects (string, <pkg>/config/objects.yaml)
 //   ~move_service (string, "sim/move"), ~table_frame (string, "table")
+//   ~active (bool, true)                       false: never move the camera (passive)
 //   ~tf_timeout_s (double > 0, 0.5)            wait for TF at a view's stamp
+//   ~move_timeout_s (double > 0, 10)           wait for the Move service's answer
+//   ~move_give_up_s (double > 0, 30)           end the episode when moves fail this long
+//   ~move_wait_s (double > 0, 2)               at an episode's start, wait for the service
+//   ~resync_timeout_s (double > 0, 2)          believe a view of an unexpected cell after this
+//   ~view_timeout_s (double > 0, 20)           end the episode after this long without a view
 //   ~min_step_period_s (double >= 0, 0)        at least this long between moves (demos, rviz)
 // Overrides of the configuration (each logged at start-up when set):
 //   ~n_sim, ~particles (int >= 1)   both planners' N_sim and K
-//   ~seed (int >= 0)                this phase's planner seed (else the configuration's)
+//   ~seed (int >= 0)                this phase's planner seed (else the configuration's);
+//                                   episode k > 1 draws Rng::derive(seed, k - 1)
 //   ~max_steps (int >= 1)           this phase's step budget
 //   ~placement (flat | upright | any)  this phase's pose hypotheses
 //   ~observation (grid | binary)    search_node only
+// Publishes: ~progress (EpisodeProgress, every step), /diagnostics (DiagnosticArray, 1 Hz).
 //
-// Threading: all callbacks on the single ros::spin() thread (the move call blocks it, which
-// queues the views of the new pose); the TF listener has its own thread.
+// Threading: all callbacks, the action's included, on the single ros::spin() thread (the move
+// call blocks it, at most ~move_timeout_s, which queues the views of the new pose); the TF
+// listener has its own thread, and so does each move call.
 #pragma once
 
 #include <optional>
@@ -28,15 +56,16 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <std_msgs/Header.h>
-#include <std_msgs/String.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
-#include <Eigen/Geometry>
 
+#include "active_pose_estimation/EpisodeProgress.h"
 #include "active_pose_estimation/config/configuration.h"
+#include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/nodes/move_caller.h"
 #include "active_pose_estimation/pomcp/episode.h"
@@ -50,7 +79,13 @@ struct EstimatorNodeOptions {
   std::string objects_path;  ///< ~objects; empty: <package>/config/objects.yaml
   std::string move_service = "sim/move";
   std::string table_frame = "table";
+  bool active = true;
   double tf_timeout_s = 0.5;
+  double move_timeout_s = 10.0;
+  double move_give_up_s = 30.0;
+  double move_wait_s = 2.0;
+  double resync_timeout_s = 2.0;
+  double view_timeout_s = 20.0;
   double min_step_period_s = 0.0;
   std::optional<int> seed;         ///< this phase's planner seed
   ape::ConfigOverrides overrides;  ///< ~n_sim, ~particles, ~max_steps, ~placement (, ~observation)
@@ -70,91 +105,184 @@ class EstimatorNode {
   /// Loads the configuration, applies and logs the overrides, loads the object library and
   /// subscribes to camera_info. `who` names the node in log lines. Throws
   /// std::invalid_argument / std::runtime_error with one clear message.
-  EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const std::string& who, Phase phase,
-                const std::set<std::string>& own_params);
+  EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const std::string& who,
+                Phase phase, const std::set<std::string>& own_params);
 
   /// A view that passed the gate: when it arrived, its camera pose and cell.
   struct View {
     ros::WallTime arrival;
+    ros::Time stamp;
     Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity();
     ape::Cell2 cell;
+    uint64_t hash = 0;
   };
-  /// The gate: camera_info known, the view stamped after the last move request, TF at its
-  /// stamp, the camera over the grid and over the cell the last move answered. A failed move
-  /// call is retried here (and the view skipped). False when the view is not to be used.
-  bool admit(const std_msgs::Header& header, View* view);
 
-  /// The models' camera for an episode that starts at `view`: camera_info's intrinsics and
-  /// the camera's height over the table from TF. It must look straight down (within 2 deg)
-  /// from above the top voxel level, and see at least a cell; else false and *why says so.
-  /// On success the configuration's camera is set to it.
-  bool adoptCamera(const View& view, std::string* why);
+  /// Starts an episode's bookkeeping (the phase's own episode is built on its first view):
+  /// config_ afresh from the node's configuration with the budget (`max_steps`; 0: the
+  /// configuration's), active or passive (see above), the planner seed (`seed` if not 0, else
+  /// the node's). Returns the seed. A goal's own changes to config_ come after it.
+  uint64_t beginEpisode(uint64_t seed, int max_steps);
+  /// Whether an episode is running (begun and not finished).
+  bool running() const { return running_; }
+  bool activeEpisode() const { return active_; }
+  int budget() const { return budget_; }
 
-  /// After episode.observe() returned `d` for `view`: records the latency, publishes the
-  /// progress, then ends the episode (finish()) or moves, paced by ~min_step_period_s. A
-  /// refused move stops the episode.
-  template <class Model>
-  void proceed(ape::pomcp::Episode<Model>& episode, const ape::pomcp::Decision& d,
-               const View& view) {
-    const ape::pomcp::StepRecord& r = episode.records().back();
-    if (d.done) {
-      publishProgress(r, static_cast<int>(episode.planner().belief().particles.size()), 0.0, 0.0);
-      finish();
-      return;
-    }
-    const double planning_ms = episode.planner().lastPlanStats().elapsed_ms;
-    const double latency_ms = (ros::WallTime::now() - view.arrival).toSec() * 1e3 - planning_ms;
-    latencies_ms_.push_back(latency_ms);
-    pace();
-    if (!callMove(d.action, episode.model().agentCell())) {
-      if (!mover_.hasPending()) {
-        episode.stop(ape::pomcp::StopReason::kMoveFailed, "the move was refused");
-        finish();
-      }
-      return;
-    }
-    publishProgress(r, static_cast<int>(episode.planner().belief().particles.size()), planning_ms,
-                    latency_ms);
-  }
+  /// The whole handling of one view of the running episode: the gate, the episode built on the
+  /// first view (make(view) -> std::unique_ptr<E>; an exception ends the episode), the conversion
+  /// (convert(view, observation*) -> bool), the update, the progress, and the move or the end.
+  /// E is a SearchEpisode or a PoseEpisode; `hash` identifies the view's data.
+  template <class E, class Make, class Convert>
+  void handleView(std::unique_ptr<E>& ep, const std_msgs::Header& header, uint64_t hash,
+                  Make&& make, Convert&& convert);
+
+  /// Ends the running episode (no more views used) with `reason` and `message`, then calls
+  /// finishEpisode() for the phase's result. Nothing when no episode is running.
+  void endEpisode(ape::pomcp::StopReason reason, const std::string& message);
+  /// Why the last episode ended (kNone while one runs or before the first).
+  ape::pomcp::StopReason stopReason() const { return stop_; }
+  const std::string& stopMessage() const { return stop_message_; }
 
   /// The phase's markers for the current belief (header: table frame, now).
   virtual void publishMarkers(const std_msgs::Header& header) = 0;
-  /// The phase's result, once the episode is done.
-  virtual void finish() = 0;
+  /// The phase's result, once its episode ended (stopReason(), stopMessage()); its episode
+  /// object may be missing (the episode could not start).
+  virtual void finishEpisode() = 0;
+  /// Feedback for the phase's action.
+  virtual void publishFeedback(const active_pose_estimation::EpisodeProgress& progress) = 0;
+  /// Passive episodes, after each view but the last: what the phase has so far (no one can
+  /// tell when a passive camera stops; an estimate should not wait for that).
+  virtual void publishInterim() {}
 
-  /// "phase=... step=N cell=(x,y) ..." on ~status and the log, and the markers.
-  void publishProgress(const ape::pomcp::StepRecord& r, int particles, double planning_ms,
-                       double latency_ms);
-  /// A status line on ~status and the log.
-  void publishStatus(const std::string& line);
+  /// Counts a view that was not used and remembers why (diagnostics, timeouts).
+  void skip(const std::string& why);
+
   std_msgs::Header tableHeader() const;
-  /// The planner seed of this phase (the override, else the configuration's).
-  uint64_t plannerSeed(const ape::pomcp::PlannerOptions& planner) const {
-    return options_.seed ? static_cast<uint64_t>(*options_.seed) : planner.seed;
-  }
   double medianLatencyMs() const;
+  uint32_t episodeNumber() const { return episode_number_; }
 
   const std::string who_;
   const Phase phase_;
   EstimatorNodeOptions options_;
   ros::NodeHandle nh_, private_nh_;
-  ape::Configuration config_;
+  ape::Configuration config_;  ///< the configuration, with the camera of the running episode
   ape::ObjectLibrary library_;
-  bool have_intrinsics_ = false;
-  ape::Intrinsics intrinsics_;
-  MoveCaller mover_;
+  uint64_t episode_seed_ = 1;
 
  private:
   void onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info);
-  bool callMove(int action, ape::Cell2 model_cell);
-  void pace();
+  void onTimer(const ros::WallTimerEvent&);
+  /// The gate (see above): true and *view filled when the view is to be used.
+  bool gate(const std_msgs::Header& header, uint64_t hash, View* view);
+  /// The models' camera for an episode that starts at `view` (camera_info's intrinsics, the
+  /// height from TF); false when it cannot serve (not looking down, too low, no cell in view).
+  bool adoptCamera(const View& view, std::string* why);
+  /// Active mode, before the update: reconciles the view with the last move. Returns false
+  /// when the view is not to be used (waiting, or the failed move was retried instead).
+  bool reconcile(const View& view, ape::Cell2 model_cell, int pending_action,
+                 ape::pomcp::StopReason* stop, std::string* stop_why);
+  /// After the update: the move of `action` from `model_cell`; false when the episode ends.
+  bool move(int action, ape::Cell2 model_cell, std::string* stop_why);
+  void publishProgress(const ape::pomcp::StepRecord& r, int particles, double latency_ms,
+                       const std::string& stop);
+  void publishDiagnostics();
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber info_sub_;
-  ros::Publisher status_pub_;
-  ros::WallTime last_move_;
+  ros::Publisher progress_pub_, diagnostics_pub_;
+  ros::WallTimer timer_;
+  MoveCaller mover_;
+
+  bool have_intrinsics_ = false;
+  ape::Intrinsics intrinsics_;
+  ape::Configuration base_config_;  ///< the file's, with the parameters' overrides
+
+  // The running episode.
+  bool running_ = false;
+  bool active_ = true;
+  int budget_ = 0;
+  uint32_t episode_number_ = 0;
+  ros::Time min_stamp_;        ///< active: views stamped before the last move request are stale
+  ros::Time last_used_stamp_;  ///< passive: the last view used
+  uint64_t last_used_hash_ = 0;
+  bool expecting_ = false;     ///< a move answered: views should show expected_cell_
+  ape::Cell2 expected_cell_;
+  ros::WallTime mismatch_since_;
+  bool mismatching_ = false;
+  bool move_failed_ = false;   ///< the last move call did not go through
+  ros::WallTime failing_since_, last_retry_;
+  ros::WallTime last_move_, last_progress_;
+  std::string last_skip_, last_move_error_;
+  ape::pomcp::StopReason stop_ = ape::pomcp::StopReason::kNone;
+  std::string stop_message_;
   std::vector<double> latencies_ms_;
+  // Diagnostics.
+  std::string state_ = "idle";
+  int skipped_ = 0, resyncs_ = 0, move_failures_ = 0;
+  active_pose_estimation::EpisodeProgress last_progress_msg_;
 };
+
+// ------------------------------------------------------------------------ template
+
+template <class E, class Make, class Convert>
+void EstimatorNode::handleView(std::unique_ptr<E>& ep, const std_msgs::Header& header,
+                               uint64_t hash, Make&& make, Convert&& convert) {
+  if (!running_) return;
+  View view;
+  if (!gate(header, hash, &view)) return;
+  if (!ep) {
+    std::string why;
+    if (!adoptCamera(view, &why)) {
+      endEpisode(ape::pomcp::StopReason::kError, why);
+      return;
+    }
+    try {
+      ep = make(view);
+    } catch (const std::exception& e) {
+      endEpisode(ape::pomcp::StopReason::kError, e.what());
+      return;
+    }
+  }
+  auto& episode = ep->episode();
+  if (active_) {
+    ape::pomcp::StopReason stop = ape::pomcp::StopReason::kNone;
+    std::string why;
+    if (!reconcile(view, episode.model().agentCell(), episode.pendingAction(), &stop, &why)) {
+      if (stop != ape::pomcp::StopReason::kNone) {
+        episode.stop(stop, why);
+        endEpisode(stop, why);
+      }
+      return;
+    }
+  }
+  typename std::decay_t<decltype(episode)>::Observation obs;
+
+  if (!convert(view, &obs)) return;
+  const ape::pomcp::Decision d = ep->observe(obs, view.cell);
+  last_used_stamp_ = view.stamp;
+  last_used_hash_ = view.hash;
+  last_progress_ = ros::WallTime::now();
+  const ape::pomcp::StepRecord& r = episode.records().back();
+  const int particles = static_cast<int>(episode.planner().belief().particles.size());
+  if (d.done) {
+    publishProgress(r, particles, 0.0, ape::pomcp::toString(episode.stopReason()));
+    endEpisode(episode.stopReason(), episode.stopMessage());
+    return;
+  }
+  if (!active_) {
+    publishProgress(r, particles, 0.0, "");
+    publishInterim();
+    return;
+  }
+  const double planning_ms = episode.planner().lastPlanStats().elapsed_ms;
+  const double latency_ms = (ros::WallTime::now() - view.arrival).toSec() * 1e3 - planning_ms;
+  latencies_ms_.push_back(latency_ms);
+  publishProgress(r, particles, latency_ms, "");
+  std::string why;
+  if (!move(d.action, episode.model().agentCell(), &why)) {
+    episode.stop(ape::pomcp::StopReason::kMoveFailed, why);
+    endEpisode(ape::pomcp::StopReason::kMoveFailed, why);
+  }
+}
 
 }  // namespace ape_nodes

@@ -1,9 +1,11 @@
-// The move service as the estimator nodes use it: calls sim/move (or any Move.srv server),
-// keeps a move whose call failed for a retry, and tells which views show the state after the
-// last move (stamped after the request, camera over the answered cell) — the simulator
-// re-publishes its latest view on a timer, so a stamp check alone lets stale views through.
+// The Move service as the estimator nodes call it: sim/move or any server of Move.srv. Each
+// call waits at most a timeout for the answer (roscpp's own call would wait forever for a
+// server that accepted the request and then hung); the call runs on a thread of its own, and
+// while one is still unanswered no other is made.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include <ros/ros.h>
@@ -14,39 +16,32 @@ namespace ape_nodes {
 
 class MoveCaller {
  public:
+  enum class Outcome {
+    kMoved,    // the server moved the camera (cell: where it is now)
+    kRefused,  // the server answered that it did not move (message: why; cell: where it is)
+    kFailed,   // no server, a broken connection, or no answer within the timeout
+  };
+  struct Answer {
+    Outcome outcome = Outcome::kFailed;
+    ape::Cell2 cell;
+    std::string message;
+  };
+
   MoveCaller() = default;
-  // `who` names the node in log messages.
-  MoveCaller(ros::NodeHandle& nh, const std::string& service, std::string who);
+  MoveCaller(const ros::NodeHandle& nh, std::string service, double timeout_s);
 
-  // Requests the move. True when it was made. A failed call (no server) keeps the action
-  // pending(); a refusal is logged and leaves nothing pending.
-  bool call(int action);
-  bool hasPending() const { return pending_action_ >= 0; }
-  int pending() const { return pending_action_; }
-
-  // False for a view stamped before the last move request.
-  bool isFresh(const ros::Time& stamp) const { return stamp >= min_stamp_; }
-  // False for a view of another cell than the last move answered (none yet: any cell).
-  bool showsExpectedCell(ape::Cell2 cell) const { return !moved_ || cell == expected_cell_; }
-  ape::Cell2 expectedCell() const { return expected_cell_; }
-
-  // The move made since the last observation (-1: none); taking it clears it.
-  int takeLastAction() {
-    const int a = last_action_;
-    last_action_ = -1;
-    return a;
-  }
-  int steps() const { return steps_; }
+  // Requests the move and waits for the answer (at most the timeout).
+  Answer call(int action);
+  // Whether a server of the service is there, waiting at most wait_s for one.
+  bool available(double wait_s) const;
+  const std::string& service() const { return service_; }
 
  private:
-  ros::ServiceClient client_;
-  std::string who_;
-  ros::Time min_stamp_;
-  bool moved_ = false;
-  ape::Cell2 expected_cell_;
-  int last_action_ = -1;
-  int pending_action_ = -1;
-  int steps_ = 0;
+  struct Call;  // shared between the caller and the thread that makes the call
+  ros::NodeHandle nh_;
+  std::string service_;
+  double timeout_s_ = 10.0;
+  std::shared_ptr<Call> unanswered_;  // a call that timed out and has not returned yet
 };
 
 }  // namespace ape_nodes
