@@ -131,7 +131,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_shape.cpp
     test/test_scene.cpp
     test/test_camera.cpp
-    test/test_config_files.cpp)
+    test/test_config_files.cpp
+    test/test_bad_input.cpp)
   target_link_libraries(test_core ape_config gtest_main)
   # The planner and the episode stepper on a toy model (the tiger problem), no package model.
   catkin_add_gtest(test_pomcp test/test_planner_toy.cpp)

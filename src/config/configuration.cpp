@@ -247,8 +247,6 @@ ConfigError asConfigError(const std::string& origin, const std::string& what) {
 }
 
 Configuration fromNode(const YAML::Node& root, const std::string& origin) {
-  if (!root || root.IsNull())
-    throw ConfigError(origin, "<file>", "empty: give at least one section (see config/ape.yaml)");
   checkKeys(root, {"grid", "camera", "error", "search", "pose", "perception"}, "", origin);
   Configuration c;
   GridSpec grid = c.grid();

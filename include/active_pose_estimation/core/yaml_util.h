@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -35,7 +36,14 @@ void readField(const YAML::Node& node, const std::string& key, const std::string
 void checkKeys(const YAML::Node& node, const std::set<std::string>& allowed,
                const std::string& path, const std::string& origin);
 
-// Parses YAML text or a file; throws ConfigError with the parser's message and line.
+// The largest YAML file the loaders read (the object library, scenes, the configuration).
+// The shipped ones are a few kB; anything near this is a wrong path (a log, a data file).
+constexpr int64_t kMaxYamlFileBytes = 1 << 20;
+
+// Parses YAML text or a file; throws ConfigError with the parser's message and line, and for
+// text that holds no YAML at all (empty, or only comments). parseYamlFile reads only a regular
+// file of at most kMaxYamlFileBytes and refuses anything else before reading it (a directory,
+// a FIFO or a device such as /dev/zero would block or never end).
 YAML::Node parseYamlString(const std::string& text, const std::string& origin);
 YAML::Node parseYamlFile(const std::string& path);
 
