@@ -1,11 +1,13 @@
-// What the loaders refuse, each naming the file: files that are not regular, too large or
-// empty.
+// What the loaders and the validators refuse, each naming the file and the field: files that
+// are not regular, too large or empty, and numbers that are NaN, infinite, zero or negative
+// where they mean nothing.
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
 
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,6 +21,8 @@ namespace ape {
 namespace {
 
 const std::string kConfig = std::string(APE_SOURCE_DIR) + "/config";
+const double kInf = std::numeric_limits<double>::infinity();
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The message of what `f` throws; "no error" when it throws nothing.
 std::string errorOf(const std::function<void()>& f) {
@@ -98,6 +102,137 @@ TEST(BadInput, LoadersRefuseAFileWithoutYaml) {
       EXPECT_TRUE(contains(e, path + ": <file>: empty")) << l.name << ": " << e;
     }
   }
+}
+
+TEST(BadInput, TheConfigurationRefusesMeaninglessNumbersNamingTheField) {
+  // {file text, the field its error must name}
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // Today's hang: an infinite time budget, with nothing else to stop the planner.
+      {"search: {planner: {time_budget_ms: .inf, num_simulations: 0}}",
+       "search.planner.time_budget_ms"},
+      {"search: {planner: {time_budget_ms: .nan}}", "search.planner.time_budget_ms"},
+      {"pose: {planner: {time_budget_ms: -5}}", "pose.planner.time_budget_ms"},
+      {"search: {planner: {num_simulations: 0, time_budget_ms: 10}}",
+       "search.planner.num_simulations"},
+      {"search: {planner: {num_simulations: -3}}", "search.planner.num_simulations"},
+      {"pose: {planner: {num_particles: 0}}", "pose.planner.num_particles"},
+      {"search: {planner: {max_depth: 0}}", "search.planner.max_depth"},
+      {"search: {planner: {exploration_constant: .inf}}", "search.planner.exploration_constant"},
+      {"search: {planner: {exploration_constant: -1}}", "search.planner.exploration_constant"},
+      {"pose: {planner: {discount: .nan}}", "pose.planner.discount"},
+      {"pose: {planner: {discount: 0}}", "pose.planner.discount"},
+      {"search: {planner: {reinvigoration_fraction: .nan}}",
+       "search.planner.reinvigoration_fraction"},
+      {"search: {planner: {reinvigoration_log_ratio: -.inf}}",
+       "search.planner.reinvigoration_log_ratio"},
+      {"grid: {cell_size_m: .inf}", "grid.cell_size_m"},
+      {"grid: {cell_size_m: 0}", "grid.cell_size_m"},
+      {"grid: {cell_size_m: -0.02}", "grid.cell_size_m"},
+      {"grid: {width: 0}", "grid.width"},
+      {"grid: {levels: -1}", "grid.levels"},
+      {"camera: {height_m: .nan}", "camera.height_m"},
+      {"camera: {height_m: 0}", "camera.height_m"},
+      {"camera: {fov_x_deg: .inf}", "camera.fov_x_deg"},
+      {"camera: {fov_x_deg: 0}", "camera.fov_x_deg"},
+      {"camera: {width_px: 0}", "camera.width_px"},
+      {"error: {cell_flip_probability: .nan}", "error.cell_flip_probability"},
+      {"error: {cell_flip_probability: -0.1}", "error.cell_flip_probability"},
+      {"error: {num_classes: 0}", "error.num_classes"},
+      {"search: {rewards: {frontier: .inf}}", "search.rewards.frontier"},
+      {"pose: {rewards: {terminal: -.inf}}", "pose.rewards.terminal"},
+      {"search: {rollout_greedy_probability: .nan}", "search.rollout_greedy_probability"},
+      {"search: {terminal_belief_share: 0}", "search.terminal_belief_share"},
+      {"pose: {terminal_confirmations: 0}", "pose.terminal_confirmations"},
+      {"search: {max_steps: 0}", "search.max_steps"},
+      {"pose: {max_steps: -1}", "pose.max_steps"},
+      {"perception: {colours: {target_hue_deg: .nan}}", "perception.colours.target_hue_deg"},
+      {"perception: {colours: {min_saturation: 0}}", "perception.colours.min_saturation"},
+      {"perception: {grid: {min_pixels_per_cell: 0}}", "perception.grid.min_pixels_per_cell"},
+      {"perception: {voxels: {edge_margin_m: .inf}}", "perception.voxels.edge_margin_m"},
+      {"perception: {voxels: {min_points_per_voxel: 0}}",
+       "perception.voxels.min_points_per_voxel"},
+      {"perception: {voxels: {min_face_area_px: -1}}", "perception.voxels.min_face_area_px"},
+      {"perception: {icp: {max_correspondence_m: .inf}}", "perception.icp.max_correspondence_m"},
+      {"perception: {icp: {downsample_leaf_m: -0.001}}", "perception.icp.downsample_leaf_m"},
+      {"perception: {icp: {max_iterations: 0}}", "perception.icp.max_iterations"},
+      {"perception: {icp: {max_correction_deg: .nan}}", "perception.icp.max_correction_deg"},
+  };
+  for (const auto& [yaml, field] : cases) {
+    const std::string e = errorOf([&] { loadConfigurationString(yaml, "test.yaml"); });
+    EXPECT_TRUE(contains(e, "test.yaml: " + field + ": ")) << yaml << "\n  -> " << e;
+  }
+}
+
+TEST(BadInput, AScenesNumbersAreCheckedToo) {
+  const ObjectLibrary lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  const std::string target = "target: {object: L, placement: flat, x: 3, y: 4, yaw_deg: 0}\n";
+  const std::string e =
+      errorOf([&] { loadSceneString("grid: {cell_size_m: .nan}\n" + target, lib, "s.yaml"); });
+  EXPECT_TRUE(contains(e, "s.yaml: grid.cell_size_m: must be a finite number")) << e;
+  const std::string neg = errorOf([&] { loadSceneString("seed: -5\n" + target, lib, "s.yaml"); });
+  EXPECT_TRUE(contains(neg, "s.yaml: seed: ")) << neg;
+}
+
+// Values that do not come through YAML (programs, node parameters) meet the same checks.
+TEST(BadInput, ValidateRefusesInfinitiesWhereverTheyComeFrom) {
+  auto planner = [](const std::function<void(pomcp::PlannerOptions*)>& set) {
+    pomcp::PlannerOptions o;
+    set(&o);
+    return errorOf([&] { o.validate(); });
+  };
+  EXPECT_TRUE(contains(planner([](auto* o) { o->time_budget_ms = kInf; }),
+                       "planner.time_budget_ms: "));
+  EXPECT_TRUE(contains(planner([](auto* o) { o->time_budget_ms = kNaN; }),
+                       "planner.time_budget_ms: "));
+  EXPECT_TRUE(contains(planner([](auto* o) { o->exploration_constant = kInf; }),
+                       "planner.exploration_constant: "));
+  EXPECT_TRUE(contains(planner([](auto* o) { o->reinvigoration_log_ratio = -kInf; }),
+                       "planner.reinvigoration_log_ratio: "));
+  EXPECT_EQ(planner([](auto* o) { o->time_budget_ms = 5.0; }), "no error");
+
+  auto configuration = [](const std::function<void(Configuration*)>& set) {
+    Configuration c;
+    set(&c);
+    return errorOf([&] { c.validate(); });
+  };
+  EXPECT_TRUE(contains(configuration([](Configuration* c) { c->search.rewards.frontier = kInf; }),
+                       "search.rewards.frontier: "));
+  EXPECT_TRUE(contains(configuration([](Configuration* c) {
+                         GridSpec g = c->grid();
+                         g.cell_size_m = kInf;
+                         c->setGrid(g);
+                       }),
+                       "grid.cell_size_m: "));
+  EXPECT_TRUE(contains(configuration([](Configuration* c) {
+                         GridSpec g = c->grid();
+                         g.width = g.height = 50000;  // 50000^2 * 5 voxels overflow an int
+                         c->setGrid(g);
+                       }),
+                       "grid: width * height * levels"));
+  EXPECT_TRUE(contains(
+      configuration([](Configuration* c) { c->perception.icp.downsample_leaf_m = kInf; }),
+      "perception.icp.downsample_leaf_m: "));
+  EXPECT_EQ(configuration([](Configuration*) {}), "no error");
+}
+
+TEST(BadInput, OverridesNameTheOptionAsTheCommandLineSpellsIt) {
+  auto applied = [](const std::function<void(ConfigOverrides*)>& set, const std::string& prefix) {
+    ConfigOverrides o;
+    set(&o);
+    Configuration c;
+    return errorOf([&] { o.applyTo(&c, prefix); });
+  };
+  auto nan_budget = [](ConfigOverrides* o) { o->time_budget_ms = kNaN; };
+  EXPECT_TRUE(contains(applied(nan_budget, "--"), "--time-budget-ms: "));
+  EXPECT_TRUE(contains(applied(nan_budget, "~"), "~time_budget_ms: "));
+  EXPECT_TRUE(contains(applied([](ConfigOverrides* o) { o->time_budget_ms = kInf; }, "--"),
+                       "--time-budget-ms: "));
+  EXPECT_TRUE(
+      contains(applied([](ConfigOverrides* o) { o->num_simulations = -3; }, "--"), "--n-sim: "));
+  EXPECT_TRUE(
+      contains(applied([](ConfigOverrides* o) { o->num_particles = 0; }, "--"), "--particles: "));
+  EXPECT_TRUE(contains(applied([](ConfigOverrides* o) { o->pose_placement = "sideways"; }, "--"),
+                       "--pose-placement: "));
 }
 
 }  // namespace

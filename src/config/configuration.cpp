@@ -1,5 +1,6 @@
 #include "active_pose_estimation/config/configuration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -287,7 +288,8 @@ Configuration loadConfigurationString(const std::string& yaml, const std::string
 // ---------------------------------------------------------------------------- overrides
 
 void ConfigOverrides::applyTo(Configuration* c, const std::string& prefix) const {
-  auto fail = [&](const std::string& name, const std::string& why) {
+  auto fail = [&](std::string name, const std::string& why) {
+    if (prefix == "--") std::replace(name.begin(), name.end(), '_', '-');  // "--n-sim"
     throw std::invalid_argument(prefix + name + ": " + why);
   };
   if (num_simulations) {

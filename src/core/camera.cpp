@@ -24,7 +24,8 @@ void Intrinsics::validate() const {
   };
   if (width < 1) fail("width_px", "must be >= 1");
   if (height < 1) fail("height_px", "must be >= 1");
-  if (!(fx > 0) || !(fy > 0)) fail("fx/fy", "must be > 0");
+  if (!(fx > 0 && std::isfinite(fx)) || !(fy > 0 && std::isfinite(fy)))
+    fail("fx/fy", "must be finite numbers > 0");
   if (!std::isfinite(cx) || !std::isfinite(cy)) fail("cx/cy", "must be finite");
 }
 

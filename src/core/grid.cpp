@@ -1,6 +1,9 @@
 #include "active_pose_estimation/core/grid.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -33,7 +36,12 @@ void GridSpec::validate() const {
   if (width < 1) fail("width", "must be >= 1");
   if (height < 1) fail("height", "must be >= 1");
   if (levels < 1) fail("levels", "must be >= 1");
-  if (!(cell_size_m > 0.0)) fail("cell_size_m", "must be > 0");
+  if (!(cell_size_m > 0.0 && std::isfinite(cell_size_m)))
+    fail("cell_size_m", "must be a finite number > 0");
+  // The indices are ints: a larger grid would overflow them (the models refuse far smaller
+  // grids, but a scene or the simulator alone would not).
+  if (static_cast<int64_t>(width) * height * levels > std::numeric_limits<int>::max())
+    throw std::invalid_argument("grid: width * height * levels must be below 2^31 voxels");
 }
 
 Grid2D::Grid2D(int width, int height, CellValue fill)

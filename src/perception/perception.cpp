@@ -67,7 +67,8 @@ void PerceptionOptions::validate() const {
   grid_rules.validate();
   if (min_points_per_quadrant < 1) fail("voxels.min_points_per_quadrant", "must be >= 1");
   if (min_points_per_voxel < 1) fail("voxels.min_points_per_voxel", "must be >= 1");
-  if (!(edge_margin_m >= 0)) fail("voxels.edge_margin_m", "must be >= 0");
+  if (!(edge_margin_m >= 0) || !std::isfinite(edge_margin_m))
+    fail("voxels.edge_margin_m", "must be a finite number >= 0");
   if (!(visibility.min_face_area_px >= 0) || !std::isfinite(visibility.min_face_area_px))
     fail("voxels.min_face_area_px", "must be >= 0");
   if (!(visibility.min_face_width_px >= 0) || !std::isfinite(visibility.min_face_width_px))
@@ -75,8 +76,10 @@ void PerceptionOptions::validate() const {
   if (!(visibility.min_border_px >= 0) || !std::isfinite(visibility.min_border_px))
     fail("voxels.min_border_px", "must be >= 0");
   if (icp.max_iterations < 1) fail("icp.max_iterations", "must be >= 1");
-  if (!(icp.max_correspondence_m > 0)) fail("icp.max_correspondence_m", "must be > 0");
-  if (!(icp.downsample_leaf_m >= 0)) fail("icp.downsample_leaf_m", "must be >= 0 (0: off)");
+  if (!(icp.max_correspondence_m > 0) || !std::isfinite(icp.max_correspondence_m))
+    fail("icp.max_correspondence_m", "must be a finite number > 0");
+  if (!(icp.downsample_leaf_m >= 0) || !std::isfinite(icp.downsample_leaf_m))
+    fail("icp.downsample_leaf_m", "must be a finite number >= 0 (0: off)");
   if (icp.model_samples_per_edge < 1) fail("icp.model_samples_per_edge", "must be >= 1");
   if (!(icp.max_correction_m > 0) || !std::isfinite(icp.max_correction_m))
     fail("icp.max_correction_m", "must be > 0");

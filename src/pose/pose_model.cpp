@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace ape {
 
@@ -49,8 +51,13 @@ void PoseOptions::validate() const {
     throw std::invalid_argument("pose.rollout_policy: must be random or towards_hypothesis");
   if (!(visibility.min_face_area_px >= 0.0) || !std::isfinite(visibility.min_face_area_px))
     throw std::invalid_argument("perception.voxels.min_face_area_px: must be >= 0");
-  for (double r : {rewards.action, rewards.reobserve, rewards.terminal, rewards.refinement})
-    if (!std::isfinite(r)) throw std::invalid_argument("pose.rewards: every reward must be finite");
+  const std::pair<const char*, double> named[] = {{"action", rewards.action},
+                                                  {"reobserve", rewards.reobserve},
+                                                  {"terminal", rewards.terminal},
+                                                  {"refinement", rewards.refinement}};
+  for (const auto& [name, r] : named)
+    if (!std::isfinite(r))
+      throw std::invalid_argument(std::string("pose.rewards.") + name + ": must be finite");
 }
 
 namespace {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace ape {
 
@@ -55,10 +57,13 @@ void SearchOptions::validate() const {
   if (grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("grid: width * height must be at most " +
                                 std::to_string(CellMask::kCapacity) + " cells");
-  for (double r : {rewards.action, rewards.exploration, rewards.discovery, rewards.reobserve,
-                   rewards.terminal, rewards.frontier})
+  const std::pair<const char*, double> named[] = {
+      {"action", rewards.action},       {"exploration", rewards.exploration},
+      {"discovery", rewards.discovery}, {"reobserve", rewards.reobserve},
+      {"terminal", rewards.terminal},   {"frontier", rewards.frontier}};
+  for (const auto& [name, r] : named)
     if (!std::isfinite(r))
-      throw std::invalid_argument("search.rewards: every reward must be finite");
+      throw std::invalid_argument(std::string("search.rewards.") + name + ": must be finite");
 }
 
 }  // namespace ape

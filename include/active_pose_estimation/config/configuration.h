@@ -60,7 +60,8 @@ struct ConfigOverrides {
   std::optional<std::string> pose_placement;    // flat | upright | any
 
   // Applies the set fields and validates. Throws std::invalid_argument naming the override
-  // (with `prefix` before its name, e.g. "--" or "~") and the problem.
+  // and the problem: `prefix` before its name, "~" for node parameters ("~n_sim"), or "--"
+  // for command-line options, which spell '_' as '-' ("--n-sim").
   void applyTo(Configuration* config, const std::string& prefix = "") const;
   // "n_sim=50 particles=100" for a start-up log line; empty when nothing is overridden.
   std::string describe() const;

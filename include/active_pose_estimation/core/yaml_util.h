@@ -3,10 +3,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace ape {
 
@@ -17,19 +19,28 @@ class ConfigError : public std::runtime_error {
       : std::runtime_error(origin + ": " + field + ": " + problem) {}
 };
 
-// Reads node[key] into *out when present; throws ConfigError naming `path.key` on a wrong type.
+// Reads node[key] into *out when present; throws ConfigError naming `path.key` on a wrong type
+// and, for a floating-point field, on .nan and .inf: YAML reads them as numbers, but no
+// parameter of the package means anything by them (an infinite time budget plans forever).
 template <class T>
 void readField(const YAML::Node& node, const std::string& key, const std::string& path,
                const std::string& origin, T* out) {
   const YAML::Node v = node[key];
   if (!v) return;
+  const std::string field = path.empty() ? key : path + "." + key;
+  T value;
   try {
-    *out = v.as<T>();
+    value = v.as<T>();
   } catch (const YAML::Exception&) {
-    throw ConfigError(origin, path.empty() ? key : path + "." + key,
+    throw ConfigError(origin, field,
                       "cannot read '" + (v.IsScalar() ? v.Scalar() : std::string("<node>")) +
                           "' as the expected type");
   }
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(value))
+      throw ConfigError(origin, field, "must be a finite number, not '" + v.Scalar() + "'");
+  }
+  *out = std::move(value);
 }
 
 // Throws ConfigError when `node` is not a map or has a key outside `allowed`.

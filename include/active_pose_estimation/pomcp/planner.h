@@ -50,7 +50,7 @@ struct StepResult {
 };
 
 struct PlannerOptions {
-  int num_simulations = 200;       // N_sim per planning step (used when time_budget_ms <= 0)
+  int num_simulations = 200;       // N_sim per planning step (used when time_budget_ms is 0)
   double time_budget_ms = 0.0;     // > 0: simulate until this much time has passed instead
   int num_particles = 200;         // K
   double discount = 0.95;
@@ -74,14 +74,20 @@ struct PlannerOptions {
     auto fail = [](const std::string& f, const std::string& why) {
       throw std::invalid_argument("planner." + f + ": " + why);
     };
-    if (num_simulations < 1 && time_budget_ms <= 0) fail("num_simulations", "must be >= 1");
+    // Each test fails for NaN. An infinite time budget would plan forever; N_sim must be >= 1
+    // also when a time budget replaces it, so that a 0 there is never read as "no limit".
+    if (num_simulations < 1) fail("num_simulations", "must be >= 1");
+    if (!(time_budget_ms >= 0.0 && std::isfinite(time_budget_ms)))
+      fail("time_budget_ms", "must be 0 (plan num_simulations) or a finite number > 0");
     if (num_particles < 1) fail("num_particles", "must be >= 1");
     if (!(discount > 0.0 && discount <= 1.0)) fail("discount", "must be in (0, 1]");
     if (max_depth < 1) fail("max_depth", "must be >= 1");
-    if (!(exploration_constant >= 0.0)) fail("exploration_constant", "must be >= 0");
+    if (!(exploration_constant >= 0.0 && std::isfinite(exploration_constant)))
+      fail("exploration_constant", "must be a finite number >= 0");
     if (!(reinvigoration_fraction >= 0.0 && reinvigoration_fraction <= 1.0))
       fail("reinvigoration_fraction", "must be in [0, 1]");
-    if (!(reinvigoration_log_ratio <= 0.0)) fail("reinvigoration_log_ratio", "must be <= 0");
+    if (!(reinvigoration_log_ratio <= 0.0 && std::isfinite(reinvigoration_log_ratio)))
+      fail("reinvigoration_log_ratio", "must be a finite number <= 0");
   }
 };
 
