@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "active_pose_estimation/pomcp/episode.h"
@@ -327,6 +328,35 @@ TEST(EpisodeToy, PassiveEpisodesNeverPlanAndAStopEndsTheEpisode) {
   e.startFromPrior();
   EXPECT_TRUE(e.observe(TigerObservation{kHeardLeft}, Cell2{1, 0}).done);
   EXPECT_EQ(e.stopReason(), pomcp::StopReason::kError);
+}
+
+// A world that reports the tiger on alternate sides and counts its views.
+class AlternatingTigerWorld : public pomcp::EpisodeWorld<TigerObservation> {
+ public:
+  Cell2 agentCell() const override { return Cell2{0, 0}; }
+  bool move(int, std::string*) override { return true; }
+  TigerObservation observe() override {
+    return TigerObservation{views++ % 2 ? kHeardRight : kHeardLeft};
+  }
+  int views = 0;
+};
+
+TEST(EpisodeToy, ACancelledRunStopsBeforeTheNextView) {
+  Tiger tiger;  // never sure: only the budget or the cancel ends its episodes
+  pomcp::Episode<Tiger> e(&tiger, options(20), 50);
+  e.startFromPrior();
+  AlternatingTigerWorld world;
+  pomcp::runEpisode(e, world, [&] { return world.views == 3; });
+  EXPECT_EQ(e.stopReason(), pomcp::StopReason::kCancelled);
+  EXPECT_EQ(world.views, 3);
+  EXPECT_EQ(e.steps(), 2);  // views 0, 1, 2: two moves, none after the cancel
+
+  Tiger fresh;
+  pomcp::Episode<Tiger> uncancelled(&fresh, options(20), 5);
+  uncancelled.startFromPrior();
+  AlternatingTigerWorld other;
+  pomcp::runEpisode(uncancelled, other, [] { return false; });
+  EXPECT_EQ(uncancelled.stopReason(), pomcp::StopReason::kBudget);
 }
 
 }  // namespace

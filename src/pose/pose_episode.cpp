@@ -62,13 +62,14 @@ std::vector<Cell3> PoseEpisode::estimatedVoxels(const ObjectLibrary& lib) const 
 PoseResult runPoseEpisode(const PoseOptions& options, const ObjectLibrary& lib, const Scene& scene,
                           PoseWorld* world, const BeliefHandOff& handoff, PosePrior prior,
                           uint64_t seed,
-                          const std::function<void(const pomcp::StepRecord&)>& on_step) {
+                          const std::function<void(const pomcp::StepRecord&)>& on_step,
+                          const std::function<bool()>& cancelled) {
   PoseOptions opt = options;
   opt.grid = scene.grid;
   PoseEpisode pose(opt, lib.get(scene.target.object), world->agentCell(), scene.obstacles, seed,
                    prior == PosePrior::kHandOff ? &handoff : nullptr);
   if (on_step) pose.episode().setOnStep(on_step);
-  pomcp::runEpisode(pose.episode(), *world);
+  pomcp::runEpisode(pose.episode(), *world, cancelled);
 
   PoseResult result;
   static_cast<pomcp::EpisodeOutcome&>(result) = pomcp::outcomeOf(pose.episode());

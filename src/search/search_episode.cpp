@@ -36,13 +36,14 @@ PlacedObject SearchEpisode::estimatedPose() const {
 SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
                               const Scene& scene, SearchWorld* world, uint64_t seed,
                               const std::function<void(const pomcp::StepRecord&)>& on_step,
-                              const std::function<void(const SearchEpisode&)>& on_end) {
+                              const std::function<void(const SearchEpisode&)>& on_end,
+                              const std::function<bool()>& cancelled) {
   SearchOptions opt = options;
   opt.grid = scene.grid;
   SearchEpisode search(opt, lib.get(scene.target.object), world->agentCell(), scene.obstacles,
                        seed);
   if (on_step) search.episode().setOnStep(on_step);
-  pomcp::runEpisode(search.episode(), *world);
+  pomcp::runEpisode(search.episode(), *world, cancelled);
 
   SearchResult result;
   static_cast<pomcp::EpisodeOutcome&>(result) = pomcp::outcomeOf(search.episode());

@@ -208,10 +208,17 @@ class EpisodeWorld {
   virtual Observation observe() = 0;
 };
 
-// Runs `episode` (started) in `world` until it is done; a refused move stops it.
+// Runs `episode` (started) in `world` until it is done; a refused move stops it, and so does
+// `cancelled` (when given) returning true before a view: kCancelled, e.g. when a signal asks
+// the program to end, so that a long episode need not run to its end first.
 template <class Model>
-void runEpisode(Episode<Model>& episode, EpisodeWorld<typename Model::Observation>& world) {
+void runEpisode(Episode<Model>& episode, EpisodeWorld<typename Model::Observation>& world,
+                const std::function<bool()>& cancelled = {}) {
   for (;;) {
+    if (cancelled && cancelled()) {
+      episode.stop(StopReason::kCancelled, "cancelled");
+      return;
+    }
     const typename Model::Observation o = world.observe();
     const Decision d = episode.observe(o, world.agentCell());
     if (d.done) return;

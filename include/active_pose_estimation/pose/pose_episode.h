@@ -76,10 +76,11 @@ struct PoseResult : pomcp::EpisodeOutcome {
 enum class PosePrior { kHandOff, kUniform };
 
 // Runs the pose phase of the scene's target in `world`, from `handoff` (kHandOff) or the
-// uniform prior.
+// uniform prior; `cancelled` can end it between steps (pomcp::runEpisode).
 PoseResult runPoseEpisode(const PoseOptions& options, const ObjectLibrary& lib, const Scene& scene,
                           PoseWorld* world, const BeliefHandOff& handoff, PosePrior prior,
                           uint64_t seed,
-                          const std::function<void(const pomcp::StepRecord&)>& on_step = {});
+                          const std::function<void(const pomcp::StepRecord&)>& on_step = {},
+                          const std::function<bool()>& cancelled = {});
 
 }  // namespace ape

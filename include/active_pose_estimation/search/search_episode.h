@@ -58,11 +58,12 @@ struct SearchResult : pomcp::EpisodeOutcome {
 
 // Runs an episode of the scene's target in `world` (which starts where the scene says).
 // `seed` seeds the planner. `on_step` sees every step; `on_end` the finished episode (e.g.
-// to hand the belief over).
+// to hand the belief over); `cancelled` can end it between steps (pomcp::runEpisode).
 SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
                               const Scene& scene, SearchWorld* world, uint64_t seed,
                               const std::function<void(const pomcp::StepRecord&)>& on_step = {},
-                              const std::function<void(const SearchEpisode&)>& on_end = {});
+                              const std::function<void(const SearchEpisode&)>& on_end = {},
+                              const std::function<bool()>& cancelled = {});
 
 // The cells of a mask as sorted cells.
 std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid);
