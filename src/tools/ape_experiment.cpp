@@ -4,17 +4,101 @@
 //   ape_experiment --episodes 100 --observation binary
 //
 // One CSV row per episode (--csv), progress on stderr, and the JSON summary as the last line
-// of stdout.
+// of stdout. Nothing finished is lost:
+//   - each row is written whole, in one write(2), as its episode ends;
+//   - SIGINT or SIGTERM ends the run between two steps: the episode in flight is dropped (cut
+//     short it is no result, and its seed derives from its index, so a rerun repeats it
+//     exactly), the summary of the finished episodes is printed with "interrupted": the
+//     signal, and the exit code is 128 + the signal (130, 143). A second signal ends the
+//     program at once;
+//   - a write that fails (the CSV, stdout) ends the program with exit code 2 and a message on
+//     stderr naming what failed, as does a bad option or file.
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
-#include <fstream>
-#include <iostream>
+#include <cstring>
 #include <optional>
+#include <sstream>
 
 #include "experiment.h"
 
 namespace {
+
+// The signal that asked the run to end; 0: none.
+volatile std::sig_atomic_t g_signal = 0;
+
+void onSignal(int sig) { g_signal = sig; }
+
+// SIGINT and SIGTERM ask the run to end (runExperiment looks between episodes and steps).
+// SA_RESETHAND: a second one ends the program at once; SA_RESTART: a write under way is not
+// cut short. A closed pipe on stdout is a write error with a message, not a silent SIGPIPE.
+void installSignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND | SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+// A closed standard stream would become the next file opened (the CSV), and what is written
+// to the stream would land in it. stdout carries the summary: without it the run is refused;
+// a closed stdin or stderr is pointed at /dev/null.
+void checkStandardStreams() {
+  if (fcntl(STDOUT_FILENO, F_GETFD) < 0)
+    throw std::runtime_error("stdout: closed, but the JSON summary goes there");
+  for (int fd : {STDIN_FILENO, STDERR_FILENO})
+    if (fcntl(fd, F_GETFD) < 0 && open("/dev/null", O_RDWR) != fd)
+      throw std::runtime_error("cannot open /dev/null for a closed standard stream");
+}
+
+// Writes all of `text` to `fd`; throws std::runtime_error "<what>: write failed: <reason>".
+void writeAll(int fd, const std::string& text, const std::string& what) {
+  for (size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw std::runtime_error(what + ": write failed: " + std::strerror(errno));
+    done += static_cast<size_t>(n);
+  }
+}
+
+// The CSV file. A row reaches the file in one write(2), with no buffer in between, so a run
+// that ends at any point (a signal, a crash, a kill) leaves only whole rows; a disk that fills
+// up in the middle of a row has the file cut back to the last whole one.
+class CsvFile {
+ public:
+  explicit CsvFile(const std::string& path) : what_("--csv '" + path + "'") {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd_ < 0) throw std::runtime_error(what_ + ": cannot open: " + std::strerror(errno));
+  }
+  ~CsvFile() { ::close(fd_); }
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+
+  void writeRow(const std::string& row) {
+    try {
+      writeAll(fd_, row, what_);
+    } catch (const std::runtime_error&) {
+      // Back to the last whole row (this fails, harmlessly, for a device such as /dev/full).
+      const int cut = ftruncate(fd_, size_);
+      static_cast<void>(cut);
+      throw;
+    }
+    size_ += static_cast<off_t>(row.size());
+  }
+
+ private:
+  std::string what_;
+  int fd_ = -1;
+  off_t size_ = 0;
+};
 
 std::string cellsToString(const std::vector<ape::Cell2>& cells) {
   std::string s;
@@ -75,6 +159,8 @@ int main(int argc, char** argv) {
 
   const auto t0 = std::chrono::steady_clock::now();
   try {
+    checkStandardStreams();
+    installSignalHandlers();
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);
     if (!config_file.empty()) cfg.config = ape::loadConfigurationFile(config_file);
     over.applyTo(&cfg.config, "--");
@@ -85,11 +171,12 @@ int main(int argc, char** argv) {
     if (std::sscanf(shard.c_str(), "%d/%d", &cfg.shard_index, &cfg.shard_count) != 2)
       throw std::invalid_argument("--shard: expected i/n, got '" + shard + "'");
 
-    std::ofstream csv;
+    std::optional<CsvFile> csv;
     if (!csv_file.empty()) {
-      csv.open(csv_file);
-      if (!csv) throw std::runtime_error("--csv: cannot write '" + csv_file + "'");
-      ape::writeCsvHeader(csv);
+      csv.emplace(csv_file);
+      std::ostringstream header;
+      ape::writeCsvHeader(header);
+      csv->writeRow(header.str());
     }
     auto on_step = [&](const ape::EpisodeRecord& r, const ape::pomcp::StepRecord& s) {
       if (!cfg.verbose) return;
@@ -112,7 +199,11 @@ int main(int argc, char** argv) {
                    s.belief.entropy_bits, s.planning_ms);
     };
     auto on_episode = [&](const ape::EpisodeRecord& r) {
-      if (csv) ape::writeCsvRow(csv, cfg, r);
+      if (csv) {
+        std::ostringstream row;
+        ape::writeCsvRow(row, cfg, r);
+        csv->writeRow(row.str());
+      }
       std::fprintf(
           stderr, "episode %d %s: search %s in %d steps (%s)%s\n", r.index, r.object.c_str(),
           r.search.success ? "found it" : (r.search.terminal ? "WRONG" : "not found"),
@@ -144,12 +235,23 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "episode %d %s: ICP-refined pose error %.2f mm, %.2f deg\n",
                      r.index, r.object.c_str(), r.pose_error_mm, r.pose_error_deg);
     };
-    const auto records = ape::runExperiment(cfg, lib, on_episode, on_step, on_pose_step);
+    const auto records = ape::runExperiment(cfg, lib, on_episode, on_step, on_pose_step,
+                                            [] { return g_signal != 0; });
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << ape::summaryJson(cfg, records, wall) << std::endl;
+    const int sig = g_signal;
+    const std::string signal_name = sig == 0 ? "" : sig == SIGINT ? "SIGINT" : "SIGTERM";
+    writeAll(STDOUT_FILENO, ape::summaryJson(cfg, records, wall, signal_name) + "\n",
+             "stdout (the JSON summary)");
+    if (sig != 0) {
+      std::fprintf(stderr,
+                   "ape_experiment: %s: ended after %zu finished episodes; the one under way, "
+                   "if any, is dropped\n",
+                   signal_name.c_str(), records.size());
+      return 128 + sig;
+    }
   } catch (const std::exception& e) {
-    std::cerr << "ape_experiment: " << e.what() << std::endl;
+    std::fprintf(stderr, "ape_experiment: %s\n", e.what());
     return 2;
   }
   return 0;

@@ -38,7 +38,8 @@ std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
     const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_step,
-    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_pose_step) {
+    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_pose_step,
+    const std::function<bool()>& cancelled) {
   validate(cfg, lib);
   const SearchOptions& search = cfg.config.search;
   const PoseOptions& pose = cfg.config.pose;
@@ -54,6 +55,7 @@ std::vector<EpisodeRecord> runExperiment(
   for (const std::string& object : objects) {
     for (int e = 0; e < cfg.episodes; ++e, ++index) {
       if (index % cfg.shard_count != cfg.shard_index) continue;
+      if (cancelled && cancelled()) return out;
       EpisodeRecord r;
       r.index = index;
       r.object = object;
@@ -88,10 +90,15 @@ std::vector<EpisodeRecord> runExperiment(
       std::function<void(const pomcp::StepRecord&)> step_cb;
       if (on_step) step_cb = [&](const pomcp::StepRecord& s) { on_step(r, s); };
       BeliefHandOff handoff;
-      r.search = runSearchEpisode(search, lib, r.scene, world.get(), Rng::derive(r.seed, 1),
-                                  step_cb, [&](const SearchEpisode& e) {
-                                    if (cfg.withPose()) handoff = makeHandOff(e);
-                                  });
+      r.search = runSearchEpisode(
+          search, lib, r.scene, world.get(), Rng::derive(r.seed, 1), step_cb,
+          [&](const SearchEpisode& e) {
+            if (cfg.withPose() && e.episode().stopReason() == pomcp::StopReason::kTerminal)
+              handoff = makeHandOff(e);
+          },
+          cancelled);
+      // A cancelled episode is dropped, not recorded: cut short, it is no result.
+      if (r.search.stop == pomcp::StopReason::kCancelled) return out;
       if (cfg.withPose() && r.search.terminal) {
         std::unique_ptr<PoseWorld> pose_world;
         BulletPoseWorld* bullet_pose = nullptr;
@@ -106,7 +113,8 @@ std::vector<EpisodeRecord> runExperiment(
         std::function<void(const pomcp::StepRecord&)> pose_cb;
         if (on_pose_step) pose_cb = [&](const pomcp::StepRecord& s) { on_pose_step(r, s); };
         r.pose = runPoseEpisode(pose, lib, r.scene, pose_world.get(), handoff, cfg.pose_prior,
-                                Rng::derive(r.seed, 5), pose_cb);
+                                Rng::derive(r.seed, 5), pose_cb, cancelled);
+        if (r.pose.stop == pomcp::StopReason::kCancelled) return out;
         r.pose_ran = true;
         if (bullet_pose && !r.pose.estimated_voxels.empty()) {
           const double cell = r.scene.grid.cell_size_m;
@@ -214,7 +222,7 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
-                        double wall_s) {
+                        double wall_s, const std::string& interrupted_by) {
   auto figures = [&](const Figures& f) {
     nlohmann::json j;
     j["episodes"] = f.episodes;
@@ -266,6 +274,7 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["particles"] = cfg.config.search.planner.num_particles;
   j["seed"] = cfg.seed;
   j["shard"] = std::to_string(cfg.shard_index) + "/" + std::to_string(cfg.shard_count);
+  if (!interrupted_by.empty()) j["interrupted"] = interrupted_by;
   return j.dump();
 }
 

@@ -68,19 +68,24 @@ struct Figures {
 // Throws std::invalid_argument on a bad configuration.
 void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib);
 
-// Runs this shard's episodes in order; calls on_episode after each.
+// Runs this shard's episodes in order; calls on_episode after each. Throws
+// std::invalid_argument before the first episode for a bad configuration. When `cancelled`
+// returns true (it is asked before each episode and each step) the run ends: the episode in
+// flight is dropped, and the records of the finished ones are returned.
 std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
     const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_step = {},
-    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_pose_step = {});
+    const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_pose_step = {},
+    const std::function<bool()>& cancelled = {});
 
 Figures summarise(const std::vector<const EpisodeRecord*>& records);
 
 void writeCsvHeader(std::ostream& out);
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r);
-// The one-line JSON summary (README "ape_experiment").
+// The one-line JSON summary (README "ape_experiment"); of a run that a signal ended, with
+// "interrupted": the signal's name (`interrupted_by`, e.g. "SIGINT").
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
-                        double wall_s);
+                        double wall_s, const std::string& interrupted_by = "");
 
 }  // namespace ape

@@ -1,0 +1,254 @@
+// ape_experiment as a program: a signal ends a run with every finished row intact and the
+// summary printed, and a failed write is an error. The binary is APE_EXPERIMENT_BIN (CMake: $<TARGET_FILE:ape_experiment>).
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "temp_dir.h"
+
+extern char** environ;
+
+namespace ape {
+namespace {
+
+const std::string kSource = APE_SOURCE_DIR;
+
+// A small, fast run: the grid world, one letter, a small planner.
+std::vector<std::string> smallRun() {
+  return {"--world",     "grid", "--objects", kSource + "/config/objects.yaml",
+          "--object",    "L",    "--n-sim",   "10",
+          "--particles", "10"};
+}
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// ape_experiment with `args`: stdout to the file `out` (or closed, when empty), stderr to a
+// pipe read line by line. The child starts with SIGINT and SIGTERM at their defaults and
+// unblocked, whatever the test runner does with them.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::string& out) {
+    int p[2];
+    if (pipe2(p, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    if (out.empty()) {
+      posix_spawn_file_actions_addclose(&files, STDOUT_FILENO);
+    } else {
+      posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, out.c_str(),
+                                       O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    }
+    posix_spawn_file_actions_adddup2(&files, p[1], STDERR_FILENO);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t none, defaults;
+    sigemptyset(&none);
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGINT);
+    sigaddset(&defaults, SIGTERM);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    std::vector<std::string> argv_strings = std::vector<std::string>{APE_EXPERIMENT_BIN} + args;
+    std::vector<char*> argv;
+    for (std::string& a : argv_strings) argv.push_back(&a[0]);
+    argv.push_back(nullptr);
+    const int rc = posix_spawn(&pid_, APE_EXPERIMENT_BIN, &files, &attr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
+    posix_spawnattr_destroy(&attr);
+    close(p[1]);
+    err_ = fdopen(p[0], "r");
+    if (rc != 0 || !err_) throw std::runtime_error("cannot start " APE_EXPERIMENT_BIN);
+  }
+  ~Child() {
+    if (err_) fclose(err_);
+  }
+
+  // The next line of stderr (without its newline); false at its end.
+  bool readLine(std::string* line) {
+    line->clear();
+    for (int c; (c = std::fgetc(err_)) != EOF;) {
+      if (c == '\n') return true;
+      line->push_back(static_cast<char>(c));
+    }
+    return !line->empty();
+  }
+  void signal(int sig) { kill(pid_, sig); }
+
+  // Reads stderr to its end, then the exit status (waitpid's).
+  int wait() {
+    for (std::string line; readLine(&line);) stderr_ += line + "\n";
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    return status;
+  }
+  // What stderr held after the lines readLine() returned.
+  const std::string& restOfStderr() const { return stderr_; }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* err_ = nullptr;
+  std::string stderr_;
+};
+
+struct Result {
+  int status = 0;
+  std::string err;
+};
+
+Result run(const std::vector<std::string>& args, const std::string& out) {
+  Child c(args, out);
+  Result r;
+  r.status = c.wait();
+  r.err = c.restOfStderr();
+  return r;
+}
+
+int exitCode(int status) {
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The cells of a CSV line (a quoted cell may hold commas).
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted)
+      out.emplace_back();
+    else
+      out.back() += c;
+  }
+  return out;
+}
+
+// The file's lines; *complete false when it does not end with a newline.
+std::vector<std::string> lines(const std::string& text, bool* complete) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  *complete = text.empty() || text.back() == '\n';
+  return out;
+}
+
+// The rows of a run without the columns that hold times, which differ from run to run.
+std::vector<std::vector<std::string>> untimedRows(const std::string& csv) {
+  bool complete = false;
+  const std::vector<std::string> ls = lines(csv, &complete);
+  if (ls.empty()) return {};
+  const std::set<std::string> timed = {"mean_planning_ms", "p95_planning_ms",
+                                       "pose_mean_planning_ms", "wall_s"};
+  const std::vector<std::string> header = cells(ls[0]);
+  std::vector<std::vector<std::string>> out;
+  for (size_t i = 1; i < ls.size(); ++i) {
+    const std::vector<std::string> c = cells(ls[i]);
+    std::vector<std::string> kept;
+    for (size_t k = 0; k < c.size() && k < header.size(); ++k)
+      if (!timed.count(header[k])) kept.push_back(c[k]);
+    out.push_back(kept);
+  }
+  return out;
+}
+
+nlohmann::json lastLineJson(const std::string& text) {
+  bool complete = false;
+  const std::vector<std::string> ls = lines(text, &complete);
+  return ls.empty() ? nlohmann::json() : nlohmann::json::parse(ls.back(), nullptr, false);
+}
+
+// A run ended by `sig` once three episodes have finished.
+void expectACleanEndOn(int sig, const std::string& name, int code) {
+  testing::TempDir dir;
+  const std::string csv = dir.file("run.csv");
+  const std::string out = dir.file("out.json");
+  // More episodes than the test could wait for: only the signal ends this run.
+  Child child(
+      smallRun() + std::vector<std::string>{"--episodes", "100000", "--seed", "3", "--csv", csv},
+      out);
+  int finished = 0;
+  for (std::string line; finished < 3 && child.readLine(&line);)
+    finished += line.rfind("episode ", 0) == 0;
+  ASSERT_EQ(finished, 3) << "the run ended before three episodes";
+  child.signal(sig);
+  const int status = child.wait();
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of ending cleanly";
+  EXPECT_EQ(WEXITSTATUS(status), code);
+  EXPECT_NE(child.restOfStderr().find(name), std::string::npos) << child.restOfStderr();
+
+  bool complete = false;
+  const std::vector<std::string> ls = lines(readFile(csv), &complete);
+  EXPECT_TRUE(complete) << "the CSV ends in a partial line";
+  ASSERT_GE(ls.size(), 4u);  // the header and at least the three rows seen finished
+  const size_t columns = cells(ls[0]).size();
+  for (size_t i = 1; i < ls.size(); ++i) {
+    EXPECT_EQ(cells(ls[i]).size(), columns) << "row " << i << ": " << ls[i];
+    EXPECT_EQ(cells(ls[i])[0], std::to_string(i - 1)) << "rows in episode order, none missing";
+  }
+  const nlohmann::json summary = lastLineJson(readFile(out));
+  ASSERT_TRUE(summary.is_object()) << readFile(out);
+  EXPECT_EQ(summary.value("interrupted", ""), name);
+  EXPECT_EQ(summary.value("episodes", -1), static_cast<int>(ls.size()) - 1)
+      << "the summary counts exactly the rows written";
+
+  // Every row is the one an uninterrupted run of as many episodes writes.
+  const std::string full = dir.file("full.csv");
+  const int n = static_cast<int>(ls.size()) - 1;
+  const Result r = run(smallRun() + std::vector<std::string>{"--episodes", std::to_string(n),
+                                                             "--seed", "3", "--csv", full},
+                       dir.file("full.json"));
+  ASSERT_EQ(exitCode(r.status), 0) << r.err;
+  EXPECT_EQ(untimedRows(readFile(csv)), untimedRows(readFile(full)));
+}
+
+TEST(ExperimentTool, SigintEndsTheRunWithEveryFinishedRowAndTheSummary) {
+  expectACleanEndOn(SIGINT, "SIGINT", 130);
+}
+
+TEST(ExperimentTool, SigtermEndsTheRunTheSameWay) {
+  expectACleanEndOn(SIGTERM, "SIGTERM", 143);
+}
+
+TEST(ExperimentTool, AFullCsvDiskIsAnErrorNamingTheFile) {
+  testing::TempDir dir;
+  const Result r =
+      run(smallRun() + std::vector<std::string>{"--episodes", "2", "--csv", "/dev/full"},
+          dir.file("out.json"));
+  EXPECT_EQ(exitCode(r.status), 2);
+  EXPECT_NE(r.err.find("--csv '/dev/full': write failed"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("episode "), std::string::npos) << "no episode should run: " << r.err;
+}
+
+TEST(ExperimentTool, AClosedOrFullStdoutIsAnError) {
+  const Result closed = run(smallRun() + std::vector<std::string>{"--episodes", "1"}, "");
+  EXPECT_EQ(exitCode(closed.status), 2);
+  EXPECT_NE(closed.err.find("stdout: closed"), std::string::npos) << closed.err;
+  const Result full = run(smallRun() + std::vector<std::string>{"--episodes", "1"}, "/dev/full");
+  EXPECT_EQ(exitCode(full.status), 2);
+  EXPECT_NE(full.err.find("stdout (the JSON summary): write failed"), std::string::npos)
+      << full.err;
+}
+
+}  // namespace
+}  // namespace ape
