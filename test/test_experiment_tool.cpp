@@ -1,5 +1,6 @@
 // ape_experiment as a program: a signal ends a run with every finished row intact and the
-// summary printed, and a failed write is an error. The binary is APE_EXPERIMENT_BIN (CMake: $<TARGET_FILE:ape_experiment>).
+// summary printed, a failed write is an error, and bad options are refused by name before
+// any episode runs. The binary is APE_EXPERIMENT_BIN (CMake: $<TARGET_FILE:ape_experiment>).
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -8,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -248,6 +250,54 @@ TEST(ExperimentTool, AClosedOrFullStdoutIsAnError) {
   EXPECT_EQ(exitCode(full.status), 2);
   EXPECT_NE(full.err.find("stdout (the JSON summary): write failed"), std::string::npos)
       << full.err;
+}
+
+TEST(ExperimentTool, BadOptionsAreRefusedByNameBeforeAnyEpisode) {
+  testing::TempDir dir;
+  const std::string infinite = dir.file("infinite.yaml");
+  std::ofstream(infinite) << "search: {planner: {time_budget_ms: .inf, num_simulations: 0}}\n";
+  const std::string upright_t = kSource + "/config/scenes/upright_t.yaml";
+  // {the options, what stderr must say}
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--n-sim", "0"}, "--n-sim: must be >= 1"},
+      {{"--n-sim", "-3"}, "--n-sim: must be >= 1"},
+      {{"--n-sim", "0x10"}, "--n-sim: '0x10' is not a whole number"},
+      {{"--n-sim", ""}, "--n-sim: '' is not a whole number"},
+      {{"--particles", "0"}, "--particles: must be >= 1"},
+      {{"--time-budget-ms", "nan"}, "--time-budget-ms: must be a finite number > 0"},
+      {{"--time-budget-ms", "inf"}, "--time-budget-ms: must be a finite number > 0"},
+      {{"--episodes", "0"}, "--episodes: must be >= 1"},
+      {{"--episodes", "-1"}, "--episodes: must be >= 1"},
+      {{"--seed", "-5"}, "--seed: '-5' is not a whole number >= 0"},
+      {{"--seed", "18446744073709551616"}, "--seed: '18446744073709551616' is out of range"},
+      {{"--shard", "0/1xyz"}, "--shard 0/1xyz: '1xyz' is not a whole number"},
+      {{"--shard", "2/2"}, "--shard: expected i/n with 0 <= i < n"},
+      {{"--distractors", "-1"}, "--distractors: must be >= 0"},
+      // The former hang: nothing but the infinite time budget would end the first plan.
+      {{"--config", infinite}, "search.planner.time_budget_ms: must be a finite number"},
+      {{"--config", "/dev/zero"}, "/dev/zero: <file>: not a regular file"},
+      {{"--scene", upright_t, "--placement", "flat"},
+       "set search.placement (--placement) to upright or any"},
+      {{"--scene", upright_t, "--phase", "search+pose", "--pose-placement", "flat"},
+       "set pose.placement (--pose-placement) to upright or any"},
+  };
+  for (const auto& [options, message] : cases) {
+    // The small run's settings, unless the case gives its own.
+    std::vector<std::string> args = {"--world", "grid", "--objects",
+                                     kSource + "/config/objects.yaml"};
+    for (const char* flag : {"--n-sim", "--particles", "--episodes"})
+      if (std::find(options.begin(), options.end(), flag) == options.end())
+        args =
+            args + std::vector<std::string>{flag, std::string(flag) == "--episodes" ? "1" : "10"};
+    if (std::find(options.begin(), options.end(), "--scene") == options.end())
+      args = args + std::vector<std::string>{"--object", "L"};
+    const Result r = run(args + options, dir.file("out.json"));
+    std::string what;
+    for (const std::string& o : options) what += " '" + o + "'";
+    EXPECT_NE(exitCode(r.status), 0) << what;
+    EXPECT_NE(r.err.find(message), std::string::npos) << what << ": " << r.err;
+    EXPECT_EQ(r.err.find("episode "), std::string::npos) << what << " ran: " << r.err;
+  }
 }
 
 }  // namespace

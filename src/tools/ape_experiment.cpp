@@ -19,12 +19,14 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "experiment.h"
 
@@ -100,6 +102,34 @@ class CsvFile {
   off_t size_ = 0;
 };
 
+// Why `text` is not, as a whole, a decimal number of type T; "" when it is (*value then holds
+// it). CLI11 alone takes "" as no value (the default stays), "0x10" as 16 and "-5" for an
+// unsigned as 2^64 - 5. "nan" and "inf" are numbers here: the range checks refuse them by name.
+template <class T>
+std::string notANumber(const std::string& text, T* value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
+  if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range";
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    const char* kind = !std::is_integral_v<T>   ? "a number"
+                       : std::is_unsigned_v<T> ? "a whole number >= 0"
+                                               : "a whole number";
+    return "'" + text + "' is not " + kind;
+  }
+  return "";
+}
+
+// The check of a number option; CLI11 puts the option's name before the problem.
+template <class T>
+CLI::Validator number() {
+  return CLI::Validator(
+      [](std::string& text) {
+        T value;
+        return notANumber(text, &value);
+      },
+      "");
+}
+
 std::string cellsToString(const std::vector<ape::Cell2>& cells) {
   std::string s;
   for (const auto& c : cells)
@@ -130,20 +160,28 @@ int main(int argc, char** argv) {
                  "(default: the config's)");
   app.add_option("--scene", cfg.scene_file, "scene YAML instead of random scenes");
   app.add_option("--distractors", cfg.distractors, "random distractor objects per scene")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(number<int>());
   app.add_option("--occluders", cfg.occluders,
                  "tall obstacles or upright distractors next to the target, per scene")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(number<int>());
 
   app.add_option("--n-sim", over.num_simulations,
                  "simulations per planning step, both phases "
-                 "(default: the config's)");
-  app.add_option("--particles", over.num_particles, "particles K, both phases (default: config)");
-  app.add_option("--time-budget-ms", over.time_budget_ms, "plan for this long instead of N_sim");
-  app.add_option("--episodes", cfg.episodes, "episodes per object")->capture_default_str();
+                 "(default: the config's)")
+      ->check(number<int>());
+  app.add_option("--particles", over.num_particles, "particles K, both phases (default: config)")
+      ->check(number<int>());
+  app.add_option("--time-budget-ms", over.time_budget_ms, "plan for this long instead of N_sim")
+      ->check(number<double>());
+  app.add_option("--episodes", cfg.episodes, "episodes per object")
+      ->capture_default_str()
+      ->check(number<int>());
   app.add_option("--seed", seed,
                  "master seed; episodes derive theirs from it (default: the "
-                 "config's search.planner.seed)");
+                 "config's search.planner.seed)")
+      ->check(number<uint64_t>());
   app.add_option("--shard", shard, "i/n: run the i-th of n disjoint parts")->capture_default_str();
   app.add_option("--csv", csv_file, "write one row per episode here");
   app.add_option("--config", config_file,
@@ -168,8 +206,14 @@ int main(int argc, char** argv) {
     if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
     else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;
     else throw std::invalid_argument("--pose-prior: '" + pose_prior + "' (handoff, uniform)");
-    if (std::sscanf(shard.c_str(), "%d/%d", &cfg.shard_index, &cfg.shard_count) != 2)
+    const size_t slash = shard.find('/');
+    if (slash == std::string::npos)
       throw std::invalid_argument("--shard: expected i/n, got '" + shard + "'");
+    for (auto [part, out] : {std::pair{shard.substr(0, slash), &cfg.shard_index},
+                             std::pair{shard.substr(slash + 1), &cfg.shard_count}}) {
+      const std::string problem = notANumber(part, out);
+      if (!problem.empty()) throw std::invalid_argument("--shard " + shard + ": " + problem);
+    }
 
     std::optional<CsvFile> csv;
     if (!csv_file.empty()) {

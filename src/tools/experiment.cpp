@@ -34,6 +34,26 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
     throw std::invalid_argument("--shard: expected i/n with 0 <= i < n");
 }
 
+namespace {
+
+// A fixed scene whose target the phase's hypotheses exclude could never be found: refused
+// before the first episode, naming the key and the option that set them.
+void checkTargetAdmitted(const ExperimentConfig& cfg, const Scene& scene, PlacementSet admitted,
+                         const std::string& phase, const std::string& key,
+                         const std::string& option) {
+  const std::vector<int> ids = Shape::orientationIndices(admitted);
+  if (std::find(ids.begin(), ids.end(), scene.target.orientation) != ids.end()) return;
+  const bool flat = scene.target.orientation < 4;
+  const std::string target = flat ? "flat" : "upright";
+  throw std::invalid_argument("--scene " + cfg.scene_file + ": the target " +
+                              scene.target.object + (flat ? " lies flat" : " stands upright") +
+                              ", but " + phase + " admits " + toString(admitted) +
+                              " placements only: set " + key + " (" + option + ") to " + target +
+                              " or any");
+}
+
+}  // namespace
+
 std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
@@ -49,6 +69,11 @@ std::vector<EpisodeRecord> runExperiment(
   if (!cfg.scene_file.empty()) {
     fixed = loadSceneFile(cfg.scene_file, lib);
     objects = {fixed.target.object};
+    checkTargetAdmitted(cfg, fixed, search.placement, "the search", "search.placement",
+                        "--placement");
+    if (cfg.withPose())
+      checkTargetAdmitted(cfg, fixed, pose.placement, "the pose phase", "pose.placement",
+                          "--pose-placement");
   }
   std::vector<EpisodeRecord> out;
   int index = 0;

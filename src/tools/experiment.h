@@ -69,9 +69,10 @@ struct Figures {
 void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib);
 
 // Runs this shard's episodes in order; calls on_episode after each. Throws
-// std::invalid_argument before the first episode for a bad configuration. When `cancelled`
-// returns true (it is asked before each episode and each step) the run ends: the episode in
-// flight is dropped, and the records of the finished ones are returned.
+// std::invalid_argument before the first episode for a bad configuration, or a fixed scene
+// whose target the phases' placements exclude. When `cancelled` returns true (it is asked
+// before each episode and each step) the run ends: the episode in flight is dropped, and the
+// records of the finished ones are returned.
 std::vector<EpisodeRecord> runExperiment(
     const ExperimentConfig& cfg, const ObjectLibrary& lib,
     const std::function<void(const EpisodeRecord&)>& on_episode,
