@@ -85,7 +85,9 @@ target_link_libraries(ape_pose PUBLIC ape_search)
 # ---------------------------------------------------------------- simulator (ROS-free)
 # cmake/sim.cmake defines ape_sim (Bullet, KDL, urdf) and appends to APE_BENCH_SOURCES,
 # APE_BENCH_LIBRARIES and APE_INSTALL_TARGETS; cmake/nodes.cmake the ROS layer.
-set(APE_BENCH_SOURCES src/tools/bench_main.cpp src/tools/bench_search.cpp src/tools/bench_pose.cpp)
+# src/tools/package_files.cpp: where every tool finds the package's files at run time.
+set(APE_BENCH_SOURCES src/tools/bench_main.cpp src/tools/bench_search.cpp src/tools/bench_pose.cpp
+  src/tools/package_files.cpp)
 set(APE_BENCH_LIBRARIES ape_pose)
 set(APE_INSTALL_TARGETS ape_core ape_search ape_pose)
 include(cmake/sim.cmake)
@@ -107,13 +109,12 @@ if(APE_BUILD_NODES)
 endif()
 
 # ---------------------------------------------------------------- tools
+# No source path is compiled in: the tools find config/ and urdf/ at run time, installed or
+# not (src/tools/package_files.h).
 add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp
-  src/tools/bullet_world.cpp)
+  src/tools/bullet_world.cpp src/tools/package_files.cpp)
 target_link_libraries(ape_experiment ape_config ape_sim CLI11::CLI11
   nlohmann_json::nlohmann_json)
-target_compile_definitions(ape_experiment PRIVATE
-  APE_DEFAULT_OBJECTS="${PROJECT_SOURCE_DIR}/config/objects.yaml"
-  APE_DEFAULT_URDF="${PROJECT_SOURCE_DIR}/urdf/panda.urdf")
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
 
 if(benchmark_FOUND)
@@ -143,8 +144,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_search ape_config gtest_main)
   catkin_add_gtest(test_pose test/test_pose_model.cpp)
   target_link_libraries(test_pose ape_config gtest_main)
-  # ape_experiment as a program (signals, write errors, refused options), run as a subprocess.
-  catkin_add_gtest(test_experiment_tool test/test_experiment_tool.cpp)
+  # ape_experiment as a program (signals, write errors, refused options), run as a subprocess,
+  # and the tools' package files.
+  catkin_add_gtest(test_experiment_tool test/test_experiment_tool.cpp
+    src/tools/package_files.cpp)
   if(TARGET test_experiment_tool)
     target_link_libraries(test_experiment_tool nlohmann_json::nlohmann_json gtest_main)
     target_compile_definitions(test_experiment_tool PRIVATE

@@ -24,5 +24,3 @@ set_target_properties(ape_perception PROPERTIES POSITION_INDEPENDENT_CODE ON)
 list(APPEND APE_BENCH_SOURCES src/tools/bench_perception.cpp)
 list(APPEND APE_BENCH_LIBRARIES ape_perception)
 list(APPEND APE_INSTALL_TARGETS ape_perception)
-set_source_files_properties(src/tools/bench_perception.cpp PROPERTIES
-  COMPILE_DEFINITIONS APE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -36,5 +36,3 @@ set_target_properties(ape_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 list(APPEND APE_BENCH_SOURCES src/tools/bench_sim.cpp)
 list(APPEND APE_BENCH_LIBRARIES ape_sim)
 list(APPEND APE_INSTALL_TARGETS ape_sim)
-set_source_files_properties(src/tools/bench_sim.cpp PROPERTIES
-  COMPILE_DEFINITIONS APE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

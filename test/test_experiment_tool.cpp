@@ -1,6 +1,7 @@
 // ape_experiment as a program: a signal ends a run with every finished row intact and the
 // summary printed, a failed write is an error, and bad options are refused by name before
-// any episode runs. The binary is APE_EXPERIMENT_BIN (CMake: $<TARGET_FILE:ape_experiment>).
+// any episode runs. Where the tools find the package's files (src/tools/package_files.h). The
+// binary is APE_EXPERIMENT_BIN (CMake: $<TARGET_FILE:ape_experiment>).
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -11,6 +12,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "../src/tools/package_files.h"
 #include "temp_dir.h"
 
 extern char** environ;
@@ -40,11 +44,13 @@ std::vector<std::string> operator+(std::vector<std::string> a, const std::vector
 }
 
 // ape_experiment with `args`: stdout to the file `out` (or closed, when empty), stderr to a
-// pipe read line by line. The child starts with SIGINT and SIGTERM at their defaults and
-// unblocked, whatever the test runner does with them.
+// pipe read line by line, in the test's environment or in `env` (NAME=value each) alone. The child
+// starts with SIGINT and SIGTERM at their defaults and unblocked, whatever the test runner does
+// with them.
 class Child {
  public:
-  Child(const std::vector<std::string>& args, const std::string& out) {
+  Child(const std::vector<std::string>& args, const std::string& out,
+        std::vector<std::string> env = {}) {
     int p[2];
     if (pipe2(p, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
     posix_spawn_file_actions_t files;
@@ -70,7 +76,11 @@ class Child {
     std::vector<char*> argv;
     for (std::string& a : argv_strings) argv.push_back(&a[0]);
     argv.push_back(nullptr);
-    const int rc = posix_spawn(&pid_, APE_EXPERIMENT_BIN, &files, &attr, argv.data(), environ);
+    std::vector<char*> envp;
+    for (std::string& e : env) envp.push_back(&e[0]);
+    envp.push_back(nullptr);
+    const int rc = posix_spawn(&pid_, APE_EXPERIMENT_BIN, &files, &attr, argv.data(),
+                               env.empty() ? environ : envp.data());
     posix_spawn_file_actions_destroy(&files);
     posix_spawnattr_destroy(&attr);
     close(p[1]);
@@ -113,8 +123,9 @@ struct Result {
   std::string err;
 };
 
-Result run(const std::vector<std::string>& args, const std::string& out) {
-  Child c(args, out);
+Result run(const std::vector<std::string>& args, const std::string& out,
+           const std::vector<std::string>& env = {}) {
+  Child c(args, out, env);
   Result r;
   r.status = c.wait();
   r.err = c.restOfStderr();
@@ -298,6 +309,74 @@ TEST(ExperimentTool, BadOptionsAreRefusedByNameBeforeAnyEpisode) {
     EXPECT_NE(r.err.find(message), std::string::npos) << what << ": " << r.err;
     EXPECT_EQ(r.err.find("episode "), std::string::npos) << what << " ran: " << r.err;
   }
+}
+
+// Sets an environment variable (unsets it for nullptr) for the life of the guard.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    value ? setenv(name, value, 1) : unsetenv(name);
+  }
+  ~ScopedEnv() { old_.empty() ? unsetenv(name_.c_str()) : setenv(name_.c_str(), old_.c_str(), 1); }
+
+ private:
+  std::string name_, old_;
+};
+
+bool samePlace(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec);
+}
+
+TEST(PackageFiles, ApePackageDirIsUsedAsGiven) {
+  testing::TempDir dir;
+  ScopedEnv given("APE_PACKAGE_DIR", dir.root().c_str());
+  ScopedEnv ros("ROS_PACKAGE_PATH", kSource.c_str());
+  EXPECT_EQ(packageDirectory(), dir.root());
+  try {
+    packageFile("config/objects.yaml", "--objects");
+    FAIL() << "a file the directory does not hold was found";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--objects: not given, and the package's "
+                                         "config/objects.yaml cannot be found: " +
+                                         dir.root() + " has none"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PackageFiles, RosPackagePathEntriesThatAreOrHoldThePackage) {
+  ScopedEnv given("APE_PACKAGE_DIR", nullptr);
+  testing::TempDir other, parent;
+  // A package.xml of another package is skipped; the source tree is the package itself.
+  std::ofstream(other.file("package.xml")) << "<package><name>other_package</name></package>\n";
+  {
+    ScopedEnv ros("ROS_PACKAGE_PATH", (other.root() + ":" + kSource).c_str());
+    EXPECT_TRUE(samePlace(packageDirectory(), kSource)) << packageDirectory();
+    EXPECT_TRUE(samePlace(packageFile("urdf/panda.urdf"), kSource + "/urdf/panda.urdf"));
+  }
+  // A workspace's src/ (or an install's share/) holds the package as active_pose_estimation/.
+  const std::string link = parent.file("active_pose_estimation");
+  ASSERT_EQ(symlink(kSource.c_str(), link.c_str()), 0);
+  ScopedEnv ros("ROS_PACKAGE_PATH", parent.root().c_str());
+  EXPECT_EQ(packageDirectory(), link);
+}
+
+TEST(PackageFiles, AnUnsourcedDevelSpaceFindsItsSourceNextToTheProgram) {
+  // No ROS_PACKAGE_PATH, no APE_PACKAGE_DIR: the devel space's .catkin names the source space.
+  testing::TempDir dir;
+  const Result r = run(
+      {"--world", "grid", "--object", "L", "--episodes", "1", "--n-sim", "10", "--particles", "10"},
+      dir.file("out.json"), {"PATH=/usr/bin:/bin"});
+  EXPECT_EQ(exitCode(r.status), 0) << r.err;
+  const Result missing = run({"--world", "grid", "--episodes", "1"}, dir.file("out.json"),
+                             {"APE_PACKAGE_DIR=/nonexistent"});
+  EXPECT_EQ(exitCode(missing.status), 2);
+  EXPECT_NE(missing.err.find("--objects: not given, and the package's config/objects.yaml "
+                             "cannot be found: /nonexistent has none"),
+            std::string::npos)
+      << missing.err;
 }
 
 }  // namespace

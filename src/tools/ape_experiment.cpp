@@ -29,6 +29,7 @@
 #include <type_traits>
 
 #include "experiment.h"
+#include "package_files.h"
 
 namespace {
 
@@ -143,17 +144,18 @@ std::string cellsToString(const std::vector<ape::Cell2>& cells) {
 int main(int argc, char** argv) {
   CLI::App app{"Headless episodes of hierarchical active pose estimation (Hellwig et al.)"};
   ape::ExperimentConfig cfg;
-  std::string config_file, objects_file = APE_DEFAULT_OBJECTS, csv_file, shard = "0/1";
-  cfg.urdf_path = APE_DEFAULT_URDF;
+  std::string config_file, objects_file, csv_file, shard = "0/1";
   std::optional<uint64_t> seed;
   ape::ConfigOverrides over;
   app.add_option("--world", cfg.world,
                  "grid (truth with flipped cells) | bullet (simulator + perception)")
       ->capture_default_str();
-  app.add_option("--urdf", cfg.urdf_path, "bullet world: the Panda URDF")->capture_default_str();
+  app.add_option("--urdf", cfg.urdf_path,
+                 "bullet world: the Panda URDF (default: the package's urdf/panda.urdf)");
   app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
   app.add_option("--observation", over.observation, "grid | binary (default: the config's)");
-  app.add_option("--objects", objects_file, "object library YAML")->capture_default_str();
+  app.add_option("--objects", objects_file,
+                 "object library YAML (default: the package's config/objects.yaml)");
   app.add_option("--object", cfg.objects, "object name (repeatable; default: every object)");
   app.add_option("--placement", over.search_placement,
                  "flat | upright | any: the search's hypotheses and the random targets "
@@ -199,6 +201,10 @@ int main(int argc, char** argv) {
   try {
     checkStandardStreams();
     installSignalHandlers();
+    // The package's files where no option gives them (package_files.h says where they are).
+    if (objects_file.empty()) objects_file = ape::packageFile("config/objects.yaml", "--objects");
+    if (cfg.world == "bullet" && cfg.urdf_path.empty())
+      cfg.urdf_path = ape::packageFile("urdf/panda.urdf", "--urdf");
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);
     if (!config_file.empty()) cfg.config = ape::loadConfigurationFile(config_file);
     over.applyTo(&cfg.config, "--");

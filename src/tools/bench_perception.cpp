@@ -6,7 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "bench_paths.h"
+#include "package_files.h"
 
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/scene.h"
@@ -23,14 +23,14 @@ struct BenchFrame {
 };
 
 BenchFrame renderBenchFrame() {
-  const auto lib = ape::ObjectLibrary::loadFile(ape_bench::sourcePath("config/objects.yaml"));
+  const auto lib = ape::ObjectLibrary::loadFile(ape::packageFile("config/objects.yaml"));
   ape::Scene scene;
   scene.target = ape::PlacedObject{"T", 4, ape::Cell2{9, 9}};
   scene.distractors.push_back(ape::PlacedObject{"O", 0, ape::Cell2{11, 11}});
   ape::sim::SimOptions options;
   options.start_i = 10;
   options.start_j = 10;
-  ape::sim::Simulator sim(ape_bench::sourcePath("urdf/panda.urdf"), options);
+  ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
   sim.setWorld(ape::sim::worldFromScene(scene, lib));
   return {scene.grid, sim.render()};
 }

@@ -4,7 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "bench_paths.h"
+#include "package_files.h"
 
 #include "active_pose_estimation/sim/simulator.h"
 
@@ -28,7 +28,7 @@ void BM_SimRender64(benchmark::State& state) {
   ape::sim::SimOptions options;
   options.start_i = 10;
   options.start_j = 10;
-  ape::sim::Simulator sim(ape_bench::sourcePath("urdf/panda.urdf"), options);
+  ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
   sim.setWorld(benchWorld());
   const double rays = double(options.intrinsics.width) * options.intrinsics.height;
   for (auto _ : state) {
@@ -44,7 +44,7 @@ void BM_SimMove(benchmark::State& state) {
   ape::sim::SimOptions options;
   options.start_i = 8;
   options.start_j = 8;
-  ape::sim::Simulator sim(ape_bench::sourcePath("urdf/panda.urdf"), options);
+  ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
   sim.setWorld(benchWorld());
   // A closed square walk of single-cell moves, as the planner makes them.
   const int path[][2] = {{9, 8}, {10, 8}, {10, 9}, {10, 10}, {9, 10}, {8, 10}, {8, 9}, {8, 8}};
