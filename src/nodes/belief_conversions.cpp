@@ -130,10 +130,19 @@ ape::BeliefHandOff fromBeliefArray(const active_pose_estimation::BeliefArray& ms
 // ------------------------------------------------------------------ sensor messages
 
 ape::Intrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info) {
-  if (info.width == 0 || info.height == 0)
-    throw std::invalid_argument("CameraInfo: width and height must be > 0");
-  if (!(info.K[0] > 0.0) || !(info.K[4] > 0.0))
-    throw std::invalid_argument("CameraInfo: K[0] (fx) and K[4] (fy) must be > 0");
+  auto fail = [](const std::string& why) { throw std::invalid_argument("CameraInfo: " + why); };
+  if (info.width == 0 || info.height == 0) fail("width and height must be > 0");
+  if (info.width > kMaxImageSidePx || info.height > kMaxImageSidePx)
+    fail("width and height must be at most " + std::to_string(kMaxImageSidePx) + " px (" +
+         std::to_string(info.width) + " x " + std::to_string(info.height) + ")");
+  for (size_t i = 0; i < info.K.size(); ++i)
+    if (!std::isfinite(info.K[i])) fail("K[" + std::to_string(i) + "] is not finite");
+  if (!(info.K[0] > 0.0) || !(info.K[4] > 0.0)) fail("K[0] (fx) and K[4] (fy) must be > 0");
+  // A principal point outside the image is a broken calibration (or a swapped K).
+  if (!(info.K[2] >= -0.5 && info.K[2] <= info.width - 0.5))
+    fail("K[2] (cx = " + std::to_string(info.K[2]) + ") must lie within the image");
+  if (!(info.K[5] >= -0.5 && info.K[5] <= info.height - 0.5))
+    fail("K[5] (cy = " + std::to_string(info.K[5]) + ") must lie within the image");
   ape::Intrinsics K;
   K.width = static_cast<int>(info.width);
   K.height = static_cast<int>(info.height);
@@ -141,7 +150,14 @@ ape::Intrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info) {
   K.fy = info.K[4];
   K.cx = info.K[2] + 0.5;  // pixel centres (ROS) -> pixel corners (core/camera.h)
   K.cy = info.K[5] + 0.5;
+  K.validate();
   return K;
+}
+
+bool hasDistortion(const sensor_msgs::CameraInfo& info) {
+  for (double d : info.D)
+    if (d != 0.0) return true;
+  return false;
 }
 
 std::vector<uint8_t> packedRgb(const sensor_msgs::Image& image) {
@@ -152,6 +168,10 @@ std::vector<uint8_t> packedRgb(const sensor_msgs::Image& image) {
                                 "' is not supported (rgb8 or bgr8)");
   const size_t w = image.width, h = image.height;
   if (w == 0 || h == 0) throw std::invalid_argument("image is empty");
+  if (w > kMaxImageSidePx || h > kMaxImageSidePx)
+    throw std::invalid_argument("image of " + std::to_string(w) + " x " + std::to_string(h) +
+                                " px is larger than " + std::to_string(kMaxImageSidePx) + " px");
+
   if (image.step < 3 * w || image.data.size() < image.step * h)
     throw std::invalid_argument("image data (" + std::to_string(image.data.size()) +
                                 " bytes, step " + std::to_string(image.step) +

@@ -109,6 +109,11 @@ void EstimatorNode::onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info) {
   try {
     intrinsics_ = intrinsicsFromCameraInfo(*info);
     have_intrinsics_ = true;
+    if (hasDistortion(*info))
+      ROS_WARN_ONCE("%s: camera_info has non-zero distortion coefficients; the models assume a "
+                    "rectified image (remap camera/rgb/image_raw to image_rect_color)",
+                    who_.c_str());
+
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(5.0, "%s: camera_info rejected: %s", who_.c_str(), e.what());
   }

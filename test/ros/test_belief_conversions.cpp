@@ -143,6 +143,39 @@ TEST(BeliefConversions, CameraInfoRoundTripsTheIntrinsics) {
   EXPECT_THROW(ape_nodes::intrinsicsFromCameraInfo(bad), std::invalid_argument);
 }
 
+// Each broken field is refused with its name; nothing is clamped or replaced.
+TEST(BeliefConversions, CameraInfoRefusesNonFiniteAndOutOfRangeFields) {
+  ape::Intrinsics K;
+  const sensor_msgs::CameraInfo good = ape_nodes::toCameraInfo(K, {});
+  auto refused = [&](auto&& change, const std::string& field) {
+    sensor_msgs::CameraInfo info = good;
+    change(info);
+    try {
+      ape_nodes::intrinsicsFromCameraInfo(info);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      return true;
+    }
+    return false;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(refused([&](auto& i) { i.K[0] = inf; }, "K[0]"));
+  EXPECT_TRUE(refused([&](auto& i) { i.K[4] = -1.0; }, "K[4]"));
+  EXPECT_TRUE(refused([&](auto& i) { i.K[2] = nan; }, "K[2]"));
+  EXPECT_TRUE(refused([&](auto& i) { i.K[8] = inf; }, "K[8]"));
+  EXPECT_TRUE(refused([&](auto& i) { i.K[2] = 64.0; }, "cx"));
+  EXPECT_TRUE(refused([&](auto& i) { i.K[5] = -3.0; }, "cy"));
+  EXPECT_TRUE(refused([&](auto& i) { i.width = 0x80000000u; }, "width"));
+  EXPECT_TRUE(refused([&](auto& i) { i.height = ape_nodes::kMaxImageSidePx + 1; }, "height"));
+  EXPECT_FALSE(refused([](auto&) {}, ""));
+  EXPECT_FALSE(ape_nodes::hasDistortion(good));
+  sensor_msgs::CameraInfo distorted = good;
+  distorted.D = {0.1, 0.0, 0.0, 0.0, 0.0};
+  EXPECT_TRUE(ape_nodes::hasDistortion(distorted));
+}
+
+
 TEST(BeliefConversions, ImagesRgbBgrAndWrongEncodings) {
   sensor_msgs::Image img;
   img.width = 2;

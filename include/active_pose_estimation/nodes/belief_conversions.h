@@ -46,10 +46,19 @@ ape::BeliefHandOff fromBeliefArray(const active_pose_estimation::BeliefArray& ms
 
 // ------------------------------------------------------------------ sensor messages
 
+/// The largest image side accepted from a CameraInfo or an image (a guard against sizes that
+/// overflow int or allocate gigabytes, not a limit of the models).
+constexpr uint32_t kMaxImageSidePx = 16384;
+
 /// The intrinsics (pixel-corner convention of core/camera.h) of a ROS CameraInfo (pixel
-/// centres): cx, cy get +0.5, undoing toCameraInfo. Throws std::invalid_argument for a zero
-/// size or non-positive focal lengths.
+/// centres): cx, cy get +0.5, undoing toCameraInfo. Throws std::invalid_argument naming the
+/// field for a zero or too large size (kMaxImageSidePx), a K with NaN or infinities,
+/// non-positive focal lengths, or a principal point outside the image.
 ape::Intrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info);
+
+/// Whether the CameraInfo names any non-zero distortion coefficient: the models assume a
+/// rectified image (README "Using it on a robot").
+bool hasDistortion(const sensor_msgs::CameraInfo& info);
 
 /// The image as tightly packed rgb8 bytes (width * height * 3), from rgb8 or bgr8 with any
 /// row step. Throws std::invalid_argument naming the encoding or the size problem.
