@@ -48,6 +48,15 @@ if(TARGET search_node AND TARGET pose_estimation_node)
     add_rostest(test/ros/pipeline_distractors.test DEPENDENCIES test_pipeline)
     add_rostest(test/ros/pipeline_occluded.test DEPENDENCIES test_pipeline)
     add_rostest(test/ros/pipeline_goals.test DEPENDENCIES test_pipeline)
+    # The integration contract: the estimators against a stand-in robot that offers only the
+    # contract (README "Using it on a robot", test/ros/contract.test).
+    add_rostest_gtest(test_contract test/ros/contract.test test/ros/test_contract.cpp)
+    if(TARGET test_contract)
+      target_include_directories(test_contract SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+      target_link_libraries(test_contract ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+      add_dependencies(test_contract ${PROJECT_NAME}_generate_messages_cpp search_node
+        pose_estimation_node find_object_node)
+    endif()
     # Passive mode from a bag the test records (test/ros/test_passive_bag.py).
     add_rostest(test/ros/passive_bag.test DEPENDENCIES sim_node search_node pose_estimation_node
       find_object_node find_object_client)
