@@ -42,8 +42,12 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ape_core ape_search ape_pose ape_sim ape_nodes
-  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs message_runtime
+  LIBRARIES ape_core ape_search ape_pose ape_config ape_perception ape_sim ape_nodes
+    ape_estimator_nodes
+  # Every package whose headers the installed headers include, and the message runtime.
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs diagnostic_msgs
+    actionlib_msgs actionlib message_runtime tf2 tf2_ros tf2_eigen image_transport cv_bridge
+    pcl_ros pcl_conversions urdf kdl_parser
   DEPENDS EIGEN3 YAML_CPP)
 
 # catkin's include path is needed for the generated message headers of the nodes layer; the

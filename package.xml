@@ -1,5 +1,6 @@
 <?xml version="1.0"?>
-<package format="2">
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
   <name>active_pose_estimation</name>
   <version>0.1.0</version>
   <description>
@@ -14,6 +15,9 @@
 
   <build_depend>message_generation</build_depend>
   <build_depend>benchmark</build_depend>
+  <build_depend>libcli11-dev</build_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
 
   <depend>roscpp</depend>
@@ -22,6 +26,9 @@
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>actionlib</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
@@ -40,9 +47,14 @@
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- scripts/ros_demo.sh reads a scene's target -->
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- test/ros/test_passive_bag.py records and plays a bag -->
+  <test_depend>rosbag</test_depend>
+  <test_depend>rospy</test_depend>
 
   <export/>
 </package>

@@ -17,7 +17,8 @@ add_library(ape_nodes
   src/nodes/sim_node_class.cpp)
 target_include_directories(ape_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+  $<BUILD_INTERFACE:${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}>)
+
 target_include_directories(ape_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${roslib_INCLUDE_DIRS})
 target_link_libraries(ape_nodes PUBLIC ape_sim ape_pose ape_perception ${catkin_LIBRARIES} ${roslib_LIBRARIES}
   yaml-cpp)

@@ -11,12 +11,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(APE_BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(orocos_kdl REQUIRED)
-if(NOT urdf_FOUND)
-  find_package(urdf REQUIRED)
-endif()
-if(NOT kdl_parser_FOUND)
-  find_package(kdl_parser REQUIRED)
-endif()
+# urdf and kdl_parser come with catkin's components (APE_ROS_DEPS in CMakeLists.txt).
+
 
 add_library(ape_sim
   src/sim/panda.cpp
@@ -26,8 +22,9 @@ add_library(ape_sim
   src/sim/scene_world.cpp)
 target_include_directories(ape_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_include_directories(ape_sim SYSTEM PRIVATE
-  ${urdf_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+# urdf's and kdl_parser's headers are on the global catkin include path.
+target_include_directories(ape_sim SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+
 target_link_libraries(ape_sim
   PUBLIC ape_core
   PRIVATE PkgConfig::APE_BULLET64 ${kdl_parser_LIBRARIES} ${urdf_LIBRARIES} ${orocos_kdl_LIBRARIES})
