@@ -11,7 +11,7 @@ summary next to it (<setting>.json, one object per shard). The sweep's own recor
   scripts/sweep.py --jobs 4 --only letters --out /tmp/sweep
 
 Copy the binaries first so that a rebuild does not change them under a long run:
-  mkdir -p /tmp/sweepbin && cp -r .ws/devel/lib /tmp/sweepbin/
+  mkdir -p /tmp/sweepbin && cp -r "$(scripts/ws)/devel/lib" /tmp/sweepbin/
   scripts/sweep.py --bin /tmp/sweepbin/lib/active_pose_estimation/ape_experiment
 
 stdlib only; reads YAML with python3-yaml if present, else a JSON file (--config x.json).
@@ -26,6 +26,13 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def default_bin():
+    """ape_experiment of the clone's build workspace (scripts/ws names it)."""
+    ws = os.environ.get("APE_WS") or subprocess.run(
+        ["bash", os.path.join(ROOT, "scripts/ws")], capture_output=True, text=True).stdout.strip()
+    return os.path.join(ws, "devel/lib/active_pose_estimation/ape_experiment")
 LIST_KEYS = ("observation", "distractors", "n_sim", "particles")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
          "particles", "episodes", "seed", "shards", "search_config"}
@@ -146,7 +153,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel processes")
     ap.add_argument("--out", help="output dir (default doc/results/csv for bullet, "
                     "doc/results/csv_grid for grid, /tmp/ape_sweep_quick for --quick)")
-    ap.add_argument("--bin", default=os.path.join(ROOT, ".ws/devel/lib/active_pose_estimation/ape_experiment"))
+    ap.add_argument("--bin", help="ape_experiment (default: the build workspace's)")
     ap.add_argument("--search-config", default=os.path.join(ROOT, "config/ape.yaml"),
                     help="the configuration (search, pose, perception) of every group that "
                          "names none")
@@ -154,6 +161,7 @@ def main():
     ap.add_argument("--urdf", default=os.path.join(ROOT, "urdf/panda.urdf"))
     ap.add_argument("--dry-run", action="store_true", help="print the commands only")
     a = ap.parse_args()
+    a.bin = a.bin or default_bin()
 
     settings = expand(load_config(a.config), a.only)
     if a.quick:

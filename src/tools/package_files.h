@@ -10,7 +10,7 @@
 //      rospack, no deeper search;
 //   3. next to the running program, <prefix>/lib/active_pose_estimation/<tool>: catkin's
 //      install layout <prefix>/share/active_pose_estimation, or in a devel space the source
-//      spaces its <prefix>/.catkin lists (so that .ws/devel/lib/... runs unsourced).
+//      spaces its <prefix>/.catkin lists (so that <workspace>/devel/lib/... runs unsourced).
 // A directory is the package when its package.xml names active_pose_estimation. A tool's
 // explicit option (--objects, --urdf) comes before all of this. ros::package::getPath would
 // do much the same through rospack, but the tools are ROS-free (doc/design.md section 4).
