@@ -365,8 +365,8 @@ std::vector<visualization_msgs::Marker> densityMarkers(const std::vector<double>
     m.colors.push_back(rampColour(r, 0.5f, 0.5f));
   }
   return {m, legendMarker(grid, header, "belief_per_cell_scale", id + 100, 0,
-                          "belief per cell: tallest, magenta = " + percent(top) +
-                              " of the particles; blue = 1 % of that")};
+                          "cells: magenta = " + percent(top) +
+                              " of the particles, blue = 1 % of that")};
 }
 
 std::vector<visualization_msgs::Marker> voxelDensityMarkers(const std::vector<double>& voxel_weight,
@@ -384,9 +384,9 @@ std::vector<visualization_msgs::Marker> voxelDensityMarkers(const std::vector<do
     m.points.push_back(point(p.x(), p.y(), p.z()));
     m.colors.push_back(rampColour(r, 0.15f, 0.75f));
   }
-  return {m, legendMarker(grid, header, "belief_per_voxel_scale", id + 100, 0,
-                          "belief per voxel: opaque magenta = " + percent(top) +
-                              " of the particles; faint blue = 1 % of that")};
+  return {m, legendMarker(grid, header, "belief_per_voxel_scale", id + 100, 1,
+                          "voxels: magenta = " + percent(top) +
+                              " of the particles, faint blue = 1 % of that")};
 }
 
 visualization_msgs::Marker legendMarker(const ape::GridSpec& grid, const std_msgs::Header& header,
@@ -396,10 +396,10 @@ visualization_msgs::Marker legendMarker(const ape::GridSpec& grid, const std_msg
   const double c = grid.cell_size_m;
   // Beside the grid's far edge (+y), one line per row, left-aligned in effect by its centre.
   m.pose.position.x = 0.5 * grid.width * c;
-  m.pose.position.y = (grid.height + 1.0 + 1.2 * line) * c;
+  m.pose.position.y = (grid.height + 1.5 + 1.5 * line) * c;
   m.pose.position.z = 0.01;
   m.pose.orientation.w = 1.0;
-  m.scale.z = 0.6 * c;  // text height
+  m.scale.z = 0.9 * c;  // text height
   m.color = colour(1.0f, 1.0f, 1.0f, 1.0f);
   m.text = text;
   return m;

@@ -223,7 +223,7 @@ bool PoseEstimationNode::publishEstimate(active_pose_estimation::EstimatePoseRes
                 "estimate (orange wire): %s at (%d, %d), orientation %d, confidence %.2f",
                 estimate.object.c_str(), estimate.anchor.x, estimate.anchor.y,
                 estimate.orientation, result->confidence);
-  markers.markers.push_back(legendMarker(g, header, "estimate_legend", 5, 1, legend));
+  markers.markers.push_back(legendMarker(g, header, "estimate_legend", 5, 2, legend));
   markers_pub_.publish(markers);
   cells_pub_.publish(toEstimateCells(estimate, voxels, refined.pose, header));
   covariance_pub_.publish(result->pose_with_covariance);
