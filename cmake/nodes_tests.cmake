@@ -48,6 +48,7 @@ if(TARGET search_node AND TARGET pose_estimation_node)
     add_rostest(test/ros/pipeline_distractors.test DEPENDENCIES test_pipeline)
     add_rostest(test/ros/pipeline_occluded.test DEPENDENCIES test_pipeline)
     add_rostest(test/ros/pipeline_goals.test DEPENDENCIES test_pipeline)
+    add_rostest(test/ros/pipeline_sim_restart.test DEPENDENCIES test_pipeline)
     # The integration contract: the estimators against a stand-in robot that offers only the
     # contract (README "Using it on a robot", test/ros/contract.test).
     add_rostest_gtest(test_contract test/ros/contract.test test/ros/test_contract.cpp)

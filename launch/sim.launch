@@ -15,10 +15,12 @@
   <arg name="image_width_px" default="64" doc="camera image width"/>
   <arg name="image_height_px" default="64" doc="camera image height"/>
   <arg name="fov_x_deg" default="0.0" doc="horizontal field of view; 0: 5 cells wide at 0.20 m"/>
+  <arg name="respawn" default="false" doc="restart sim_node when it dies (the camera is back at the start cell)"/>
 
   <param name="robot_description" textfile="$(find active_pose_estimation)/urdf/panda.urdf"/>
 
-  <node pkg="active_pose_estimation" type="sim_node" name="sim_node" output="screen">
+  <node pkg="active_pose_estimation" type="sim_node" name="sim_node" output="screen"
+        respawn="$(arg respawn)" respawn_delay="1.0">
     <param name="scene" value="$(arg scene)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="objects" value="$(find active_pose_estimation)/config/objects.yaml"/>

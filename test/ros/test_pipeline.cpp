@@ -12,8 +12,13 @@
 //   ~min_successes (int, goals) results whose cells must equal the truth
 //   ~cancel (bool, false)       then: a goal cancelled mid-search must end PREEMPTED within
 //                               ~cancel_limit_s, and one more goal must succeed
+//   ~kill_sim_at_step (int, 0)  > 0: during the first goal, SIGKILL sim_node (the launch respawns
+//                               it, the camera back at its start cell) once the search has
+//                               made this many steps; the goal must still succeed
 //   ~timeout_s (double, 100)    per goal
 //   ~translation_tolerance_m (0.005), ~rotation_tolerance_rad (0.05)
+#include <atomic>
+#include <cstdlib>
 #include <mutex>
 #include <string>
 
@@ -96,13 +101,29 @@ void resetScene(Fixture& f, uint64_t seed) {
   ASSERT_TRUE(f.truth.waitBeyond(seen, 5.0)) << "no ground truth after sim/reset";
 }
 
-/// Sends a goal and checks its result; true when the cells equal the truth.
-bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeout_s) {
+/// Sends a goal and checks its result; true when the cells equal the truth. With
+/// kill_at_step > 0, sim_node is killed once the search has made that many steps.
+bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeout_s,
+             int kill_at_step = 0) {
   active_pose_estimation::FindObjectGoal goal;
   goal.object = object;
   goal.seed = seed;
   const ros::WallTime start = ros::WallTime::now();
-  f.client.sendGoal(goal);
+  std::atomic<int> search_step{0};
+  f.client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                    [&](const active_pose_estimation::FindObjectFeedbackConstPtr& fb) {
+                      if (fb->progress.phase == "search") search_step = fb->progress.step;
+                    });
+  if (kill_at_step > 0) {
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && search_step < kill_at_step && ros::WallTime::now() < until &&
+           !f.client.getState().isDone())
+      ros::WallDuration(0.005).sleep();
+    EXPECT_GE(search_step.load(), kill_at_step) << "the search ended before the kill";
+    std::printf("killing sim_node at search step %d\n", search_step.load());
+    // SIGKILL: no clean shutdown, as in a crash; roslaunch respawns it.
+    EXPECT_EQ(std::system("pkill -KILL -x sim_node"), 0);
+  }
   EXPECT_TRUE(f.client.waitForResult(ros::Duration(timeout_s))) << "no result in time";
   const auto state = f.client.getState();
   const auto r = f.client.getResult();
@@ -149,7 +170,9 @@ TEST(Pipeline, GoalsThroughTheActionMatchTheGroundTruth) {
       resetScene(f, static_cast<uint64_t>(reset_seed + k));
       if (HasFatalFailure()) return;
     }
-    if (runGoal(f, object, static_cast<uint64_t>(1000 + k), timeout_s)) ++equal;
+    if (runGoal(f, object, static_cast<uint64_t>(1000 + k), timeout_s,
+                k == 0 ? param("kill_sim_at_step", 0) : 0))
+      ++equal;
   }
   std::printf("%d of %d results equal the ground truth\n", equal, goals);
   testing::Test::RecordProperty("results_equal_to_truth", equal);
