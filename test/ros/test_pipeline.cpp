@@ -18,13 +18,17 @@
 //   ~timeout_s (double, 100)    per goal
 //   ~translation_tolerance_m (0.005), ~rotation_tolerance_rad (0.05)
 #include <atomic>
-#include <cstdlib>
+#include <csignal>
 #include <mutex>
 #include <string>
 
+#include <signal.h>
+
 #include <actionlib/client/simple_action_client.h>
 #include <gtest/gtest.h>
+#include <ros/network.h>
 #include <ros/ros.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include "active_pose_estimation/FindObjectAction.h"
 #include "active_pose_estimation/GroundTruth.h"
@@ -101,6 +105,24 @@ void resetScene(Fixture& f, uint64_t seed) {
   ASSERT_TRUE(f.truth.waitBeyond(seen, 5.0)) << "no ground truth after sim/reset";
 }
 
+/// The process id of a node of this graph (its slave API's getPid); -1 if not found.
+int nodePid(const std::string& node) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = node;
+  if (!ros::master::execute("lookupNode", args, result, payload, true)) return -1;
+  std::string host;
+  uint32_t port = 0;
+  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return -1;
+  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+  XmlRpc::XmlRpcValue pid_args, pid_result;
+  pid_args[0] = ros::this_node::getName();
+  if (!client.execute("getPid", pid_args, pid_result) || pid_result.getType() != XmlRpc::XmlRpcValue::TypeArray ||
+      pid_result.size() < 3)
+    return -1;
+  return static_cast<int>(pid_result[2]);
+}
+
 /// Sends a goal and checks its result; true when the cells equal the truth. With
 /// kill_at_step > 0, sim_node is killed once the search has made that many steps.
 bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeout_s,
@@ -121,8 +143,12 @@ bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeou
       ros::WallDuration(0.005).sleep();
     EXPECT_GE(search_step.load(), kill_at_step) << "the search ended before the kill";
     std::printf("killing sim_node at search step %d\n", search_step.load());
-    // SIGKILL: no clean shutdown, as in a crash; roslaunch respawns it.
-    EXPECT_EQ(std::system("pkill -KILL -x sim_node"), 0);
+    // SIGKILL: no clean shutdown, as in a crash; roslaunch respawns it. The pid is this
+    // graph's sim_node's own (asked through its XML-RPC API), not any process of that name.
+    const int pid = nodePid("/sim_node");
+    EXPECT_GT(pid, 0) << "no pid of /sim_node";
+    if (pid <= 0) return false;
+    EXPECT_EQ(::kill(pid, SIGKILL), 0);
   }
   EXPECT_TRUE(f.client.waitForResult(ros::Duration(timeout_s))) << "no result in time";
   const auto state = f.client.getState();
