@@ -97,7 +97,11 @@ def wait_for_recorder(master, topics, timeout_s):
 
 
 def client(timeout_s):
-    return ["rosrun", PKG, "find_object_client", "--object", OBJECT, "--seed", SEED,
+    # The built binary itself (catkin_find: devel or install space), not rosrun, whose search
+    # of the package folder can find several copies.
+    exe = subprocess.run(["catkin_find", "--first-only", PKG, "find_object_client"],
+                         capture_output=True, text=True, check=True).stdout.strip()
+    return [exe, "--object", OBJECT, "--seed", SEED,
             "--timeout-s", str(timeout_s), "--truth-wait-s", "5"]
 
 
