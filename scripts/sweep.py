@@ -14,7 +14,21 @@ Copy the binaries first so that a rebuild does not change them under a long run:
   mkdir -p /tmp/sweepbin && cp -r "$(scripts/ws)/devel/lib" /tmp/sweepbin/
   scripts/sweep.py --bin /tmp/sweepbin/lib/active_pose_estimation/ape_experiment
 
-stdlib only; reads YAML with python3-yaml if present, else a JSON file (--config x.json).
+On several machines: --scheduler ADDRESS hands every shard to a Dask distributed scheduler
+(python3-distributed; imported only then). A worker runs the shard's ape_experiment and sends
+its CSV rows and JSON summary back; this process writes every file, so the workers share no
+file system -- but the binary (--bin), its libraries next to it, the configs (--config,
+--search-config, --objects, --urdf, a group's search_config) must exist at the same paths on
+every worker. --scheduler local:N starts a LocalCluster of N one-thread worker processes on
+this machine (for tests). The results are the same as with the local runner, row for row,
+apart from the timing columns (mean_planning_ms, p95_planning_ms, pose_mean_planning_ms,
+wall_s): every shard is a deterministic function of its seed and options.
+  dask-scheduler --port 8786 &                    # on one host
+  dask-worker tcp://HOST:8786 --nworkers 2 --nthreads 1   # on every host
+  scripts/sweep.py --scheduler tcp://HOST:8786 --bin /shared/path/ape_experiment
+
+stdlib only (without --scheduler); reads YAML with python3-yaml if present, else a JSON file
+(--config x.json).
 """
 import argparse
 import concurrent.futures as cf
@@ -22,7 +36,9 @@ import itertools
 import json
 import os
 import subprocess
+import socket
 import sys
+import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -34,6 +50,11 @@ def default_bin():
         ["bash", os.path.join(ROOT, "scripts/ws")], capture_output=True, text=True).stdout.strip()
     return os.path.join(ws, "devel/lib/active_pose_estimation/ape_experiment")
 LIST_KEYS = ("observation", "distractors", "n_sim", "particles")
+# The measured times in ape_experiment's CSV rows and JSON summaries: they differ from run to
+# run (machine load, which host); every other column is a function of the seed and options
+# (no config sets planner.time_budget_ms, so N_sim, not the clock, ends a planning step).
+TIMING_COLUMNS = ("mean_planning_ms", "p95_planning_ms", "pose_mean_planning_ms", "wall_s")
+TIMING_SUMMARY_KEYS = ("mean_planning_ms", "p95_planning_ms", "mean_pose_planning_ms", "wall_s")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
          "particles", "episodes", "seed", "shards", "search_config"}
 
@@ -91,7 +112,8 @@ def quick(settings):
     return out
 
 
-def command(a, s, shard, nshards, csv):
+def command(a, s, shard, nshards, csv=None):
+    """ape_experiment's command line for one shard (with --csv csv unless csv is None)."""
     search_config = a.search_config
     if s.get("search_config"):  # a group's own planner settings, relative to the repository
         search_config = os.path.join(ROOT, s["search_config"])
@@ -100,21 +122,37 @@ def command(a, s, shard, nshards, csv):
            "--observation", s["observation"], "--placement", str(s["placement"]),
            "--distractors", str(s["distractors"]), "--n-sim", str(s["n_sim"]),
            "--particles", str(s["particles"]), "--episodes", str(s["episodes"]),
-           "--seed", str(s["seed"]), "--shard", "%d/%d" % (shard, nshards), "--csv", csv]
+           "--seed", str(s["seed"]), "--shard", "%d/%d" % (shard, nshards)]
     for o in s["objects"]:
         cmd += ["--object", str(o)]
+    if csv is not None:
+        cmd += ["--csv", csv]
     return cmd
 
 
-def run_unit(a, s, shard, nshards, csv):
+def run_shard(cmd, csv_name):
+    """Runs one shard, cmd + ["--csv", <a temporary file>], where it is called (this process
+    or a Dask worker), and returns its outputs as data: the CSV's text, the JSON summary (the
+    last line of stdout), the exit code. Needs only the standard library, so that a Dask
+    worker can run it; the binary and configs named in cmd must exist on that host."""
     t0 = time.time()
-    cmd = command(a, s, shard, nshards, csv)
+    host = socket.gethostname()
+    if not os.path.exists(cmd[0]):
+        return {"rc": 127, "summary": None, "csv_text": "", "wall_s": 0.0, "host": host,
+                "stderr": "sweep.py: no ape_experiment at %s on host %s" % (cmd[0], host)}
     env = dict(os.environ)
     # The libraries next to the binary (<lib>/active_pose_estimation/ape_experiment), so a
     # copied binary uses its copied libraries and not those of a rebuilt workspace.
-    lib = os.path.dirname(os.path.dirname(os.path.abspath(a.bin)))
+    lib = os.path.dirname(os.path.dirname(os.path.abspath(cmd[0])))
     env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, env=env)
+    with tempfile.TemporaryDirectory(prefix="ape_shard_") as tmp:
+        csv = os.path.join(tmp, csv_name)
+        p = subprocess.run(cmd + ["--csv", csv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, env=env)
+        csv_text = ""
+        if os.path.exists(csv):
+            with open(csv) as f:
+                csv_text = f.read()
     summary = None
     lines = [l for l in p.stdout.splitlines() if l.strip()]
     if lines:
@@ -122,15 +160,49 @@ def run_unit(a, s, shard, nshards, csv):
             summary = json.loads(lines[-1])
         except ValueError:
             pass
-    return {"rc": p.returncode, "summary": summary, "wall_s": time.time() - t0,
-            "stderr": p.stderr[-2000:] if p.returncode else "", "cmd": cmd}
+    return {"rc": p.returncode, "summary": summary, "csv_text": csv_text, "host": host,
+            "wall_s": time.time() - t0, "stderr": p.stderr[-2000:] if p.returncode else ""}
 
 
-def merge_csv(parts, dest):
+def run_local(units, jobs):
+    """Yields (unit, result) as the shards end, jobs processes at a time on this machine."""
+    with cf.ThreadPoolExecutor(max_workers=jobs) as pool:
+        futs = {pool.submit(run_shard, u["cmd"], os.path.basename(u["csv"])): u for u in units}
+        for fut in cf.as_completed(futs):
+            yield futs[fut], fut.result()
+
+
+def run_dask(units, address):
+    """Yields (unit, result) as the shards end on the workers of a Dask scheduler at address
+    (or of a LocalCluster of N workers for "local:N"). The results come back as data."""
+    from dask.distributed import Client, LocalCluster, as_completed
+    cluster = None
+    if address.startswith("local:"):
+        n = int(address.split(":", 1)[1])
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        address = cluster.scheduler_address
+    client = Client(address)
+    try:
+        # Longest first: units are sorted by cost; a higher priority runs earlier.
+        futs = {}
+        for rank, u in enumerate(units):
+            f = client.submit(run_shard, u["cmd"], os.path.basename(u["csv"]), pure=False,
+                              priority=len(units) - rank, key="ape-%s-%d" % (u["key"], u["shard"]))
+            futs[f] = u
+        for fut in as_completed(list(futs)):
+            yield futs[fut], fut.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def merge_csv(texts, dest):
+    """The shards' CSV texts, in shard order, as one CSV: the first header, every row."""
     header, rows = None, []
-    for part in parts:
-        with open(part) as f:
-            lines = f.read().splitlines()
+    for text in texts:
+        lines = text.splitlines()
         if not lines:
             continue
         if header is None:
@@ -140,8 +212,6 @@ def merge_csv(parts, dest):
         f.write((header or "") + "\n")
         for r in rows:
             f.write(r + "\n")
-    for part in parts:
-        os.remove(part)
 
 
 def main():
@@ -159,6 +229,10 @@ def main():
                          "names none")
     ap.add_argument("--objects", default=os.path.join(ROOT, "config/objects.yaml"))
     ap.add_argument("--urdf", default=os.path.join(ROOT, "urdf/panda.urdf"))
+    ap.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run the shards on the workers of this Dask scheduler (tcp://host:8786), "
+                         "or local:N for a LocalCluster of N workers; default: local processes "
+                         "(--jobs)")
     ap.add_argument("--dry-run", action="store_true", help="print the commands only")
     a = ap.parse_args()
     a.bin = a.bin or default_bin()
@@ -178,57 +252,64 @@ def main():
         os.makedirs(d, exist_ok=True)
         n = max(1, int(s.get("shards", 1)))
         for i in range(n):
-            units.append((s, i, n, os.path.join(d, "%s.part%d.csv" % (s["name"], i))))
+            csv = os.path.join(d, "%s.part%d.csv" % (s["name"], i))
+            units.append({"setting": s, "shard": i, "nshards": n, "csv": csv,
+                          "key": s["group"] + "/" + s["name"],
+                          "cmd": command(a, s, i, n)})  # run_shard adds --csv
     if a.dry_run:
-        for s, i, n, csv in units:
-            print(" ".join(command(a, s, i, n, csv)))
+        for u in units:
+            print(" ".join(command(a, u["setting"], u["shard"], u["nshards"], u["csv"])))
         return
     # Longest first (pose and large N_sim * K), so that the pool ends together.
     def cost(u):
-        s = u[0]
+        s = u["setting"]
         nobj = len(s["objects"]) or 7
-        return (5 if "pose" in s["phase"] else 1) * nobj * s["episodes"] * (1 + s["n_sim"] * s["particles"] / 4e4) / u[2]
+        return (5 if "pose" in s["phase"] else 1) * nobj * s["episodes"] * (1 + s["n_sim"] * s["particles"] / 4e4) / u["nshards"]
     units.sort(key=cost, reverse=True)
 
-    print("sweep: %d settings, %d runs, world %s, %d jobs, out %s" %
-          (len(settings), len(units), a.world, a.jobs, a.out), flush=True)
+    where = ("scheduler %s" % a.scheduler) if a.scheduler else ("%d jobs" % a.jobs)
+    print("sweep: %d settings, %d runs, world %s, %s, out %s" %
+          (len(settings), len(units), a.world, where, a.out), flush=True)
     t0 = time.time()
     results, failed = {}, 0
-    with cf.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        futs = {pool.submit(run_unit, a, s, i, n, csv): (s, i, n, csv) for s, i, n, csv in units}
-        for done, fut in enumerate(cf.as_completed(futs), 1):
-            s, i, n, csv = futs[fut]
-            r = fut.result()
-            results.setdefault(s["name"] + "|" + s["group"], []).append((i, csv, r))
-            sm = r["summary"] or {}
-            status = "ok" if r["rc"] == 0 else "FAILED rc=%d" % r["rc"]
-            if r["rc"]:
-                failed += 1
-            print("[%3d/%d %6.1fs] %-10s %-40s shard %d/%d %5.1fs  %s  success %s  steps %s" % (
-                done, len(units), time.time() - t0, s["group"], s["name"], i, n, r["wall_s"], status,
-                sm.get("success_rate"), sm.get("mean_steps")), flush=True)
-            if r["rc"]:
-                print(r["stderr"], file=sys.stderr)
+    runner = run_dask(units, a.scheduler) if a.scheduler else run_local(units, a.jobs)
+    for done, (u, r) in enumerate(runner, 1):
+        s, i, n = u["setting"], u["shard"], u["nshards"]
+        results.setdefault(u["key"], []).append((i, r))
+        sm = r["summary"] or {}
+        status = "ok" if r["rc"] == 0 else "FAILED rc=%d" % r["rc"]
+        if r["rc"]:
+            failed += 1
+        print("[%3d/%d %6.1fs] %-10s %-40s shard %d/%d %5.1fs  %s  success %s  steps %s%s" % (
+            done, len(units), time.time() - t0, s["group"], s["name"], i, n, r["wall_s"], status,
+            sm.get("success_rate"), sm.get("mean_steps"),
+            ("  on " + r["host"]) if a.scheduler else ""), flush=True)
+        if r["rc"]:
+            print(r["stderr"], file=sys.stderr)
     wall = time.time() - t0
 
-    record = {"world": a.world, "jobs": a.jobs, "wall_s": wall, "quick": a.quick,
+    record = {"world": a.world, "jobs": a.jobs, "scheduler": a.scheduler, "wall_s": wall,
+              "quick": a.quick,
               "config": os.path.relpath(a.config, ROOT) if a.config.startswith(ROOT) else a.config,
               "bin": a.bin, "started": time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(t0)),
               "settings": []}
     for s in settings:
-        key = s["name"] + "|" + s["group"]
+        key = s["group"] + "/" + s["name"]
         parts = sorted(results.get(key, []), key=lambda x: x[0])
         d = os.path.join(a.out, s["group"])
-        merge_csv([c for _, c, r in parts if os.path.exists(c)], os.path.join(d, s["name"] + ".csv"))
+        merge_csv([r["csv_text"] for _, r in parts], os.path.join(d, s["name"] + ".csv"))
         with open(os.path.join(d, s["name"] + ".json"), "w") as f:
-            json.dump([r["summary"] for _, _, r in parts], f)
-        record["settings"].append(dict(s, csv=os.path.join(s["group"], s["name"] + ".csv"),
-                                       wall_s=sum(r["wall_s"] for _, _, r in parts),
-                                       ok=all(r["rc"] == 0 for _, _, r in parts)))
+            json.dump([r["summary"] for _, r in parts], f)
+        rec = dict(s, csv=os.path.join(s["group"], s["name"] + ".csv"),
+                   wall_s=sum(r["wall_s"] for _, r in parts),
+                   ok=all(r["rc"] == 0 for _, r in parts))
+        if a.scheduler:
+            rec["hosts"] = sorted({r["host"] for _, r in parts})
+        record["settings"].append(rec)
     with open(os.path.join(a.out, "sweep.json"), "w") as f:
         json.dump(record, f, indent=1)
-    print("sweep: done, %d settings, %d failed runs, total wall time %.1f s (%.1f min), %d jobs" %
-          (len(settings), failed, wall, wall / 60, a.jobs))
+    print("sweep: done, %d settings, %d failed runs, total wall time %.1f s (%.1f min), %s" %
+          (len(settings), failed, wall, wall / 60, where))
     sys.exit(1 if failed else 0)
 
 
