@@ -36,6 +36,8 @@ APE_DEBIAN_PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libopencv-dev libpcl-dev
   libbullet-dev liborocos-kdl-dev libbenchmark-dev libgtest-dev libgmock-dev googletest
   python3-matplotlib python3-yaml
+  # scripts/sweep.py --scheduler (Dask distributed) and its test
+  python3-distributed
 )
 
 ape_log() { printf '\033[1m[ape]\033[0m %s\n' "$*" >&2; }
