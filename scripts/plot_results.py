@@ -12,7 +12,12 @@ Figures (each only if its group's CSVs are there):
   fig4_planning_time.png        planning time per step against N_sim
   fig5_pose_error.png           refined pose error (mm, deg) per letter
   fig6_L_paper_planner.png      fig1 with the paper's planner (config/ape_paper.yaml)
-and tables.md (markdown tables of the same figures). matplotlib (Agg), stdlib otherwise.
+and tables.md (markdown tables of the same figures, and paired comparisons of settings that
+share scenes). Every success rate has its Wilson 95 % interval, every mean a seeded percentile
+bootstrap 95 % interval (2000 resamples), in the tables ([lo, hi]) and as error bars; paired
+comparisons give the difference of rates with Newcombe's paired interval and the exact McNemar
+p-value, and the mean difference of steps with a paired bootstrap interval (scripts/intervals.py).
+matplotlib (Agg), stdlib otherwise.
 """
 import argparse
 import csv
@@ -24,6 +29,7 @@ import statistics
 
 import matplotlib
 matplotlib.use("Agg")
+import intervals as iv  # noqa: E402  (scripts/intervals.py, next to this script)
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -84,11 +90,40 @@ def select(rows, **kw):
     return [r for r in rows if all(str(r.get(k)) == str(v) for k, v in kw.items())]
 
 
+def rate(rows, key, prefix, into):
+    """into[prefix], into[prefix_lo], into[prefix_hi]: the rate of key == 1 and its Wilson 95 %."""
+    k = sum(1 for r in rows if num(r, key) == 1)
+    into[prefix] = k / len(rows) if rows else float("nan")
+    into[prefix + "_lo"], into[prefix + "_hi"] = iv.wilson(k, len(rows))
+    return into
+
+
+def avg(xs, prefix, into):
+    """into[prefix], into[prefix_lo], into[prefix_hi]: the mean and its bootstrap 95 %."""
+    into[prefix] = mean(xs)
+    into[prefix + "_lo"], into[prefix + "_hi"] = iv.boot_ci(xs)
+    return into
+
+
 def stats(rows):
-    """n, success rate, mean steps (all episodes; a failure counts its budget), sem."""
+    """n, success rate (Wilson 95 %), mean steps (all episodes; a failure counts its budget;
+    bootstrap 95 %), sem."""
     st = [num(r, "steps") for r in rows]
-    return {"n": len(rows), "success": mean([num(r, "success") for r in rows]),
-            "steps": mean(st), "steps_sem": sem(st)}
+    out = {"n": len(rows), "steps_sem": sem(st)}
+    rate(rows, "success", "success", out)
+    return avg(st, "steps", out)
+
+
+def ci(st, key, f="%.2f"):
+    """'value [lo, hi]' of st[key]."""
+    return (f + " [" + f + ", " + f + "]") % (st[key], st[key + "_lo"], st[key + "_hi"])
+
+
+def errs(sts, key):
+    """Asymmetric error bars (matplotlib's yerr) from the intervals of a list of stats."""
+    lo = [max(0.0, s[key] - s[key + "_lo"]) if s else float("nan") for s in sts]
+    hi = [max(0.0, s[key + "_hi"] - s[key]) if s else float("nan") for s in sts]
+    return [lo, hi]
 
 
 # ------------------------------------------------------------------------------ figures
@@ -102,17 +137,21 @@ def fig_L(rows, out, tables, planner="our planner"):
     size = {k: 30 + 200 * i / max(1, len(ks) - 1) for i, k in enumerate(ks)}
     fig, axes = plt.subplots(1, len(obs_list), figsize=(6.2 * len(obs_list), 5.2), sharex=True, sharey=True,
                              squeeze=False)
-    lines = ["| obs | N_sim | K | episodes | success | mean steps |", "|---|---|---|---|---|---|"]
+    lines = ["| obs | N_sim | K | episodes | success [95 % CI] | mean steps [95 % CI] |",
+             "|---|---|---|---|---|---|"]
     for ax, o in zip(axes[0], obs_list):
         for n in nsims:
             for k in ks:
                 s = stats(select(rows, observation=o, n_sim=n, particles=k))
                 if not s["n"]:
                     continue
+                ax.errorbar([s["steps"]], [s["success"]], xerr=errs([s], "steps"), yerr=errs([s], "success"),
+                            fmt="none", ecolor=colour[n], alpha=0.35, linewidth=0.8, zorder=1)
                 ax.scatter(s["steps"], s["success"], s=size[k], color=colour[n], alpha=0.8,
-                           edgecolors="black", linewidths=0.5)
-                lines.append("| %s | %d | %d | %d | %.2f | %.1f |" % (o, n, k, s["n"], s["success"], s["steps"]))
-        ax.set_title("L, %s observation (search only, %s)" % (o, planner))
+                           edgecolors="black", linewidths=0.5, zorder=2)
+                lines.append("| %s | %d | %d | %d | %s | %s |" % (o, n, k, s["n"], ci(s, "success"),
+                                                               ci(s, "steps", "%.1f")))
+        ax.set_title("L, %s observation (search only, %s)\nbars: 95 %% intervals" % (o, planner))
         ax.set_xlabel("mean steps per episode")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("success rate")
@@ -127,12 +166,16 @@ def fig_L(rows, out, tables, planner="our planner"):
 
 
 def bars(ax, letters, series, key, err=None):
-    """Grouped bars: series = [(label, colour, hatch, {letter: stats})]."""
+    """Grouped bars: series = [(label, colour, hatch, {letter: stats})]; err=True draws the
+    95 % interval of key (key_lo, key_hi), a string the symmetric error of that key."""
     w = 0.8 / len(series)
     for i, (label, col, hatch, per) in enumerate(series):
         xs = [j + (i - (len(series) - 1) / 2) * w for j in range(len(letters))]
         ys = [per.get(l, {}).get(key, float("nan")) for l in letters]
-        es = [per.get(l, {}).get(err, 0) for l in letters] if err else None
+        if err is True:
+            es = errs([per.get(l) for l in letters], key)
+        else:
+            es = [per.get(l, {}).get(err, 0) for l in letters] if err else None
         ax.bar(xs, ys, w, yerr=es, color=col, hatch=hatch, edgecolor="black", linewidth=0.5,
                label=label, capsize=2, alpha=0.9 if not hatch else 0.6)
     ax.set_xticks(range(len(letters)))
@@ -152,11 +195,11 @@ def fig_letters(rows, out, tables):
             per["all"] = stats(sel)
             series.append(("%s, %d distractors" % (o, d), OBS_COLOUR[o], "//" if d else "", per))
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
-    bars(a1, letters, series, "steps", "steps_sem")
-    a1.set_ylabel("mean steps (± s.e.)")
+    bars(a1, letters, series, "steps", True)
+    a1.set_ylabel("mean steps (95 % CI)")
     a1.set_title("Search, every letter, N_sim = K = 200 (flat placement)")
-    bars(a2, letters, series, "success")
-    a2.set_ylabel("success rate")
+    bars(a2, letters, series, "success", True)
+    a2.set_ylabel("success rate (Wilson 95 %)")
     a2.set_ylim(0, 1.05)
     a2.set_xlabel("letter (number of cubes: I 3, O 4, L 4, T 5, U 5, Z 5, H 7)")
     a1.set_ylim(0, 112)
@@ -164,13 +207,13 @@ def fig_letters(rows, out, tables):
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
-    head = "| letter | " + " | ".join("%s: success / steps" % s[0] for s in series) + " |"
+    head = "| letter | " + " | ".join("%s: success / steps [95 %% CI]" % s[0] for s in series) + " |"
     lines = [head, "|---" * (len(series) + 1) + "|"]
     for l in letters + ["all"]:
         cells = []
         for s in series:
             st = s[3][l]
-            cells.append("%.2f / %.1f" % (st["success"], st["steps"]))
+            cells.append("%s / %s" % (ci(st, "success"), ci(st, "steps", "%.1f")))
         lines.append("| %s | %s |" % (l, " | ".join(cells)))
     tables.append(("Every letter, search only, N_sim = K = 200 (n = %d episodes per cell)" %
                    series[0][3][letters[0]]["n"], lines))
@@ -180,12 +223,16 @@ def pose_stats(rows):
     st = stats(rows)
     ran = [r for r in rows if num(r, "pose_ran") == 1]
     st["pose_ran"] = len(ran) / len(rows) if rows else float("nan")
-    st["pose_success"] = mean([num(r, "pose_success") for r in rows])
+    rate(rows, "pose_success", "pose_success", st)
     st["pose_success_given_ran"] = mean([num(r, "pose_success") for r in ran]) if ran else float("nan")
     ps = [num(r, "pose_steps") for r in ran]
-    st["pose_steps"], st["pose_steps_sem"] = mean(ps), sem(ps)
-    st["search_steps"], st["search_steps_sem"] = st["steps"], st["steps_sem"]
-    st["both"] = mean([1.0 if num(r, "success") == 1 and num(r, "pose_success") == 1 else 0.0 for r in rows])
+    avg(ps, "pose_steps", st)
+    st["pose_steps_sem"] = sem(ps)
+    for k in ("", "_lo", "_hi"):
+        st["search_steps" + k] = st["steps" + k]
+    st["search_steps_sem"] = st["steps_sem"]
+    both = [{"b": 1 if num(r, "success") == 1 and num(r, "pose_success") == 1 else 0} for r in rows]
+    rate(both, "b", "both", st)
     mm = [num(r, "pose_error_mm") for r in ran]
     deg = [num(r, "pose_error_deg") for r in ran]
     st["mm_med"], st["mm_p95"] = pct(mm, 0.5), pct(mm, 0.95)
@@ -205,15 +252,15 @@ def fig_pose(rows, out, tables):
         per["all"] = pose_stats(sel)
         series.append(("%s search, hand-off" % o, OBS_COLOUR[o], "", per))
     fig, ax = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
-    bars(ax[0], letters, series, "search_steps", "search_steps_sem")
+    bars(ax[0], letters, series, "search_steps", True)
     ax[0].set_ylabel("search steps")
-    ax[0].set_title("Search + pose, every letter, any placement, N_sim = K = 200")
-    bars(ax[1], letters, series, "pose_steps", "pose_steps_sem")
+    ax[0].set_title("Search + pose, every letter, any placement, N_sim = K = 200 (bars: 95 % intervals)")
+    bars(ax[1], letters, series, "pose_steps", True)
     ax[1].set_ylabel("pose steps\n(episodes that ran it)")
-    bars(ax[2], letters, series, "success")
+    bars(ax[2], letters, series, "success", True)
     ax[2].set_ylabel("search success")
     ax[2].set_ylim(0, 1.05)
-    bars(ax[3], letters, series, "pose_success")
+    bars(ax[3], letters, series, "pose_success", True)
     ax[3].set_ylabel("pose success\n(of all episodes)")
     ax[3].set_ylim(0, 1.05)
     ax[3].set_xlabel("letter")
@@ -222,14 +269,16 @@ def fig_pose(rows, out, tables):
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
-    lines = ["| obs | letter | n | search success | search steps | pose ran | pose steps | pose success | "
-             "pose success given ran | search and pose success |", "|---" * 10 + "|"]
+    lines = ["| obs | letter | n | search success [95 % CI] | search steps [95 % CI] | pose ran | "
+             "pose steps [95 % CI] | pose success [95 % CI] | pose success given ran | "
+             "search and pose success [95 % CI] |", "|---" * 10 + "|"]
     for s in series:
         for l in letters + ["all"]:
             st = s[3][l]
-            lines.append("| %s | %s | %d | %.2f | %.1f | %.2f | %.1f | %.2f | %.2f | %.2f |" % (
-                s[0].split()[0], l, st["n"], st["success"], st["search_steps"], st["pose_ran"],
-                st["pose_steps"], st["pose_success"], st["pose_success_given_ran"], st["both"]))
+            lines.append("| %s | %s | %d | %s | %s | %.2f | %s | %s | %.2f | %s |" % (
+                s[0].split()[0], l, st["n"], ci(st, "success"), ci(st, "search_steps", "%.1f"),
+                st["pose_ran"], ci(st, "pose_steps", "%.1f"), ci(st, "pose_success"),
+                st["pose_success_given_ran"], ci(st, "both")))
     tables.append(("Search + pose, any placement, N_sim = K = 200", lines))
     return series, letters
 
@@ -283,19 +332,24 @@ def fig_planning(rows, out, tables):
     nsims = sorted({int(r["n_sim"]) for r in rows})
     ks = sorted({int(r["particles"]) for r in rows})
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
-    lines = ["| obs | N_sim | episodes | median of per-episode mean ms | p95 of per-episode mean ms | "
-             "median of per-episode p95 ms |", "|---" * 6 + "|"]
+    lines = ["| obs | N_sim | episodes | median of per-episode mean ms [95 % CI] | mean of per-episode "
+             "mean ms [95 % CI] | p95 of per-episode mean ms | median of per-episode p95 ms |", "|---" * 7 + "|"]
     for o in obs_list:
-        med, p95, p95p95 = [], [], []
+        med, med_st, p95, p95p95 = [], [], [], []
         for n in nsims:
             sel = select(rows, observation=o, n_sim=n)
             m = [num(r, "mean_planning_ms") for r in sel]
             p = [num(r, "p95_planning_ms") for r in sel]
             med.append(pct(m, .5))
+            lo, hi = iv.boot_ci(m, stat=lambda xs: pct(xs, .5))
+            med_st.append({"m": med[-1], "m_lo": lo, "m_hi": hi})
+            mn = avg(m, "ms", {})
             p95.append(pct(m, .95))
             p95p95.append(pct(p, .5))
-            lines.append("| %s | %d | %d | %.3f | %.3f | %.3f |" % (o, n, len(sel), med[-1], p95[-1], p95p95[-1]))
-        axes[0].plot(nsims, med, "o-", color=OBS_COLOUR[o], label="%s: median of per-episode mean" % o)
+            lines.append("| %s | %d | %d | %s | %s | %.3f | %.3f |" % (
+                o, n, len(sel), ci(med_st[-1], "m", "%.3f"), ci(mn, "ms", "%.3f"), p95[-1], p95p95[-1]))
+        axes[0].errorbar(nsims, med, yerr=errs(med_st, "m"), fmt="o-", color=OBS_COLOUR[o], capsize=2,
+                         label="%s: median of per-episode mean (95 %% CI)" % o)
         axes[0].plot(nsims, p95, "s--", color=OBS_COLOUR[o], label="%s: p95 of per-episode mean" % o)
         axes[0].plot(nsims, p95p95, "^:", color=OBS_COLOUR[o], label="%s: median of per-episode p95" % o)
     axes[0].set_title("Planning time per step, L, all K pooled")
@@ -322,11 +376,146 @@ def fig_planning(rows, out, tables):
     tables.append(("Planning time per step (search, the L)", lines))
 
 
+# ------------------------------------------------------------------ paired comparisons
+
+# The fields that make an episode's scene. Every setting of a group has the same seed, so the
+# episode with the same object and index has the same scene in every setting of the group (and
+# in another group with the same seed, objects, placement and episodes: L_nsim_k and
+# L_nsim_k_paper). pair_up checks these fields rather than trusting that.
+SCENE = ("object", "seed", "placement", "orientation", "anchor_x", "anchor_y")
+
+
+def pair_up(rows_a, rows_b, match=()):
+    """[(a, b)]: the rows of a and b with the same object, episode and match fields; None if a
+    pair's scene fields differ (the two do not share scenes)."""
+    def key(r):
+        return tuple(r[k] for k in ("object", "episode") + tuple(match))
+    idx = {key(r): r for r in rows_b}
+    pairs = []
+    for r in rows_a:
+        q = idx.get(key(r))
+        if q is None:
+            continue
+        if any(r[k] != q[k] for k in SCENE):
+            return None
+        pairs.append((r, q))
+    return pairs
+
+
+PAIRED_HEAD = ["| comparison (A vs B) | pairs | scenes | rate of | A | B | A − B [95 % CI] | only A / only B "
+               "| McNemar p | mean of | A | B | A − B [95 % CI] |", "|---" * 13 + "|"]
+
+
+def paired_line(label, pairs, succ="success", meas="steps", only_ran=False):
+    """One row of the paired table: the rates of succ (Newcombe's paired interval, exact
+    McNemar) and the means of meas (paired bootstrap, resampling whole scenes)."""
+    if not pairs:
+        return None
+    ok = lambda r: num(r, succ) == 1  # noqa: E731
+    a = sum(1 for x, y in pairs if ok(x) and ok(y))
+    b = sum(1 for x, y in pairs if ok(x) and not ok(y))
+    c = sum(1 for x, y in pairs if not ok(x) and ok(y))
+    d = len(pairs) - a - b - c
+    th, lo, hi = iv.newcombe_paired(a, b, c, d)
+    p = iv.mcnemar_exact(b, c)
+    mp = [(x, y) for x, y in pairs if not only_ran or (num(x, "pose_ran") == 1 and num(y, "pose_ran") == 1)]
+    vals = [(num(x, meas), num(y, meas)) for x, y in mp]
+    scenes = [(x["object"], x["seed"]) for x, _ in mp]
+    md, mlo, mhi = iv.paired_boot_diff(vals, clusters=scenes)
+    ma, mb = mean([v for v, _ in vals]), mean([v for _, v in vals])
+    f = "%.3f" if meas.endswith("_ms") else "%.1f"
+    meas_name = meas + (" (both ran)" if only_ran else "")
+    return ("| %s | %d | %d | %s | %.2f | %.2f | %+.2f [%+.2f, %+.2f] | %d / %d | %s | %s (%d pairs) | "
+            + f + " | " + f + " | " + "%+" + f[1:] + " [%+" + f[1:] + ", %+" + f[1:] + "] |") % (
+        label, len(pairs), len({(x["object"], x["seed"]) for x, _ in pairs}), succ, (a + b) / len(pairs),
+        (a + c) / len(pairs), th, lo, hi, b, c, ("%.2g" % p) if p >= 1e-4 else "%.1e" % p, meas_name, len(mp),
+        ma, mb, md, mlo, mhi)
+
+
+def paired_tables(L, L_paper, letters, pose, prior, tables):
+    lines = list(PAIRED_HEAD)
+    notes = []
+
+    def add(label, A, B, match=(), **kw):
+        pairs = pair_up(A, B, match)
+        if pairs is None:
+            notes.append("%s: not compared, the two do not share scenes" % label)
+            return
+        line = paired_line(label, pairs, **kw)
+        if line:
+            lines.append(line)
+
+    def obs_pair(rows):
+        return select(rows, observation="grid"), select(rows, observation="binary")
+
+    if letters:
+        for d in sorted({int(r["distractors"]) for r in letters}):
+            g, b = obs_pair(select(letters, distractors=d))
+            add("letters, %d distractors: grid vs binary observation" % d, g, b)
+            if d == 0:
+                for l in letters_of(letters):
+                    add("&nbsp;&nbsp;letter %s" % l, select(g, object=l), select(b, object=l))
+        ds = sorted({int(r["distractors"]) for r in letters})
+        if len(ds) > 1:
+            for o in ("grid", "binary"):
+                add("letters, %s: %d vs %d distractors" % (o, ds[0], ds[-1]),
+                    select(letters, observation=o, distractors=ds[0]),
+                    select(letters, observation=o, distractors=ds[-1]))
+    if pose:
+        g, b = obs_pair(pose)
+        add("letters, search + pose: grid vs binary observation (search)", g, b)
+        add("letters, search + pose: grid vs binary observation (pose)", g, b, succ="pose_success",
+            meas="pose_steps", only_ran=True)
+    for name, rows in (("our planner", L), ("the paper's planner", L_paper)):
+        if not rows:
+            continue
+        g, b = obs_pair(rows)
+        add("L, %s, every (N_sim, K): grid vs binary" % name, g, b, ("n_sim", "particles"))
+        nsims = sorted({int(r["n_sim"]) for r in rows})
+        ks = sorted({int(r["particles"]) for r in rows})
+        for o in ("grid", "binary"):
+            sel = select(rows, observation=o)
+            if not sel:
+                continue
+            add("L, %s, %s: N_sim %d vs %d (every K)" % (name, o, nsims[-1], nsims[0]),
+                select(sel, n_sim=nsims[-1]), select(sel, n_sim=nsims[0]), ("particles",))
+            add("L, %s, %s: K %d vs %d (every N_sim)" % (name, o, ks[-1], ks[0]),
+                select(sel, particles=ks[-1]), select(sel, particles=ks[0]), ("n_sim",))
+    if L and L_paper:
+        ks = {r["particles"] for r in L_paper}
+        for o in ("grid", "binary"):
+            ours = [r for r in select(L, observation=o) if r["particles"] in ks]
+            add("L, %s, the paper's (N_sim, K): our planner vs the paper's" % o, ours,
+                select(L_paper, observation=o), ("n_sim", "particles"))
+    if prior:
+        h, u = select(prior, pose_prior="handoff"), select(prior, pose_prior="uniform")
+        if h and u:
+            w = "%s world, search + pose, %s observation" % (prior[0]["world"], prior[0]["observation"])
+            add("%s: hand-off vs uniform pose prior" % w, h, u, succ="pose_success", meas="pose_steps",
+                only_ran=True)
+            add("%s: hand-off vs uniform pose prior" % w, h, u, succ="pose_success",
+                meas="pose_mean_planning_ms", only_ran=True)
+    if len(lines) > len(PAIRED_HEAD):
+        lines += ["", "A and B ran on the same scenes (same object, episode index and scene fields "
+                  "%s). Rates: the difference with Newcombe's paired 95 %% interval (method 10), the "
+                  "discordant pairs and the exact two-sided McNemar p. Means: the paired difference with "
+                  "a percentile bootstrap 95 %% interval (%d resamples, seed %d) that resamples whole "
+                  "scenes, so pooled comparisons (the L's settings repeat its %s scenes) are not "
+                  "over-confident; McNemar's p treats each pair as independent and is optimistic for "
+                  "those pooled rows." % (", ".join(SCENE[1:]), iv.B, iv.SEED,
+                                          len({r["seed"] for r in L}) if L else "few")]
+        lines += notes
+        tables.append(("Paired comparisons (settings that share scenes)", lines))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--csv", default=os.path.join(ROOT, "doc/results/csv"), help="sweep output dir")
     ap.add_argument("--out", default=os.path.join(ROOT, "doc/results"), help="where the PNGs go")
     ap.add_argument("--prefix", default="", help="prefix of the PNG names")
+    ap.add_argument("--pose-prior-csv", default=os.path.join(ROOT, "doc/results/csv_grid"),
+                    help="a sweep-like dir whose letters_pose_prior/ holds search + pose CSVs with "
+                         "--pose-prior handoff and uniform on the same scenes (paired comparison)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     plt.rcParams.update({"font.size": 10})
@@ -351,6 +540,8 @@ def main():
         fig_pose(pose, path("fig3_letters_search_pose.png"), tables)
         if any(not math.isnan(num(r, "pose_error_mm")) for r in pose):
             fig_pose_error(pose, path("fig5_pose_error.png"), tables)
+    prior = load_group(a.pose_prior_csv, "letters_pose_prior")
+    paired_tables(L, L_paper, letters, pose, prior, tables)
     errors = [r for r in L + L_paper + letters + pose if r.get("error")]
     with open(os.path.join(a.out, a.prefix + "tables.md"), "w") as f:
         f.write("<!-- written by scripts/plot_results.py from %s -->\n" % os.path.relpath(a.csv, a.out))
