@@ -288,7 +288,8 @@ def fig_pose_error(rows, out, tables):
     obs_list = [o for o in ("grid", "binary") if select(rows, observation=o)]
     fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     w = 0.8 / len(obs_list)
-    lines = ["| obs | letter | refined | mm median | mm p95 | deg median | deg p95 |", "|---" * 7 + "|"]
+    lines = ["| obs | letter | refined | mm median [95 % CI] | mm p95 | deg median [95 % CI] | deg p95 |",
+             "|---" * 7 + "|"]
     for i, o in enumerate(obs_list):
         for ax, key in zip(axes, ("pose_error_mm", "pose_error_deg")):
             data, pos = [], []
@@ -307,8 +308,10 @@ def fig_pose_error(rows, out, tables):
             ran = [r for r in sel if num(r, "pose_ran") == 1]
             mm = [num(r, "pose_error_mm") for r in ran]
             dg = [num(r, "pose_error_deg") for r in ran]
-            lines.append("| %s | %s | %d | %.2f | %.2f | %.2f | %.2f |" % (
-                o, l, len(ran), pct(mm, .5), pct(mm, .95), pct(dg, .5), pct(dg, .95)))
+            med = lambda xs: pct(xs, .5)  # noqa: E731
+            lines.append("| %s | %s | %d | %.2f [%.2f, %.2f] | %.2f | %.2f [%.2f, %.2f] | %.2f |" % (
+                o, l, len(ran), pct(mm, .5), *iv.boot_ci(mm, stat=med), pct(mm, .95),
+                pct(dg, .5), *iv.boot_ci(dg, stat=med), pct(dg, .95)))
     axes[0].set_ylabel("position error (mm)")
     axes[1].set_ylabel("orientation error (deg)")
     axes[0].set_title("Refined pose error per letter (Bullet, search + pose, episodes whose pose phase ran)")
@@ -418,6 +421,11 @@ def paired_line(label, pairs, succ="success", meas="steps", only_ran=False):
     d = len(pairs) - a - b - c
     th, lo, hi = iv.newcombe_paired(a, b, c, d)
     p = iv.mcnemar_exact(b, c)
+    head = "| %s | %d | %d | %s | %.2f | %.2f | %+.2f [%+.2f, %+.2f] | %d / %d | %s |" % (
+        label, len(pairs), len({(x["object"], x["seed"]) for x, _ in pairs}), succ, (a + b) / len(pairs),
+        (a + c) / len(pairs), th, lo, hi, b, c, ("%.2g" % p) if p >= 1e-4 else "%.1e" % p)
+    if meas is None:
+        return head + " – | | | |"
     mp = [(x, y) for x, y in pairs if not only_ran or (num(x, "pose_ran") == 1 and num(y, "pose_ran") == 1)]
     vals = [(num(x, meas), num(y, meas)) for x, y in mp]
     scenes = [(x["object"], x["seed"]) for x, _ in mp]
@@ -425,11 +433,9 @@ def paired_line(label, pairs, succ="success", meas="steps", only_ran=False):
     ma, mb = mean([v for v, _ in vals]), mean([v for _, v in vals])
     f = "%.3f" if meas.endswith("_ms") else "%.1f"
     meas_name = meas + (" (both ran)" if only_ran else "")
-    return ("| %s | %d | %d | %s | %.2f | %.2f | %+.2f [%+.2f, %+.2f] | %d / %d | %s | %s (%d pairs) | "
-            + f + " | " + f + " | " + "%+" + f[1:] + " [%+" + f[1:] + ", %+" + f[1:] + "] |") % (
-        label, len(pairs), len({(x["object"], x["seed"]) for x, _ in pairs}), succ, (a + b) / len(pairs),
-        (a + c) / len(pairs), th, lo, hi, b, c, ("%.2g" % p) if p >= 1e-4 else "%.1e" % p, meas_name, len(mp),
-        ma, mb, md, mlo, mhi)
+    g = "%+" + f[1:]
+    return head + (" %s (%d pairs) | " + f + " | " + f + " | " + g + " [" + g + ", " + g + "] |") % (
+        meas_name, len(mp), ma, mb, md, mlo, mhi)
 
 
 def paired_tables(L, L_paper, letters, pose, prior, tables):
@@ -466,6 +472,15 @@ def paired_tables(L, L_paper, letters, pose, prior, tables):
         add("letters, search + pose: grid vs binary observation (search)", g, b)
         add("letters, search + pose: grid vs binary observation (pose)", g, b, succ="pose_success",
             meas="pose_steps", only_ran=True)
+        # The same episodes, the pose phase's outcome against the search's: what the 3D phase
+        # started from the hand-off adds (or loses).
+        for l in [None] + letters_of(g):
+            sel = g if l is None else select(g, object=l)
+            as_pose = [dict(r, success=r["pose_success"]) for r in sel]
+            if l is not None and all(r["success"] == q["success"] for r, q in zip(as_pose, sel)):
+                continue  # the letters where the two never differ: in the row of all letters
+            add("letters, search + pose, grid%s: pose vs search success (same episodes)" %
+                ("" if l is None else ", letter " + l), as_pose, sel, meas=None)
     for name, rows in (("our planner", L), ("the paper's planner", L_paper)):
         if not rows:
             continue
