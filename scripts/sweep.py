@@ -100,14 +100,16 @@ def expand(cfg, only=None):
 
 
 def quick(settings):
-    """A tiny smoke sweep: a few settings per group, 1-2 episodes each."""
+    """A tiny smoke sweep: a few settings per group, 1-2 episodes each; a sharded group keeps
+    2 shards, so that the smoke sweep (and the Dask test) also merges shards."""
     out, seen = [], {}
     for s in settings:
         g = s["group"]
         seen[g] = seen.get(g, 0) + 1
         if seen[g] > 2:
             continue
-        s = dict(s, episodes=min(int(s["episodes"]), 2 if s["objects"] else 1), shards=1)
+        s = dict(s, episodes=min(int(s["episodes"]), 2 if s["objects"] else 1),
+                 shards=min(int(s.get("shards", 1)), 2))
         out.append(s)
     return out
 
