@@ -132,7 +132,10 @@ endif()
 # ---------------------------------------------------------------- tests (gtest, no roscore)
 if(CATKIN_ENABLE_TESTING)
   add_definitions(-DAPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catkin_add_gtest(test_core
+  # ape_add_gtest & co. (cmake/test_helpers.cmake) register a test and list it in the manifest
+  # that scripts/count_results.py checks the results against.
+  include(cmake/test_helpers.cmake)
+  ape_add_gtest(test_core
     test/test_shape.cpp
     test/test_scene.cpp
     test/test_camera.cpp
@@ -140,24 +143,24 @@ if(CATKIN_ENABLE_TESTING)
     test/test_bad_input.cpp)
   target_link_libraries(test_core ape_config gtest_main)
   # The planner and the episode stepper on a toy model (the tiger problem), no package model.
-  catkin_add_gtest(test_pomcp test/test_planner_toy.cpp)
+  ape_add_gtest(test_pomcp test/test_planner_toy.cpp)
   target_link_libraries(test_pomcp ape_core gtest_main)
-  catkin_add_gtest(test_search
+  ape_add_gtest(test_search
     test/test_search_model.cpp
     test/test_planner.cpp)
   target_link_libraries(test_search ape_config gtest_main)
-  catkin_add_gtest(test_pose test/test_pose_model.cpp)
+  ape_add_gtest(test_pose test/test_pose_model.cpp)
   target_link_libraries(test_pose ape_config gtest_main)
   # ape_experiment as a program (signals, write errors, refused options), run as a subprocess,
   # and the tools' package files.
-  catkin_add_gtest(test_experiment_tool test/test_experiment_tool.cpp
+  ape_add_gtest(test_experiment_tool test/test_experiment_tool.cpp
     src/tools/package_files.cpp)
-  if(TARGET test_experiment_tool)
-    target_link_libraries(test_experiment_tool nlohmann_json::nlohmann_json gtest_main)
-    target_compile_definitions(test_experiment_tool PRIVATE
-      APE_EXPERIMENT_BIN="$<TARGET_FILE:ape_experiment>")
-    add_dependencies(test_experiment_tool ape_experiment)
-  endif()
+  target_link_libraries(test_experiment_tool nlohmann_json::nlohmann_json gtest_main)
+  target_compile_definitions(test_experiment_tool PRIVATE
+    APE_EXPERIMENT_BIN="$<TARGET_FILE:ape_experiment>")
+  add_dependencies(test_experiment_tool ape_experiment)
+  # scripts/count_results.py, which decides what scripts/test reports, on made-up results.
+  ape_add_pyunit(count_results test/test_count_results.py)
   include(cmake/sim_tests.cmake)
   include(cmake/perception_tests.cmake)
   if(APE_BUILD_NODES)

@@ -6,60 +6,53 @@
 # test_sim_node: rostest of sim_node + robot_state_publisher (test/ros/sim_node.test).
 # test_node_io, test_pipeline: the estimators alone and the whole pipeline (below).
 
-catkin_add_gtest(test_nodes
+ape_add_gtest(test_nodes
   test/ros/test_conversions.cpp
   test/ros/test_belief_conversions.cpp
   test/ros/test_scene_world.cpp)
-if(TARGET test_nodes)
-  target_link_libraries(test_nodes ape_nodes gtest_main)
-endif()
+target_link_libraries(test_nodes ape_nodes gtest_main)
 
 find_package(rostest REQUIRED)
-add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)
-if(TARGET test_sim_node)
-  target_include_directories(test_sim_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_sim_node ape_nodes ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(test_sim_node ${PROJECT_NAME}_generate_messages_cpp sim_node)
+ape_add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)
+target_include_directories(test_sim_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(test_sim_node ape_nodes ${catkin_LIBRARIES} gtest_main)
+add_dependencies(test_sim_node ${PROJECT_NAME}_generate_messages_cpp sim_node)
+
+# The estimators. ape_perception is required (cmake/perception.cmake), so they always exist: no
+# guard that could drop these tests unseen.
+if(NOT TARGET search_node OR NOT TARGET pose_estimation_node)
+  message(FATAL_ERROR "search_node and pose_estimation_node are missing: their tests cannot run")
 endif()
 
-# The estimators (they need ape_perception, see cmake/nodes.cmake).
-if(TARGET search_node AND TARGET pose_estimation_node)
-  # test_node_io: each estimator alone against a fake move service and synthetic images /
-  # clouds (test/ros/search_node_io.test, test/ros/pose_node_io.test).
-  add_rostest_gtest(test_node_io test/ros/search_node_io.test test/ros/test_node_io.cpp)
-  if(TARGET test_node_io)
-    target_include_directories(test_node_io SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(test_node_io ape_estimator_nodes ${catkin_LIBRARIES} gtest)
-    add_dependencies(test_node_io ${PROJECT_NAME}_generate_messages_cpp search_node
-      pose_estimation_node)
-    add_rostest(test/ros/pose_node_io.test DEPENDENCIES test_node_io)
-  endif()
+# test_node_io: each estimator alone against a fake move service and synthetic images /
+# clouds (test/ros/search_node_io.test, test/ros/pose_node_io.test).
+ape_add_rostest_gtest(test_node_io test/ros/search_node_io.test test/ros/test_node_io.cpp)
+target_include_directories(test_node_io SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(test_node_io ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+add_dependencies(test_node_io ${PROJECT_NAME}_generate_messages_cpp search_node
+  pose_estimation_node)
+ape_add_rostest(test/ros/pose_node_io.test DEPENDENCIES test_node_io)
 
-  # test_pipeline: sim + the estimators + find_object_node; goals through the action, their
-  # results against the ground truth: one scene each, and 20 goals with resets and a cancel
-  # (test/ros/pipeline_*.test).
-  add_rostest_gtest(test_pipeline test/ros/pipeline_flat_l.test test/ros/test_pipeline.cpp)
-  if(TARGET test_pipeline)
-    target_include_directories(test_pipeline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(test_pipeline ape_estimator_nodes ${catkin_LIBRARIES} gtest)
-    add_dependencies(test_pipeline ${PROJECT_NAME}_generate_messages_cpp sim_node search_node
-      pose_estimation_node find_object_node)
-    add_rostest(test/ros/pipeline_upright_t.test DEPENDENCIES test_pipeline)
-    add_rostest(test/ros/pipeline_distractors.test DEPENDENCIES test_pipeline)
-    add_rostest(test/ros/pipeline_occluded.test DEPENDENCIES test_pipeline)
-    add_rostest(test/ros/pipeline_goals.test DEPENDENCIES test_pipeline)
-    add_rostest(test/ros/pipeline_sim_restart.test DEPENDENCIES test_pipeline)
-    # The integration contract: the estimators against a stand-in robot that offers only the
-    # contract (README "Using it on a robot", test/ros/contract.test).
-    add_rostest_gtest(test_contract test/ros/contract.test test/ros/test_contract.cpp)
-    if(TARGET test_contract)
-      target_include_directories(test_contract SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-      target_link_libraries(test_contract ape_estimator_nodes ${catkin_LIBRARIES} gtest)
-      add_dependencies(test_contract ${PROJECT_NAME}_generate_messages_cpp search_node
-        pose_estimation_node find_object_node)
-    endif()
-    # Passive mode from a bag the test records (test/ros/test_passive_bag.py).
-    add_rostest(test/ros/passive_bag.test DEPENDENCIES sim_node search_node pose_estimation_node
-      find_object_node find_object_client)
-  endif()
-endif()
+# test_pipeline: sim + the estimators + find_object_node; goals through the action, their
+# results against the ground truth: one scene each, and 20 goals with resets and a cancel
+# (test/ros/pipeline_*.test).
+ape_add_rostest_gtest(test_pipeline test/ros/pipeline_flat_l.test test/ros/test_pipeline.cpp)
+target_include_directories(test_pipeline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(test_pipeline ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+add_dependencies(test_pipeline ${PROJECT_NAME}_generate_messages_cpp sim_node search_node
+  pose_estimation_node find_object_node)
+ape_add_rostest(test/ros/pipeline_upright_t.test DEPENDENCIES test_pipeline)
+ape_add_rostest(test/ros/pipeline_distractors.test DEPENDENCIES test_pipeline)
+ape_add_rostest(test/ros/pipeline_occluded.test DEPENDENCIES test_pipeline)
+ape_add_rostest(test/ros/pipeline_goals.test DEPENDENCIES test_pipeline)
+ape_add_rostest(test/ros/pipeline_sim_restart.test DEPENDENCIES test_pipeline)
+# The integration contract: the estimators against a stand-in robot that offers only the
+# contract (README "Using it on a robot", test/ros/contract.test).
+ape_add_rostest_gtest(test_contract test/ros/contract.test test/ros/test_contract.cpp)
+target_include_directories(test_contract SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(test_contract ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+add_dependencies(test_contract ${PROJECT_NAME}_generate_messages_cpp search_node
+  pose_estimation_node find_object_node)
+# Passive mode from a bag the test records (test/ros/test_passive_bag.py).
+ape_add_rostest(test/ros/passive_bag.test DEPENDENCIES sim_node search_node pose_estimation_node
+  find_object_node find_object_client)

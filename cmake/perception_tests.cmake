@@ -1,12 +1,8 @@
 # gtest for ape_perception (no roscore), on frames rendered by ape_sim. Included by the
 # top-level CMakeLists.txt inside if(CATKIN_ENABLE_TESTING); APE_SOURCE_DIR is defined there.
-catkin_add_gtest(test_perception test/test_perception.cpp)
-if(TARGET test_perception)
-  target_link_libraries(test_perception ape_perception ape_sim gtest_main)
-endif()
+ape_add_gtest(test_perception test/test_perception.cpp)
+target_link_libraries(test_perception ape_perception ape_sim gtest_main)
 
 # The camera model (view raster, search model, grid world) against rendered frames.
-catkin_add_gtest(test_camera_model test/test_camera_model.cpp)
-if(TARGET test_camera_model)
-  target_link_libraries(test_camera_model ape_config ape_sim gtest_main)
-endif()
+ape_add_gtest(test_camera_model test/test_camera_model.cpp)
+target_link_libraries(test_camera_model ape_config ape_sim gtest_main)

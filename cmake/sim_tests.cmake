@@ -1,9 +1,7 @@
 # gtest for ape_sim (no roscore). Included by the top-level CMakeLists.txt inside
 # if(CATKIN_ENABLE_TESTING); APE_SOURCE_DIR is defined there for the URDF path.
-catkin_add_gtest(test_sim
+ape_add_gtest(test_sim
   test/sim/test_panda.cpp
   test/sim/test_world_camera.cpp
   test/sim/test_simulator.cpp)
-if(TARGET test_sim)
-  target_link_libraries(test_sim ape_sim gtest_main)
-endif()
+target_link_libraries(test_sim ape_sim gtest_main)

@@ -1,49 +1,256 @@
 #!/usr/bin/env python3
-"""Counts gtest/rostest JUnit results (and the experiment smoke run) honestly.
+"""Counts the results of scripts/test so that the count cannot pass what did not pass.
 
-Prints each failure, then the line "N passed, N failed"; exits 1 on any failure or when no
-test ran at all.
+Inputs: the results folder (JUnit XML of every test, searched recursively), and what says which
+results must be there:
+  --registered  ctest --show-only=json-v1 of the build: every test catkin registered, with its
+                result file (each runs through catkin's run_tests.py --return-code);
+  --ctest-junit ctest --output-junit of the run: each test's exit status;
+  --manifest    the manifest of cmake/test_helpers.cmake (target, kind, file a line);
+  --source-dir  the package: every test source in test/ must be in the manifest;
+  --require-exit-status  every rostest test node must have left its exit status beside its
+                results (scripts/record_exit, the launch-prefix of each <test>).
+
+Counting: a test case passes when its result file says so and its binary exited 0. Failures,
+errors, skipped cases (GTEST_SKIP, or every case of a fixture whose SetUpTestSuite failed),
+missing result files, unregistered test sources, non-zero exit statuses and failed --check
+steps each count as a failure and are named on a line "FAILED: ...". Disabled cases (DISABLED_)
+are named and counted neither way. rostest's own result files (rostest-*.xml: one case per
+<test> node, "the process ran") count their failures but not their passes; nor do the checks
+(--check, --smoke), which are reported on their own line.
+
+Prints each failure, then the line "N passed, N failed"; exits 1 on any failure or when no test
+case passed.
 """
 import argparse
 import glob
 import json
 import os
+import re
+import shlex
 import sys
 import xml.etree.ElementTree as ET
 
+TEST_MACRO = re.compile(r"^\s*(TEST|TEST_F|TEST_P|TYPED_TEST)\s*\(", re.M)
 
-def main():
-    ap = argparse.ArgumentParser()
+
+class Count:
+    def __init__(self):
+        self.passed = 0
+        self.failures = []
+        self.skipped = []
+        self.disabled = []
+        self.checks_passed = []
+
+    def fail(self, text):
+        self.failures.append(text)
+
+
+def rostest_launch(command):
+    """The launch file of a registered rostest command, or None."""
+    joined = " ".join(command)
+    if "rostest" not in joined:
+        return None
+    tests = [t for t in shlex.split(joined) if t.endswith(".test")]
+    return tests[-1] if tests else None
+
+
+def registered_tests(path, count):
+    """[(ctest name, result file, launch file or None)] from ctest --show-only=json-v1."""
+    try:
+        with open(path) as fh:
+            info = json.load(fh)
+    except (OSError, ValueError) as e:
+        count.fail(f"the list of registered tests {path} is unreadable: {e}")
+        return []
+    tests = []
+    for t in info.get("tests", []):
+        cmd = t.get("command", [])
+        result = None
+        for i, part in enumerate(cmd):
+            if part.endswith("run_tests.py") and i + 1 < len(cmd):
+                result = cmd[i + 1]
+        if result is None:
+            count.fail(f"{t.get('name')}: registered without a result file (not through catkin)")
+            continue
+        tests.append((t.get("name"), result, rostest_launch(cmd)))
+    if not tests:
+        count.fail(f"no test is registered ({path})")
+    return tests
+
+
+def launch_test_names(launch, count):
+    try:
+        root = ET.parse(launch).getroot()
+    except (OSError, ET.ParseError) as e:
+        count.fail(f"{launch}: unreadable launch file: {e}")
+        return []
+    return [t.get("test-name") for t in root.iter("test")]
+
+
+def read_manifest(path, count):
+    rows = []
+    try:
+        with open(path) as fh:
+            for line in fh:
+                parts = line.rstrip("\n").split("\t")
+                if len(parts) == 3:
+                    rows.append(parts)
+    except OSError as e:
+        count.fail(f"the test manifest {path} is unreadable: {e}")
+    return rows
+
+
+def check_sources(source_dir, manifest, count):
+    """Every test source in test/ is built or run by a registered test."""
+    listed = {f for _, _, f in manifest}
+    launch_types = set()
+    for _, kind, f in manifest:
+        if kind == "rostest":
+            try:
+                root = ET.parse(os.path.join(source_dir, f)).getroot()
+                launch_types.update(t.get("type") for t in root.iter("test"))
+            except (OSError, ET.ParseError):
+                pass  # reported with the registered tests
+    test_dir = os.path.join(source_dir, "test")
+    for path in sorted(glob.glob(os.path.join(test_dir, "**", "*"), recursive=True)):
+        rel = os.path.relpath(path, source_dir)
+        name = os.path.basename(path)
+        if path.endswith((".cpp", ".cc")):
+            with open(path, errors="replace") as fh:
+                if not TEST_MACRO.search(fh.read()):
+                    continue
+        elif path.endswith(".test"):
+            pass
+        elif path.endswith(".py") and name.startswith("test_"):
+            if name in launch_types:
+                continue
+        else:
+            continue
+        if rel not in listed:
+            count.fail(f"{rel}: a test source that no registered test builds or runs "
+                       "(register it with ape_add_* in cmake/)")
+
+
+def check_manifest_registered(manifest, tests, count):
+    names = {n for n, _, _ in tests}
+    launches = {os.path.realpath(l) for _, _, l in tests if l}
+    for target, kind, f in manifest:
+        if kind == "gtest" and not any(n.endswith(f"_gtest_{target}") for n in names):
+            count.fail(f"{target}: in the manifest but not registered with ctest")
+        if kind == "pyunit" and not any(n.endswith(f"_pyunit_{target}") for n in names):
+            count.fail(f"{target}: in the manifest but not registered with ctest")
+        if kind == "rostest" and not any(l.endswith(os.sep + f) for l in launches):
+            count.fail(f"{f}: in the manifest but no registered rostest runs it")
+
+
+def count_file(path, count, failed_files):
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as e:
+        count.fail(f"unreadable result file {path}: {e}")
+        failed_files.add(path)
+        return
+    wrapper = os.path.basename(path).startswith("rostest-")
+    cases = list(root.iter("testcase"))
+    if not cases:
+        count.fail(f"{os.path.basename(path)} holds no test case")
+        failed_files.add(path)
+        return
+    for c in cases:
+        name = f"{c.get('classname')}.{c.get('name')}"
+        if c.find("failure") is not None or c.find("error") is not None:
+            count.fail(name)
+            failed_files.add(path)
+        elif c.get("status") == "notrun" or c.get("result") == "suppressed":
+            count.disabled.append(name)
+        elif c.find("skipped") is not None or c.get("result") == "skipped":
+            count.skipped.append(name)
+        elif not wrapper:
+            count.passed += 1
+
+
+def ctest_statuses(path, count):
+    """{ctest name: passed?} from ctest --output-junit."""
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as e:
+        count.fail(f"the ctest report {path} is missing or unreadable: {e}")
+        return None
+    return {c.get("name"): c.get("status") == "run" and c.find("failure") is None
+            for c in root.iter("testcase")}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("results")
+    ap.add_argument("--registered")
+    ap.add_argument("--ctest-junit")
+    ap.add_argument("--manifest")
+    ap.add_argument("--source-dir")
+    ap.add_argument("--require-exit-status", action="store_true")
+    ap.add_argument("--allow-skipped", action="store_true",
+                    help="report skipped cases without counting them as failures")
     ap.add_argument("--smoke")
     ap.add_argument("--smoke-rc", type=int, default=0)
     ap.add_argument("--check", action="append", default=[],
-                    help="NAME=RC: a further check that passed when RC is 0")
-    a = ap.parse_args()
-    passed = failed = 0
+                    help="NAME=RC: a further step that passed when RC is 0")
+    a = ap.parse_args(argv)
+    count = Count()
+
+    failed_files = set()
     files = sorted(glob.glob(os.path.join(a.results, "**", "*.xml"), recursive=True))
     for f in files:
-        try:
-            root = ET.parse(f).getroot()
-        except ET.ParseError as e:
-            print(f"FAILED: unreadable result file {f}: {e}")
-            failed += 1
-            continue
-        cases = list(root.iter("testcase"))
-        if not cases:
-            # A test binary that crashed before writing any case.
-            print(f"FAILED: {os.path.basename(f)} holds no test case")
-            failed += 1
-            continue
-        for c in cases:
-            name = f"{c.get('classname')}.{c.get('name')}"
-            if c.find("failure") is not None or c.find("error") is not None:
-                failed += 1
-                print(f"FAILED: {name}")
-            elif c.find("skipped") is not None or c.get("status") == "notrun":
+        count_file(f, count, failed_files)
+    real_files = {os.path.realpath(f) for f in files}
+    failed_real = {os.path.realpath(f) for f in failed_files}
+
+    tests = registered_tests(a.registered, count) if a.registered else []
+    expected_of = {}
+    for name, result, launch in tests:
+        expected = [result]
+        if launch:
+            base = os.path.dirname(result)
+            expected += [os.path.join(base, f"rosunit-{n}.xml")
+                         for n in launch_test_names(launch, count)]
+        expected_of[name] = expected
+        for x in expected:
+            if os.path.realpath(x) not in real_files:
+                count.fail(f"{name}: no result file {x}")
                 continue
-            else:
-                passed += 1
+            if launch and x != result and a.require_exit_status:
+                status_file = x[:-len(".xml")] + ".exit"
+                try:
+                    with open(status_file) as fh:
+                        rc = fh.read().strip()
+                except OSError:
+                    count.fail(f"{os.path.basename(x)}: no exit status recorded ({status_file}; "
+                               "is launch-prefix=\"$(optenv APE_TEST_LAUNCH_PREFIX)\" set?)")
+                    continue
+                if rc != "0":
+                    count.fail(f"{os.path.basename(x)[len('rosunit-'):-4]}: the test node exited "
+                               f"with status {rc} after writing its results")
+
+    if a.ctest_junit:
+        statuses = ctest_statuses(a.ctest_junit, count)
+        if statuses is not None:
+            for name, _, _ in tests:
+                if name not in statuses:
+                    count.fail(f"{name}: registered but not run by ctest")
+                elif not statuses[name]:
+                    shown = [x for x in expected_of.get(name, [])
+                             if os.path.realpath(x) in failed_real]
+                    if not shown:
+                        count.fail(f"{name}: exited non-zero although its results show no "
+                                   "failure (a crash after the results were written?)")
+
+    if a.manifest:
+        manifest = read_manifest(a.manifest, count)
+        if tests:
+            check_manifest_registered(manifest, tests, count)
+        if a.source_dir:
+            check_sources(a.source_dir, manifest, count)
+
     if a.smoke:
         ok = a.smoke_rc == 0
         why = f"exit code {a.smoke_rc}"
@@ -55,22 +262,35 @@ def main():
                 # (about 0.98 at the reference; a broken planner scores near 0).
                 ok = summary["episodes"] >= 14 and summary["success_rate"] >= 0.75
                 why = f"episodes {summary['episodes']}, success_rate {summary['success_rate']}"
-            except (OSError, ValueError, KeyError, IndexError) as e:
+            except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
                 ok, why = False, f"no JSON summary ({e})"
         if ok:
-            passed += 1
+            count.checks_passed.append("smoke run")
         else:
-            failed += 1
-            print(f"FAILED: ape_experiment smoke run: {why}")
+            count.fail(f"ape_experiment smoke run: {why}")
     for check in a.check:
         name, _, rc = check.rpartition("=")
         if rc == "0":
-            passed += 1
+            count.checks_passed.append(name)
         else:
-            failed += 1
-            print(f"FAILED: {name} (exit code {rc})")
-    print(f"{passed} passed, {failed} failed")
-    return 1 if failed or passed == 0 else 0
+            count.fail(f"{name} (exit code {rc})")
+
+    for s in count.skipped:
+        if a.allow_skipped:
+            print(f"SKIPPED: {s}")
+        else:
+            count.fail(f"{s} was skipped")
+    for d in count.disabled:
+        print(f"DISABLED: {d}")
+    for f in count.failures:
+        print(f"FAILED: {f}")
+    if count.skipped or count.disabled:
+        print(f"{len(count.skipped)} skipped, {len(count.disabled)} disabled (not passes)")
+    if count.checks_passed:
+        print(f"checks passed (not counted as tests): {', '.join(count.checks_passed)}")
+    failed = len(count.failures)
+    print(f"{count.passed} passed, {failed} failed")
+    return 1 if failed or count.passed == 0 else 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,333 @@
+#!/usr/bin/env python3
+"""Unit test of scripts/count_results.py on made-up result folders: each way a run can look
+good without being good must end in a failure that names it.
+
+Run: test_count_results.py [--junit FILE]  (registered by ape_add_pyunit; scripts/test runs it).
+"""
+import contextlib
+import importlib.util
+import io
+import json
+import os
+import shutil
+import sys
+import tempfile
+import time
+import unittest
+import xml.etree.ElementTree as ET
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, "..", "scripts", "count_results.py")
+spec = importlib.util.spec_from_file_location("count_results", SCRIPT)
+count_results = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(count_results)
+
+PKG = "active_pose_estimation"
+
+
+def gtest_xml(cases):
+    """cases: [(name, kind)] with kind in pass | fail | skip | disabled."""
+    out = ['<?xml version="1.0"?>', '<testsuites name="AllTests">', '<testsuite name="S">']
+    for name, kind in cases:
+        if kind == "pass":
+            out.append(f'<testcase name="{name}" status="run" result="completed" classname="S"/>')
+        elif kind == "fail":
+            out.append(f'<testcase name="{name}" status="run" classname="S">'
+                       '<failure message="x"/></testcase>')
+        elif kind == "skip":
+            out.append(f'<testcase name="{name}" status="run" result="skipped" classname="S">'
+                       '<skipped message="x"/></testcase>')
+        elif kind == "disabled":
+            out.append(f'<testcase name="{name}" status="notrun" result="suppressed" '
+                       'classname="S"/>')
+    out += ["</testsuite>", "</testsuites>"]
+    return "\n".join(out)
+
+
+class Tree:
+    """A package with test sources, a manifest, registered tests, results and a ctest report."""
+
+    def __init__(self, root):
+        self.root = root
+        self.src = os.path.join(root, "pkg")
+        self.results = os.path.join(root, "results")
+        self.res = os.path.join(self.results, PKG)
+        os.makedirs(os.path.join(self.src, "test", "ros"))
+        os.makedirs(self.res)
+        self.manifest = []
+        self.tests = []
+        self.status = {}
+
+    def write(self, path, text):
+        full = os.path.join(self.src, path) if not os.path.isabs(path) else path
+        os.makedirs(os.path.dirname(full), exist_ok=True)
+        with open(full, "w") as fh:
+            fh.write(text)
+        return full
+
+    def gtest(self, target, source, cases, exit_ok=True, results=True):
+        self.write(source, "#include <gtest/gtest.h>\nTEST(S, A) {}\n")
+        self.manifest.append((target, "gtest", source))
+        result = os.path.join(self.res, f"gtest-{target}.xml")
+        name = f"_ctest_{PKG}_gtest_{target}"
+        self.tests.append({"name": name, "command": [
+            "env.sh", "python3", "run_tests.py", result, "--return-code",
+            f"/bin/{target} --gtest_output=xml:{result}"]})
+        if results:
+            self.write(result, gtest_xml(cases))
+        self.status[name] = exit_ok
+
+    def rostest(self, launch, test_name, cases, exit_status="0", results=True):
+        full = self.write(launch, f'<launch><test test-name="{test_name}" pkg="{PKG}" '
+                                  'type="t" launch-prefix="$(optenv X)"/></launch>')
+        self.manifest.append(("rostest", "rostest", launch))
+        flat = launch.replace("/", "_")
+        result = os.path.join(self.res, f"rostest-{flat}.xml")
+        name = f"_ctest_{PKG}_rostest_{flat}"
+        self.tests.append({"name": name, "command": [
+            "env.sh", "python3", "run_tests.py", result, "--return-code",
+            f"/usr/bin/python3 /usr/bin/rostest --pkgdir={self.src} --package={PKG} "
+            f"--results-filename {flat}.xml --results-base-dir \"{self.results}\" {full} "]})
+        # rostest's own file: one case, "the process ran".
+        self.write(result, gtest_xml([(test_name, "pass")]))
+        if results:
+            inner = os.path.join(self.res, f"rosunit-{test_name}.xml")
+            self.write(inner, gtest_xml(cases))
+            if exit_status is not None:
+                self.write(inner[:-4] + ".exit", exit_status + "\n")
+        self.status[name] = True
+
+    def run(self, *extra, ctest_report=True):
+        with open(os.path.join(self.root, "manifest.tsv"), "w") as fh:
+            for row in self.manifest:
+                fh.write("\t".join(row) + "\n")
+        with open(os.path.join(self.root, "registered.json"), "w") as fh:
+            json.dump({"kind": "ctestInfo", "tests": self.tests}, fh)
+        ctest = os.path.join(self.root, "ctest.xml")
+        if ctest_report:
+            with open(ctest, "w") as fh:
+                fh.write("<testsuite>")
+                for name, ok in self.status.items():
+                    status = "run" if ok else "fail"
+                    failure = "" if ok else '<failure message="Failed"/>'
+                    fh.write(f'<testcase name="{name}" status="{status}">{failure}</testcase>')
+                fh.write("</testsuite>")
+        elif os.path.exists(ctest):
+            os.remove(ctest)
+        argv = [self.results, "--registered", os.path.join(self.root, "registered.json"),
+                "--ctest-junit", os.path.join(self.root, "ctest.xml"),
+                "--manifest", os.path.join(self.root, "manifest.tsv"),
+                "--source-dir", self.src, "--require-exit-status", *extra]
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            rc = count_results.main(argv)
+        return rc, out.getvalue()
+
+
+class CountResultsTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="count_results_")
+        self.t = Tree(self.dir)
+
+    def tearDown(self):
+        shutil.rmtree(self.dir)
+
+    def good_tree(self):
+        self.t.gtest("test_a", "test/test_a.cpp", [("A", "pass"), ("B", "pass")])
+        self.t.rostest("test/ros/node.test", "test_node", [("C", "pass")])
+
+    def last_line(self, out):
+        return out.strip().splitlines()[-1]
+
+    def test_a_good_run_passes_and_counts_only_real_cases(self):
+        self.good_tree()
+        rc, out = self.t.run("--check", "layering=0")
+        self.assertEqual(rc, 0, out)
+        # 3 cases; rostest's own "the process ran" case and the check are not passes.
+        self.assertEqual(self.last_line(out), "3 passed, 0 failed")
+        self.assertIn("checks passed (not counted as tests): layering", out)
+
+    def test_an_empty_results_folder_fails_naming_each_missing_file(self):
+        self.good_tree()
+        shutil.rmtree(self.t.results)
+        os.makedirs(self.t.results)
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("no result file", out)
+        self.assertIn("gtest-test_a.xml", out)
+        self.assertIn("rosunit-test_node.xml", out)
+        self.assertTrue(self.last_line(out).startswith("0 passed"), out)
+
+    def test_a_failing_case_is_named(self):
+        self.t.gtest("test_a", "test/test_a.cpp", [("A", "pass"), ("B", "fail")], exit_ok=False)
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("FAILED: S.B", out)
+        # The exit status that goes with the failure is not a second failure.
+        self.assertEqual(self.last_line(out), "1 passed, 1 failed")
+
+    def test_a_binary_exiting_non_zero_after_passing_results_fails(self):
+        self.t.gtest("test_a", "test/test_a.cpp", [("A", "pass")], exit_ok=False)
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn(f"FAILED: _ctest_{PKG}_gtest_test_a: exited non-zero although", out)
+
+    def test_a_rostest_node_exiting_non_zero_after_passing_results_fails(self):
+        self.t.rostest("test/ros/node.test", "test_node", [("C", "pass")], exit_status="134")
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("FAILED: test_node: the test node exited with status 134", out)
+
+    def test_a_rostest_node_without_a_recorded_exit_status_fails(self):
+        self.t.rostest("test/ros/node.test", "test_node", [("C", "pass")], exit_status=None)
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("no exit status recorded", out)
+
+    def test_a_test_node_that_wrote_nothing_fails(self):
+        self.t.rostest("test/ros/node.test", "test_node", [], results=False)
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("rosunit-test_node.xml", out)
+
+    def test_an_unregistered_test_source_fails(self):
+        self.good_tree()
+        self.t.write("test/test_forgotten.cpp", "#include <gtest/gtest.h>\nTEST(F, X) {}\n")
+        self.t.write("test/ros/forgotten.test", "<launch/>")
+        self.t.write("test/helper.h", "// no tests here\n")
+        self.t.write("test/util.cpp", "int f() { return 1; }\n")
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("FAILED: test/test_forgotten.cpp: a test source that no registered", out)
+        self.assertIn("FAILED: test/ros/forgotten.test: a test source", out)
+        self.assertNotIn("helper.h", out)
+        self.assertNotIn("util.cpp", out)
+
+    def test_a_manifest_entry_ctest_does_not_know_fails(self):
+        self.good_tree()
+        self.t.manifest.append(("test_b", "gtest", "test/test_a.cpp"))
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("test_b: in the manifest but not registered", out)
+
+    def test_a_registered_test_ctest_did_not_run_fails(self):
+        self.good_tree()
+        del self.t.status[f"_ctest_{PKG}_gtest_test_a"]
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("registered but not run by ctest", out)
+
+    def test_no_ctest_report_fails(self):
+        self.good_tree()
+        rc, out = self.t.run(ctest_report=False)
+        self.assertEqual(rc, 1)
+        self.assertIn("the ctest report", out)
+
+    def test_skipped_cases_fail_and_disabled_ones_are_named(self):
+        self.t.gtest("test_a", "test/test_a.cpp",
+                     [("A", "pass"), ("B", "skip"), ("DISABLED_C", "disabled")])
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("FAILED: S.B was skipped", out)
+        self.assertIn("DISABLED: S.DISABLED_C", out)
+        self.assertIn("1 skipped, 1 disabled", out)
+        self.assertEqual(self.last_line(out), "1 passed, 1 failed")
+        rc, out = self.t.run("--allow-skipped")
+        self.assertEqual(rc, 0, out)
+        self.assertIn("SKIPPED: S.B", out)
+
+    def test_a_failed_check_and_a_failed_wrapper_case_count(self):
+        self.good_tree()
+        # rostest's own file records a node that did not generate results.
+        wrapper = os.path.join(self.t.res, "rostest-test_ros_node.test.xml")
+        self.t.write(wrapper, gtest_xml([("test_node", "fail")]))
+        rc, out = self.t.run("--check", "catkin_lint=1")
+        self.assertEqual(rc, 1)
+        self.assertIn("FAILED: catkin_lint (exit code 1)", out)
+        self.assertIn("FAILED: S.test_node", out)
+
+    def test_unreadable_and_empty_result_files_fail(self):
+        self.good_tree()
+        self.t.write(os.path.join(self.t.res, "gtest-test_a.xml"), "<testsuites><testsu")
+        self.t.write(os.path.join(self.t.res, "extra.xml"), "<testsuites/>")
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("unreadable result file", out)
+        self.assertIn("extra.xml holds no test case", out)
+
+    def test_no_passing_case_at_all_fails(self):
+        with contextlib.redirect_stdout(io.StringIO()) as out:
+            rc = count_results.main([self.t.results])
+        self.assertEqual(rc, 1)
+        self.assertEqual(self.last_line(out.getvalue()), "0 passed, 0 failed")
+
+    def test_the_smoke_run_must_report_its_rate(self):
+        self.good_tree()
+        smoke = os.path.join(self.dir, "smoke.json")
+        self.t.write(smoke, json.dumps({"episodes": 14, "success_rate": 0.5}) + "\n")
+        rc, out = self.t.run("--smoke", smoke)
+        self.assertEqual(rc, 1)
+        self.assertIn("smoke run: episodes 14, success_rate 0.5", out)
+        self.t.write(smoke, json.dumps({"episodes": 14, "success_rate": 0.9}) + "\n")
+        rc, out = self.t.run("--smoke", smoke)
+        self.assertEqual(rc, 0, out)
+        self.assertEqual(self.last_line(out), "3 passed, 0 failed")
+
+
+class JUnitResult(unittest.TextTestResult):
+    """Collects each case's outcome for a JUnit file."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.cases = []
+        self._start = 0.0
+
+    def startTest(self, test):
+        self._start = time.time()
+        super().startTest(test)
+
+    def _record(self, test, kind, text=""):
+        self.cases.append((test.id().split(".")[-1], kind, text, time.time() - self._start))
+
+    def addSuccess(self, test):
+        super().addSuccess(test)
+        self._record(test, "pass")
+
+    def addFailure(self, test, err):
+        super().addFailure(test, err)
+        self._record(test, "failure", self._exc_info_to_string(err, test))
+
+    def addError(self, test, err):
+        super().addError(test, err)
+        self._record(test, "error", self._exc_info_to_string(err, test))
+
+    def addSkip(self, test, reason):
+        super().addSkip(test, reason)
+        self._record(test, "skipped", reason)
+
+
+def write_junit(path, result):
+    suite = ET.Element("testsuite", name="CountResults", tests=str(len(result.cases)),
+                       failures=str(len(result.failures)), errors=str(len(result.errors)))
+    for name, kind, text, seconds in result.cases:
+        case = ET.SubElement(suite, "testcase", name=name, classname="CountResults",
+                             time=f"{seconds:.3f}")
+        if kind != "pass":
+            ET.SubElement(case, kind, message=text.splitlines()[-1] if text else kind).text = text
+    root = ET.Element("testsuites")
+    root.append(suite)
+    ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
+
+
+if __name__ == "__main__":
+    junit = None
+    if "--junit" in sys.argv:
+        i = sys.argv.index("--junit")
+        junit = sys.argv[i + 1]
+        del sys.argv[i:i + 2]
+    runner = unittest.TextTestRunner(resultclass=JUnitResult, verbosity=2)
+    result = runner.run(unittest.defaultTestLoader.loadTestsFromTestCase(CountResultsTest))
+    if junit:
+        os.makedirs(os.path.dirname(os.path.abspath(junit)), exist_ok=True)
+        write_junit(junit, result)
+    sys.exit(0 if result.wasSuccessful() else 1)
