@@ -1,6 +1,11 @@
 // The planner on whole episodes: it finds each shipped letter, its belief concentrates on the
-// truth, and the same seed gives the same episode.
+// truth, the same seed gives the same episode, a decoy of flipped cells does not end it, and
+// the time budget drives planning.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
 
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/search/grid_world.h"
@@ -18,9 +23,10 @@ struct Trace {
 };
 
 SearchResult run(const SearchOptions& o, const ObjectLibrary& lib, const Scene& scene,
-                 uint64_t seed, Trace* trace = nullptr) {
+                 uint64_t seed, Trace* trace = nullptr, SearchWorld* custom = nullptr) {
   GridWorld world(scene, lib, o, seed + 100);
-  return runSearchEpisode(o, lib, scene, &world, seed, [&](const pomcp::StepRecord& r) {
+  return runSearchEpisode(o, lib, scene, custom ? custom : &world, seed,
+                          [&](const pomcp::StepRecord& r) {
     if (!trace) return;
     trace->actions.push_back(r.action);
     trace->top_share.push_back(r.belief.top_share);
@@ -125,13 +131,94 @@ TEST(Planner, SameSeedSameEpisode) {
   EXPECT_NE(a.actions, c.actions) << "another seed should give another episode";
 }
 
+// The camera's reports with a decoy: every cell of a wrong footprint that comes into view is
+// reported object -- but, when `break_runs` is set, every third report of each such cell is
+// the truth (empty), so that no decoy cell is reported object terminal_confirmations (3) times
+// in a row; `hide_truth` also reports the true target's cells empty.
+class DecoyWorld : public SearchWorld {
+ public:
+  DecoyWorld(GridWorld* inner, const GridSpec& grid, const std::vector<Cell2>& decoy,
+             const std::vector<Cell2>& truth, bool break_runs, bool hide_truth)
+      : inner_(inner), break_runs_(break_runs) {
+    for (const Cell2& c : decoy) decoy_[grid.index(c)] = 0;
+    if (hide_truth)
+      for (const Cell2& c : truth) hidden_.push_back(grid.index(c));
+  }
+  Cell2 agentCell() const override { return inner_->agentCell(); }
+  bool move(int action, std::string* error) override { return inner_->move(action, error); }
+  SearchObservation observe() override {
+    SearchObservation o = inner_->observe();
+    for (size_t i = 0; i < o.cells.size(); ++i) {
+      if (std::count(hidden_.begin(), hidden_.end(), o.cells[i])) o.values[i] = CellValue::kEmpty;
+      const auto it = decoy_.find(o.cells[i]);
+      if (it == decoy_.end()) continue;
+      const int n = it->second++;
+      if (!break_runs_ || n % 3 != 2) o.values[i] = CellValue::kObject;
+    }
+    return o;
+  }
+
+ private:
+  GridWorld* inner_;
+  bool break_runs_;
+  std::map<int, int> decoy_;  // cell -> reports so far
+  std::vector<int> hidden_;
+};
+
+std::vector<Cell2> sortedCells(std::vector<Cell2> v) {
+  std::sort(v.begin(), v.end(),
+            [](const Cell2& a, const Cell2& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  return v;
+}
+
+bool endedOn(const SearchResult& r, const std::vector<Cell2>& sorted_cells) {
+  return r.terminal && sortedCells(r.estimate) == sorted_cells;
+}
+
+TEST(Planner, FlippedCellsThatMakeAWrongFootprintLookCompleteDoNotEndTheSearch) {
+  const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
+  o.max_steps = 60;
+  Scene scene;
+  scene.target = PlacedObject{"L", 0, Cell2{4, 12}};
+  const PlacedObject decoy{"L", 0, Cell2{12, 5}};
+  const std::vector<Cell2> decoy_cells = sortedCells(decoy.footprint(lib));
+  const std::vector<Cell2> truth_cells = sortedCells(scene.target.footprint(lib));
+  int on_decoy_control = 0, on_decoy = 0, on_truth = 0;
+  for (uint64_t seed : {1, 2, 3}) {
+    // Control: a decoy reported object every time, the truth hidden -- the decoy is, to the
+    // camera, the target, and the search ends on it. This shows the stream is a real threat.
+    {
+      GridWorld inner(scene, lib, o, seed + 50);
+      DecoyWorld world(&inner, o.grid, decoy_cells, truth_cells, false, true);
+      const SearchResult r = run(o, lib, scene, seed, nullptr, &world);
+      on_decoy_control += endedOn(r, decoy_cells);
+    }
+    // The same decoy with every third report true: never confirmed, never the end.
+    GridWorld inner(scene, lib, o, seed + 50);
+    DecoyWorld world(&inner, o.grid, decoy_cells, truth_cells, true, false);
+    const SearchResult r = run(o, lib, scene, seed, nullptr, &world);
+    EXPECT_FALSE(endedOn(r, decoy_cells))
+        << "seed " << seed << ": ended on the decoy after " << r.steps << " steps";
+    on_decoy += endedOn(r, decoy_cells);
+    on_truth += r.success;
+  }
+  std::printf("[ measured ] decoy: control ended on it %d of 3; with broken runs %d of 3 on it, "
+              "%d of 3 found the target\n", on_decoy_control, on_decoy, on_truth);
+  EXPECT_GE(on_decoy_control, 2) << "the control decoy does not look like the target";
+}
+
 TEST(Planner, TreeReuseAndTimeBudget) {
+  // No timing assert: with num_simulations 1, a planner that obeys its time budget runs many
+  // simulations (a budget ignored, or read as a count, gives 1), and the same planner without
+  // a budget runs exactly num_simulations.
   const auto lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
   SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   Scene scene;
   scene.target = PlacedObject{"I", 0, Cell2{8, 8}};
   const PoseSpace poses(lib.get("I"), o.placement, o.grid, {});
   SearchModel model(o, &poses, Cell2{0, 0});
+  o.planner.num_simulations = 1;
   o.planner.time_budget_ms = 2.0;
   SearchPlanner planner(&model, o.planner);
   planner.initialiseBelief();
@@ -140,13 +227,25 @@ TEST(Planner, TreeReuseAndTimeBudget) {
   int reused = 0;
   for (int i = 0; i < 5; ++i) {
     const int a = planner.plan();
-    EXPECT_GT(planner.lastPlanStats().simulations, 10);
-    EXPECT_GE(planner.lastPlanStats().elapsed_ms, 2.0);
+    EXPECT_GT(planner.lastPlanStats().simulations, 1) << "the time budget did not drive the plan";
+    // The contract: planning stops once the budget is spent, never before it.
+    EXPECT_GE(planner.lastPlanStats().elapsed_ms, o.planner.time_budget_ms);
     std::string err;
     ASSERT_TRUE(world.move(a, &err)) << err;
     reused += planner.update(a, world.observe()).tree_reused;
   }
   EXPECT_GT(reused, 0) << "an empty view is predicted by most particles: its subtree exists";
+
+  o.planner.time_budget_ms = 0.0;
+  o.planner.num_simulations = 7;
+  SearchPlanner counted(&model, o.planner);
+  counted.initialiseBelief();
+  GridWorld world2(scene, lib, o, 1);
+  counted.update(-1, world2.observe());
+  for (int i = 0; i < 3; ++i) {
+    counted.plan();
+    EXPECT_EQ(counted.lastPlanStats().simulations, 7);
+  }
 }
 
 }  // namespace
