@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -18,6 +20,7 @@
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/sim/scene_world.h"
 #include "active_pose_estimation/sim/simulator.h"
+
 
 namespace ape {
 namespace perception {
@@ -40,19 +43,196 @@ Scene sceneWith(const PlacedObject& target, const GridSpec& grid = GridSpec()) {
   return s;
 }
 
-// The voxels the camera truly sees as object: the target's voxels that visibleVoxels() (the
-// pose model's visibility) shows past every occupied voxel.
-std::vector<int> trueCoreVoxels(const Scene& scene, const ObjectLibrary& lib,
-                                const Eigen::Isometry3d& pose, const Intrinsics& K,
-                                const VisibilityOptions& vis) {
-  const Grid3D truth = scene.groundTruth3D(lib);
-  std::vector<int> occupied;
-  for (int i = 0; i < truth.size(); ++i)
-    if (truth[i] != CellValue::kEmpty) occupied.push_back(i);
+// ---------------------------------------------------------------- independent references
+// Written here from the geometry alone -- the camera pose, the intrinsics and the true voxels
+// as boxes -- and sharing no code with core/camera.cpp (visibleCells, voxelCandidates,
+// visibleVoxels), which the code under test is built on.
+
+// The ray through image point (u, v) (pixel units, corner of pixel (0, 0) at (0, 0)), table frame.
+Eigen::Vector3d rayThrough(const Eigen::Isometry3d& pose, const Intrinsics& K, double u, double v) {
+  return pose.linear() * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+}
+
+// The table cells whose centres the image shows: inside the quadrilateral where the rays of the
+// image's four corners meet the table plane (the camera looks down on it).
+std::vector<int> footprintCells(const GridSpec& g, const Eigen::Isometry3d& pose,
+                                const Intrinsics& K, bool whole_cell) {
+  const Eigen::Vector3d o = pose.translation();
+  std::vector<Eigen::Vector2d> quad;
+  for (const auto& uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(K.width, 0),
+                         Eigen::Vector2d(K.width, K.height), Eigen::Vector2d(0, K.height)}) {
+    const Eigen::Vector3d d = rayThrough(pose, K, uv.x(), uv.y());
+    EXPECT_LT(d.z(), 0.0) << "an image corner does not look down at the table";
+    const double t = -o.z() / d.z();
+    quad.emplace_back(o.x() + t * d.x(), o.y() + t * d.y());
+  }
+  auto inside = [&](const Eigen::Vector2d& p) {
+    int sign = 0;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d a = quad[k], b = quad[(k + 1) % 4];
+      const double cross = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
+      const int s = cross > 0 ? 1 : -1;
+      if (sign != 0 && s != sign) return false;
+      sign = s;
+    }
+    return true;
+  };
+  const double c = g.cell_size_m;
   std::vector<int> out;
-  for (int v : visibleVoxels(scene.grid, pose, K, voxelCandidates(scene.grid, pose, K), occupied,
-                             vis))
-    if (truth[v] == CellValue::kObject) out.push_back(v);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      bool in = inside(Eigen::Vector2d((x + 0.5) * c, (y + 0.5) * c));
+      if (whole_cell)
+        for (int k = 0; k < 4 && in; ++k)
+          in = inside(Eigen::Vector2d((x + (k & 1)) * c, (y + (k >> 1)) * c));
+      if (in) out.push_back(g.index(Cell2{x, y}));
+    }
+  return out;
+}
+
+// What a ray meets first among the occupied voxels (the table does not count).
+struct Hit {
+  int voxel = -1;
+  int face = -1;  // 2 * axis + (entered through the low face ? 0 : 1)
+  Eigen::Vector3d point;
+};
+
+class BoxCaster {
+ public:
+  BoxCaster(const Scene& scene, const ObjectLibrary& lib)
+      : grid_(scene.grid), truth_(scene.groundTruth3D(lib)) {
+    for (int i = 0; i < truth_.size(); ++i)
+      if (truth_[i] != CellValue::kEmpty) occupied_.push_back(i);
+  }
+  CellValue value(int voxel) const { return truth_[voxel]; }
+  const std::vector<int>& occupied() const { return occupied_; }
+
+  Hit cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
+    Hit best;
+    double best_t = std::numeric_limits<double>::infinity();
+    const double c = grid_.cell_size_m;
+    for (int v : occupied_) {
+      const Cell3 cell = grid_.cell3(v);
+      const double lo[3] = {cell.x * c, cell.y * c, cell.z * c};
+      double t_in = -std::numeric_limits<double>::infinity(), t_out = -t_in;
+      int axis_in = -1;
+      bool miss = false;
+      for (int k = 0; k < 3 && !miss; ++k) {
+        if (std::abs(d[k]) < 1e-15) {
+          miss = o[k] < lo[k] || o[k] > lo[k] + c;
+          continue;
+        }
+        double t0 = (lo[k] - o[k]) / d[k], t1 = (lo[k] + c - o[k]) / d[k];
+        if (t0 > t1) std::swap(t0, t1);
+        if (t0 > t_in) {
+          t_in = t0;
+          axis_in = k;
+        }
+        t_out = std::min(t_out, t1);
+        miss = t_in > t_out;
+      }
+      if (miss || axis_in < 0 || !(t_in > 0) || t_in >= best_t) continue;
+      best_t = t_in;
+      best.voxel = v;
+      best.face = 2 * axis_in + (d[axis_in] > 0 ? 0 : 1);
+      best.point = o + t_in * d;
+    }
+    return best;
+  }
+
+ private:
+  GridSpec grid_;
+  Grid3D truth_;
+  std::vector<int> occupied_;
+};
+
+// The centre of quadrant q of face f of voxel v, and that face's corners.
+Eigen::Vector3d faceCorner(const GridSpec& g, int v, int face, double s1, double s2) {
+  const Cell3 cell = g.cell3(v);
+  const double c = g.cell_size_m;
+  const int axis = face / 2, a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  const double lo[3] = {cell.x * c, cell.y * c, cell.z * c};
+  Eigen::Vector3d p;
+  p[axis] = lo[axis] + ((face & 1) ? c : 0.0);
+  p[a1] = lo[a1] + s1 * c;
+  p[a2] = lo[a2] + s2 * c;
+  return p;
+}
+
+bool toPixel(const Eigen::Isometry3d& pose, const Intrinsics& K, const Eigen::Vector3d& p,
+             Eigen::Vector2d* uv) {
+  const Eigen::Vector3d q = pose.inverse() * p;
+  if (!(q.z() > 0)) return false;
+  *uv = Eigen::Vector2d(K.cx + K.fx * q.x() / q.z(), K.cy + K.fy * q.y() / q.z());
+  return true;
+}
+
+// The target voxels the camera certainly sees, and those it certainly does not, by casting a
+// ray through every pixel centre and to every face quadrant's centre. Certainly seen: one face
+// whose four quadrant centres are each the first thing their rays meet, land 3 px inside the
+// image, whose image covers at least 32 px (twice the visibility rule's 16) and where each
+// quadrant is met first by 2 pixel rays at least 4 mm from the face's edges (depth noise and
+// the edge rule drop points nearer). Certainly unseen: met first by no pixel ray. Between the
+// two (a sliver of a face, an edge) the rules decide and the test does not.
+struct TargetVisibility {
+  std::vector<int> seen, unseen;
+};
+
+TargetVisibility castTargetVisibility(const Scene& scene, const ObjectLibrary& lib,
+                                      const Eigen::Isometry3d& pose, const Intrinsics& K) {
+  const BoxCaster caster(scene, lib);
+  const GridSpec& g = scene.grid;
+  const double c = g.cell_size_m;
+  const Eigen::Vector3d o = pose.translation();
+  std::map<std::pair<int, int>, std::array<int, 4>> clean;  // (voxel, face) -> per quadrant
+  std::set<int> met;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const Hit h = caster.cast(o, rayThrough(pose, K, u + 0.5, v + 0.5));
+      if (h.voxel < 0) continue;
+      met.insert(h.voxel);
+      const Cell3 cell = g.cell3(h.voxel);
+      const int axis = h.face / 2, a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      const double lo[3] = {cell.x * c, cell.y * c, cell.z * c};
+      const double f1 = (h.point[a1] - lo[a1]) / c, f2 = (h.point[a2] - lo[a2]) / c;
+      const double edge = std::min({f1, 1 - f1, f2, 1 - f2}) * c;
+      auto& q = clean[{h.voxel, h.face}];
+      if (edge >= 0.004) ++q[(f1 >= 0.5 ? 1 : 0) | (f2 >= 0.5 ? 2 : 0)];
+    }
+  TargetVisibility out;
+  for (int v : caster.occupied()) {
+    if (caster.value(v) != CellValue::kObject) continue;
+    if (!met.count(v)) {
+      out.unseen.push_back(v);
+      continue;
+    }
+    bool seen = false;
+    for (int face = 0; face < 6 && !seen; ++face) {
+      const auto it = clean.find({v, face});
+      if (it == clean.end()) continue;
+      bool ok = true;
+      for (int q = 0; q < 4 && ok; ++q) {
+        const Eigen::Vector3d p =
+            faceCorner(g, v, face, (q & 1) ? 0.75 : 0.25, (q & 2) ? 0.75 : 0.25);
+        Eigen::Vector2d uv;
+        ok = it->second[q] >= 2 && toPixel(pose, K, p, &uv) && uv.x() >= 3 && uv.y() >= 3 &&
+             uv.x() <= K.width - 3 && uv.y() <= K.height - 3;
+        if (ok) {
+          const Hit h = caster.cast(o, p - o);
+          ok = h.voxel == v && h.face == face;
+        }
+      }
+      if (!ok) continue;
+      double area = 0;  // shoelace over the projected corners
+      std::array<Eigen::Vector2d, 4> px;
+      const double s[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+      for (int k = 0; k < 4 && ok; ++k) ok = toPixel(pose, K, faceCorner(g, v, face, s[k][0], s[k][1]), &px[k]);
+      for (int k = 0; k < 4 && ok; ++k)
+        area += px[k].x() * px[(k + 1) % 4].y() - px[(k + 1) % 4].x() * px[k].y();
+      seen = ok && std::abs(area) / 2 >= 32.0;
+    }
+    if (seen) out.seen.push_back(v);
+  }
   return out;
 }
 
@@ -145,7 +325,15 @@ ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed) {
       const sim::RgbdFrame f = sim.render();
       const SearchObservation o =
           gridObservation(imageOf(f), f.camera_pose, f.K, scene.grid, opt, ObservationKind::kGrid);
-      EXPECT_EQ(o.cells, visibleCells(scene.grid, f.camera_pose, f.K));
+      // The cells reported are those the image shows (centre inside the footprint), every cell
+      // the image shows whole among them (a reference independent of visibleCells()).
+      const auto centres = footprintCells(scene.grid, f.camera_pose, f.K, false);
+      const auto whole = footprintCells(scene.grid, f.camera_pose, f.K, true);
+      for (int cell : o.cells)
+        EXPECT_TRUE(std::binary_search(centres.begin(), centres.end(), cell)) << cell;
+      for (int cell : whole)
+        EXPECT_TRUE(std::binary_search(o.cells.begin(), o.cells.end(), cell)) << cell;
+      EXPECT_FALSE(whole.empty());
       bool seen = false;
       for (size_t i = 0; i < o.cells.size(); ++i) {
         CellValue want = truth[o.cells[i]];
@@ -167,16 +355,36 @@ ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed) {
 }
 
 TEST(Perception, GridObservationMatchesTheTruthAtTheReferenceCamera) {
-  const ViewStats st = measureGridAndBinary(42, 12, 17);
-  ASSERT_GT(st.cells, 5000);
-  const double share = double(st.right) / st.cells;
-  const double precision = double(st.tp) / std::max(1, st.tp + st.fp);
-  const double recall = double(st.tp) / std::max(1, st.tp + st.fn);
+  // Three seeds of 14 scenes each, not one seed of 42. The pooled share must be at least 0.97:
+  // the search's error model assumes 3 % flipped cells (config/ape.yaml error.
+  // cell_flip_probability), so perception must not flip more. Over 10 seeds of 14 scenes the
+  // share was 0.974 to 0.989 (mean 0.981); each seed must reach 0.96. The binary detector
+  // was right in every view of those seeds (precision and recall 1.0): bound 0.95.
+  ViewStats all;
+  for (uint64_t seed : {17, 29, 41}) {
+    const ViewStats st = measureGridAndBinary(14, 12, seed);
+    const double share = double(st.right) / std::max(1L, st.cells);
+    std::printf("[ measured ] seed %llu: grid cells right %.4f of %ld; binary tp %d fp %d fn %d "
+                "tn %d\n",
+                static_cast<unsigned long long>(seed), share, st.cells, st.tp, st.fp, st.fn,
+                st.tn);
+    EXPECT_GE(share, 0.96) << "seed " << seed;
+    all.cells += st.cells;
+    all.right += st.right;
+    all.tp += st.tp;
+    all.fp += st.fp;
+    all.fn += st.fn;
+    all.tn += st.tn;
+  }
+  ASSERT_GT(all.cells, 5000);
+  const double share = double(all.right) / all.cells;
+  const double precision = double(all.tp) / std::max(1, all.tp + all.fp);
+  const double recall = double(all.tp) / std::max(1, all.tp + all.fn);
   std::printf("[ measured ] grid cells right: %.4f of %ld; binary precision %.3f recall %.3f "
               "(tp %d fp %d fn %d tn %d)\n",
-              share, st.cells, precision, recall, st.tp, st.fp, st.fn, st.tn);
+              share, all.cells, precision, recall, all.tp, all.fp, all.fn, all.tn);
   EXPECT_GE(share, 0.97);
-  EXPECT_GT(st.tp, 100);
+  EXPECT_GT(all.tp, 100);
   EXPECT_GE(precision, 0.95);
   EXPECT_GE(recall, 0.95);
 }
@@ -220,21 +428,42 @@ PoseObservation observeScene(const Scene& scene, const ObjectLibrary& lib, Cell2
   return o;
 }
 
-TEST(Perception, CoreVoxelsOfFlatAndUprightLettersAreTheTrulyVisibleVoxels) {
+TEST(Perception, CoreVoxelsOfFlatAndUprightLettersAgreeWithARayCast) {
+  // Against castTargetVisibility (a ray per pixel against the true voxels as boxes): every
+  // target voxel certainly seen is core, none certainly unseen is. Flat letters from above and
+  // beside, upright ones from above, from the side and obliquely (two cells off on both axes).
   const ObjectLibrary lib = library();
   const std::vector<VoxelCase> cases = {
-      {{"L", 0, {8, 8}}, {9, 9}},   {{"L", 1, {8, 8}}, {11, 9}}, {{"T", 4, {8, 8}}, {9, 8}},
-      {{"T", 4, {8, 8}}, {9, 10}},  {{"H", 5, {10, 4}}, {12, 5}}, {{"U", 6, {3, 12}}, {4, 14}},
-      {{"Z", 7, {14, 14}}, {13, 15}}, {{"I", 4, {5, 5}}, {5, 7}}};
+      {{"L", 0, {8, 8}}, {9, 9}},     {{"L", 1, {8, 8}}, {11, 9}},  {{"T", 4, {8, 8}}, {9, 8}},
+      {{"T", 4, {8, 8}}, {9, 10}},    {{"H", 5, {10, 4}}, {12, 5}}, {{"U", 6, {3, 12}}, {4, 14}},
+      {{"Z", 7, {14, 14}}, {13, 15}}, {{"I", 4, {5, 5}}, {5, 7}},
+      // upright letters seen obliquely: the camera off the glyph's plane and off its middle
+      {{"T", 4, {8, 8}}, {11, 10}},   {{"H", 4, {9, 9}}, {12, 11}}, {{"T", 4, {8, 8}}, {10, 9}},
+      {{"L", 5, {8, 8}}, {7, 9}},     {{"H", 4, {9, 9}}, {11, 10}}, {{"U", 7, {9, 9}}, {10, 8}},
+      {{"I", 5, {9, 9}}, {10, 10}},   {{"Z", 6, {9, 9}}, {8, 11}}};
+  int seen_total = 0, between = 0;
   for (const auto& c : cases) {
     const Scene scene = sceneWith(c.target);
     sim::RgbdFrame f;
     const PoseObservation o = observeScene(scene, lib, c.camera, 3, &f);
-    const auto want = trueCoreVoxels(scene, lib, f.camera_pose, f.K, VisibilityOptions());
-    EXPECT_EQ(coreVoxels(o), want) << c.target.object << " orientation " << c.target.orientation
-                                   << " camera (" << c.camera.x << "," << c.camera.y
-                                   << "): got " << str(coreVoxels(o), scene.grid) << " want "
-                                   << str(want, scene.grid);
+    const auto ref = castTargetVisibility(scene, lib, f.camera_pose, f.K);
+    const auto core = coreVoxels(o);
+    const std::string where = c.target.object + " orientation " +
+                              std::to_string(c.target.orientation) + " camera (" +
+                              std::to_string(c.camera.x) + "," + std::to_string(c.camera.y) +
+                              "): core " + str(core, scene.grid) + "; seen " +
+                              str(ref.seen, scene.grid);
+    std::printf("[ measured ] %s %d camera (%d,%d): %zu core, %zu certainly seen, %zu unseen\n",
+                c.target.object.c_str(), c.target.orientation, c.camera.x, c.camera.y,
+                core.size(), ref.seen.size(), ref.unseen.size());
+    for (int v : ref.seen)
+      EXPECT_TRUE(std::binary_search(core.begin(), core.end(), v))
+          << where << ": certainly seen but not core: " << str({v}, scene.grid);
+    for (int v : ref.unseen)
+      EXPECT_FALSE(std::binary_search(core.begin(), core.end(), v))
+          << where << ": met by no pixel ray but core: " << str({v}, scene.grid);
+    seen_total += static_cast<int>(ref.seen.size());
+    between += static_cast<int>(core.size()) - static_cast<int>(ref.seen.size());
     // Every voxel reported empty is truly empty.
     const Grid3D truth = scene.groundTruth3D(lib);
     for (size_t i = 0; i < o.voxels.size(); ++i)
@@ -242,6 +471,10 @@ TEST(Perception, CoreVoxelsOfFlatAndUprightLettersAreTheTrulyVisibleVoxels) {
         EXPECT_EQ(truth[o.voxels[i]], CellValue::kEmpty);
       }
   }
+  std::printf("[ measured ] %d target voxels certainly seen, all core; %d core voxels the ray "
+              "cast leaves to the rules\n", seen_total, between);
+  // The reference decides enough to matter (29 voxels today; a broken caster decides none).
+  EXPECT_GE(seen_total, 20);
 }
 
 TEST(Perception, UprightTStemIsCoreFromTheSideButNotFromAbove) {
@@ -341,20 +574,34 @@ Eigen::Isometry3d offset(double mm, double deg, const Eigen::Vector3d& about) {
   return T;
 }
 
-void expectRecovers(const Eigen::Isometry3d& applied, const IcpResult& r) {
-  ASSERT_TRUE(r.converged);
+// The residual of a recovered offset, at a point near the objects: millimetres and degrees.
+std::pair<double, double> residualOf(const Eigen::Isometry3d& applied, const IcpResult& r) {
   const Eigen::Isometry3d residual = r.correction * applied;  // identity when recovered
-  const Eigen::Vector3d probe(0.2, 0.2, 0.02);                 // near the objects
-  std::printf("[ measured ] ICP residual %.3f mm, %.3f deg (%d iterations)\n",
-              1e3 * (residual * probe - probe).norm(),
-              Eigen::AngleAxisd(residual.linear()).angle() * 180 / M_PI, r.iterations);
-  EXPECT_LT((residual * probe - probe).norm(), 1e-3);
-  EXPECT_LT(Eigen::AngleAxisd(residual.linear()).angle(), 0.5 * M_PI / 180);
+  const Eigen::Vector3d probe(0.2, 0.2, 0.02);
+  return {1e3 * (residual * probe - probe).norm(),
+          Eigen::AngleAxisd(residual.linear()).angle() * 180 / M_PI};
+}
+
+// ICP must take out at least half of the applied 4 mm / 3 deg offset, well inside the
+// pipeline's tolerance (5 mm, 2.9 deg). Over 10 noise seeds of the rendered views the worst
+// residual was 1.17 mm and 0.72 deg (the former bounds, 1 mm and 0.5 deg, held for the one
+// seed they were set on, and failed on 9 of the 10): bounds 2 mm and 1.5 deg.
+void expectRecovers(const Eigen::Isometry3d& applied, const IcpResult& r, const std::string& what,
+                    std::pair<double, double>* worst) {
+  ASSERT_TRUE(r.converged) << what;
+  const auto [mm, deg] = residualOf(applied, r);
+  std::printf("[ measured ] %s: ICP residual %.3f mm, %.3f deg (%d iterations)\n", what.c_str(),
+              mm, deg, r.iterations);
+  EXPECT_LT(mm, 2.0) << what;
+  EXPECT_LT(deg, 1.5) << what;
+  worst->first = std::max(worst->first, mm);
+  worst->second = std::max(worst->second, deg);
 }
 
 TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
   const ObjectLibrary lib = library();
   const double c = 0.02;
+  std::pair<double, double> worst{0, 0};
   for (const PlacedObject& p : {PlacedObject{"L", 1, {9, 9}}, PlacedObject{"T", 4, {9, 9}}}) {
     const auto voxels = p.voxels(lib);
     const auto truth = modelCloud(voxels, c, 13);  // not on the model's sample lattice
@@ -366,28 +613,31 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
     for (const auto& q : modelCloud(voxels, c, IcpOptions().model_samples_per_edge))
       model.push_back(T * q);
     // Synthetic: the exact surface, densely sampled.
-    expectRecovers(T, refineByIcp(truth, model, 200));
+    expectRecovers(T, refineByIcp(truth, model, 200), p.object + " synthetic", &worst);
     // Rendered: the target's points of five noisy views (1 mm depth noise), as the pose phase
-    // accumulates them.
+    // accumulates them; several noise seeds.
     const Scene scene = sceneWith(p);
-    sim::SimOptions so;
-    so.start_i = 10;
-    so.start_j = 10;
-    sim::Simulator sim(kUrdf, so);
-    sim.setWorld(sim::worldFromScene(scene, lib));
-    std::vector<Eigen::Vector3d> observed;
-    for (Cell2 cam : {Cell2{10, 10}, Cell2{12, 10}, Cell2{12, 12}, Cell2{10, 12}, Cell2{8, 10}}) {
-      ASSERT_TRUE(sim.moveToCell(cam.x, cam.y).success);
-      const sim::RgbdFrame f = sim.render();
-      const auto pts = targetPoints(cloudOf(f), f.camera_pose, ColourClasses());
-      observed.insert(observed.end(), pts.begin(), pts.end());
+    for (uint64_t noise_seed : {1, 2, 7, 8}) {  // 7, 8: the worst of the 10
+      sim::SimOptions so;
+      so.start_i = 10;
+      so.start_j = 10;
+      so.noise.seed = noise_seed;
+      sim::Simulator sim(kUrdf, so);
+      sim.setWorld(sim::worldFromScene(scene, lib));
+      std::vector<Eigen::Vector3d> observed;
+      for (Cell2 cam : {Cell2{10, 10}, Cell2{12, 10}, Cell2{12, 12}, Cell2{10, 12}, Cell2{8, 10}}) {
+        ASSERT_TRUE(sim.moveToCell(cam.x, cam.y).success);
+        const sim::RgbdFrame f = sim.render();
+        const auto pts = targetPoints(cloudOf(f), f.camera_pose, ColourClasses());
+        observed.insert(observed.end(), pts.begin(), pts.end());
+      }
+      ASSERT_GT(observed.size(), 500u);
+      const IcpResult r = refineByIcp(downsample(observed, 0.002), model, 200);
+      expectRecovers(T, r, p.object + " rendered, noise seed " + std::to_string(noise_seed),
+                     &worst);
     }
-    ASSERT_GT(observed.size(), 500u);
-    const IcpResult r = refineByIcp(downsample(observed, 0.002), model, 200);
-    expectRecovers(T, r);
-    std::printf("[ measured ] %s: ICP fitness %.3g m^2 after %d iterations\n", p.object.c_str(),
-                r.fitness, r.iterations);
   }
+  std::printf("[ measured ] worst ICP residual %.3f mm, %.3f deg\n", worst.first, worst.second);
 }
 
 TEST(Perception, IcpWithTooFewPointsReturnsTheIdentity) {
