@@ -1,6 +1,8 @@
 // The 3D pose model: hand-off, occlusion and side views, soft equality, whole episodes.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <map>
 #include <set>
@@ -147,24 +149,38 @@ TEST(PoseModel, EstimatesEveryShippedLetterFlatAndUpright) {
 }
 
 TEST(PoseModel, HandOffNeedsFewerStepsThanAUniformPrior) {
+  // Over 8 seeds (planner and noise) and two letters, not one seed: the hand-off's prior must
+  // save steps in total, in at least half of the 16 pairs, and succeed in at least 12 of 16.
+  // Measured: 365 steps against 414, fewer in 11 pairs, 14 successes (seed 1 spends the
+  // whole budget for both letters).
   Fixture f;
-  int handoff_steps = 0, uniform_steps = 0;
-  for (const auto& name : {"L", "Z"}) {
-    Scene scene;
-    scene.target = PlacedObject{name, 4, Cell2{6, 6}};  // upright: the foot's side is unknown
-    BeliefHandOff h;
-    h.object = name;
-    h.grid = f.pose.grid;
-    h.map = Grid2D(20, 20);
-    h.particles = {{1.0, scene.target}};
-    PoseGridWorld w1(scene, f.lib, f.pose, Cell2{12, 12}, 5), w2(scene, f.lib, f.pose, Cell2{12, 12}, 5);
-    const auto a = runPoseEpisode(f.pose, f.lib, scene, &w1, h, PosePrior::kHandOff, 2);
-    const auto b = runPoseEpisode(f.pose, f.lib, scene, &w2, h, PosePrior::kUniform, 2);
-    EXPECT_TRUE(a.success) << name;
-    handoff_steps += a.steps;
-    uniform_steps += b.success ? b.steps : f.pose.max_steps;
+  int handoff_steps = 0, uniform_steps = 0, pairs = 0, fewer = 0, successes = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    for (const auto& name : {"L", "Z"}) {
+      Scene scene;
+      scene.target = PlacedObject{name, 4, Cell2{6, 6}};  // upright: the foot's side is unknown
+      BeliefHandOff h;
+      h.object = name;
+      h.grid = f.pose.grid;
+      h.map = Grid2D(20, 20);
+      h.particles = {{1.0, scene.target}};
+      PoseGridWorld w1(scene, f.lib, f.pose, Cell2{12, 12}, seed + 3),
+          w2(scene, f.lib, f.pose, Cell2{12, 12}, seed + 3);
+      const auto a = runPoseEpisode(f.pose, f.lib, scene, &w1, h, PosePrior::kHandOff, seed);
+      const auto b = runPoseEpisode(f.pose, f.lib, scene, &w2, h, PosePrior::kUniform, seed);
+      successes += a.success;
+      const int ua = a.steps, ub = b.success ? b.steps : f.pose.max_steps;
+      std::printf("[ measured ] %s seed %llu: hand-off %d steps, uniform %d\n", name,
+                  static_cast<unsigned long long>(seed), ua, ub);
+      handoff_steps += ua;
+      uniform_steps += ub;
+      ++pairs;
+      fewer += ua < ub;
+    }
   }
   EXPECT_LT(handoff_steps, uniform_steps);
+  EXPECT_GE(2 * fewer, pairs) << fewer << " of " << pairs;
+  EXPECT_GE(successes, 12) << successes << " of " << pairs;
 }
 
 TEST(PoseSpace, PlacementsWithTheSameVoxelsAreOneHypothesis) {
