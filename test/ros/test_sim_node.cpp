@@ -1,8 +1,10 @@
 // rostest of sim_node (test/ros/sim_node.test): after sim/move the image, cloud and TF of the
 // new view arrive, with the camera (TF table -> camera_optical_frame at the image stamp, via
 // robot_state_publisher) over the new cell's centre at 0.20 m; refused moves change nothing;
-// sim/reset loads scenes and refuses bad ones with a message; image format and depth.
+// sim/reset loads scenes and refuses bad ones with a message (keeping the old scene), puts the
+// camera over the scene's start cell, draws random scenes from its seed; image format and depth.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -238,6 +240,77 @@ TEST_F(SimNodeTest, ResetLoadsScenesAndRefusesBadOnes) {
   // The node still serves the last good scene.
   const Move::Response m = move(Move::Request::EAST);
   EXPECT_TRUE(m.success) << m.message;
+}
+
+TEST_F(SimNodeTest, ResetsWithASeedAStartCellAndAFailureThatKeepsTheOldScene) {
+  // A scene with its own start cell, (3, 5): after the reset the view is over that cell, and a
+  // move goes on from it.
+  ::mkdir("/tmp/ape_test_scenes", 0755);
+  const std::string path =
+      "/tmp/ape_test_scenes/start_cell_" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(path) << "seed: 3\ntarget: {object: Z, placement: flat, x: 12, y: 9, "
+                         "yaw_deg: 0}\nagent_start: [3, 5]\n";
+  Reset r;
+  r.request.scene = path;
+  ros::Time after = ros::Time::now();
+  ASSERT_TRUE(reset_.call(r));
+  std::remove(path.c_str());
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  expectView(3, 5, after);
+  auto isZ = [&](const GroundTruth& g) {
+    return g.header.stamp >= after && g.object == "Z" && g.anchor_x == 12 && g.anchor_y == 9;
+  };
+  ASSERT_TRUE(truth_.waitFor(isZ, timeout_s_)) << "no ground truth of the new scene";
+  after = ros::Time::now();
+  Move::Response m = move(Move::Request::EAST);
+  EXPECT_TRUE(m.success) << m.message;
+  EXPECT_EQ(m.cell_x, 4);
+  EXPECT_EQ(m.cell_y, 5);
+  expectView(4, 5, after);
+
+  // A failed reset keeps the scene, its truth and the camera where they were.
+  r.request.scene = "no_such_scene";
+  ASSERT_TRUE(reset_.call(r));
+  EXPECT_FALSE(r.response.success);
+  after = ros::Time::now();
+  const auto kept = truth_.since(after, timeout_s_);
+  ASSERT_TRUE(kept) << "no ground truth after a failed reset";
+  EXPECT_EQ(kept->object, "Z");
+  EXPECT_EQ(kept->anchor_x, 12);
+  EXPECT_EQ(kept->anchor_y, 9);
+  expectView(4, 5, after);
+
+  // A seed draws the random fields: the same seed the same scene, another seed another one.
+  auto truthAfterReset = [&](uint64_t seed) -> GroundTruth::ConstPtr {
+    Reset rr;
+    rr.request.scene = "random";
+    rr.request.seed = seed;
+    const ros::Time t0 = ros::Time::now();
+    EXPECT_TRUE(reset_.call(rr));
+    EXPECT_TRUE(rr.response.success) << rr.response.message;
+    EXPECT_NE(rr.response.message.find("seed " + std::to_string(seed)), std::string::npos)
+        << rr.response.message;
+    expectView(0, 0, t0);  // random.yaml starts over (0, 0)
+    return truth_.waitFor(
+        [t0](const GroundTruth& g) { return g.header.stamp >= t0 && g.object == "U"; },
+        timeout_s_);
+  };
+  auto cells = [](const GroundTruth& g) {
+    std::vector<std::array<int, 3>> v;
+    for (size_t i = 0; i < g.voxel_x.size(); ++i) v.push_back({g.voxel_x[i], g.voxel_y[i], g.voxel_z[i]});
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const auto a = truthAfterReset(42), b = truthAfterReset(42);
+  ASSERT_TRUE(a && b) << "no ground truth after a seeded reset";
+  EXPECT_EQ(cells(*a), cells(*b)) << "the same seed drew two scenes";
+  int differing = 0;
+  for (uint64_t seed : {43, 44, 45}) {
+    const auto c = truthAfterReset(seed);
+    ASSERT_TRUE(c);
+    differing += cells(*c) != cells(*a);
+  }
+  EXPECT_GE(differing, 2) << "other seeds drew the scene of seed 42";
 }
 
 TEST_F(SimNodeTest, ImageFormatAndDepthOverEmptyTable) {
