@@ -1,8 +1,9 @@
 // rostest of the whole pipeline through its action (test/ros/pipeline_*.test): sim_node +
 // robot_state_publisher + search_node + pose_estimation_node + find_object_node, started
 // without a goal. The test sends find_object goals and checks each result against
-// sim/ground_truth: both phases ended by their terminal rules, the estimated cells equal the
-// true voxels, the refined pose within tolerance.
+// sim/ground_truth: both phases ended by their terminal rules (a result with a phase that spent
+// its budget is no success), the estimated cells equal the true voxels, the refined pose within
+// tolerance.
 //
 // Parameters (the .test's):
 //   ~object (string)            the target's name
@@ -123,8 +124,9 @@ int nodePid(const std::string& node) {
   return static_cast<int>(pid_result[2]);
 }
 
-/// Sends a goal and checks its result; true when the cells equal the truth. With
-/// kill_at_step > 0, sim_node is killed once the search has made that many steps.
+/// Sends a goal and checks its result; true when both phases ended by their terminal rules
+/// (not by spending their budgets), the cells equal the truth and the pose is within tolerance.
+/// With kill_at_step > 0, sim_node is killed once the search has made that many steps.
 bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeout_s,
              int kill_at_step = 0) {
   active_pose_estimation::FindObjectGoal goal;
@@ -163,19 +165,25 @@ bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeou
               object.c_str(), static_cast<unsigned long long>(seed), state.toString().c_str(),
               (ros::WallTime::now() - start).toSec(), r->message.c_str(), r->search_steps,
               r->search_stop.c_str(), r->pose_steps, r->pose_stop.c_str(), r->confidence);
+  // A phase that spent its whole budget may still hand on a belief and an estimate, even the
+  // right one: that is not the pipeline working, and does not count as a success.
+  if (r->search_stop != "terminal" || r->pose_stop != "terminal") {
+    std::printf("  not a success: search stop '%s', pose stop '%s' (both must be 'terminal')\n",
+                r->search_stop.c_str(), r->pose_stop.c_str());
+    return false;
+  }
   if (!r->success || r->cells.voxel_x.empty()) return false;
   EXPECT_EQ(state, actionlib::SimpleClientGoalState::SUCCEEDED);
-  EXPECT_EQ(r->search_stop, "terminal");
-  EXPECT_EQ(r->pose_stop, "terminal");
   EXPECT_EQ(r->pose.header.frame_id, "table");
   EXPECT_GT(r->confidence, 0.0);
   EXPECT_LE(r->confidence, 1.0);
   const auto check = ape_nodes::checkEstimate(r->cells, r->pose, *truth, f.library, f.cell_size_m);
   std::printf("  %s\n", check.text.c_str());
   if (!check.cells_equal) return false;
-  EXPECT_LE(check.translation_m, param("translation_tolerance_m", 0.005)) << check.text;
-  EXPECT_LE(check.rotation_rad, param("rotation_tolerance_rad", 0.05)) << check.text;
-  return true;
+  const double tt = param("translation_tolerance_m", 0.005), rt = param("rotation_tolerance_rad", 0.05);
+  EXPECT_LE(check.translation_m, tt) << check.text;
+  EXPECT_LE(check.rotation_rad, rt) << check.text;
+  return check.translation_m <= tt && check.rotation_rad <= rt;
 }
 
 TEST(Pipeline, GoalsThroughTheActionMatchTheGroundTruth) {
@@ -200,7 +208,8 @@ TEST(Pipeline, GoalsThroughTheActionMatchTheGroundTruth) {
                 k == 0 ? param("kill_sim_at_step", 0) : 0))
       ++equal;
   }
-  std::printf("%d of %d results equal the ground truth\n", equal, goals);
+  std::printf("%d of %d goals ended both phases by their terminal rules with the true pose\n",
+              equal, goals);
   testing::Test::RecordProperty("results_equal_to_truth", equal);
   EXPECT_GE(equal, param("min_successes", goals));
 
