@@ -10,7 +10,10 @@
 // from the camera's real cell; a hung Move server ends the episode (move_failed) within a
 // bounded time and the next goal works; a cancel ends the episode at once; without a Move
 // server the node estimates from the views as they come (passive), skipping copies; the pose
-// node refuses bad beliefs (goal and topic) and then starts from a good one.
+// node refuses bad beliefs (goal and topic: bad fields, another grid, an unknown object) and
+// then starts from a good one, ignoring a second belief while it runs; what search_node
+// publishes on search/belief; neither node subscribes to sim/ground_truth.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
@@ -35,6 +38,8 @@
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/nodes/belief_conversions.h"
 #include "active_pose_estimation/nodes/conversions.h"
+#include "active_pose_estimation/nodes/node_params.h"
+#include "active_pose_estimation/pose/hand_off.h"
 
 namespace {
 
@@ -250,6 +255,67 @@ bool nodeAlive(const std::string& name) {
   return false;
 }
 
+/// The topics `node` subscribes to, from the master.
+std::vector<std::string> subscriptionsOf(const std::string& node) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  std::vector<std::string> out;
+  if (!ros::master::execute("getSystemState", args, result, payload, true)) {
+    ADD_FAILURE() << "getSystemState failed";
+    return out;
+  }
+  XmlRpc::XmlRpcValue& subs = payload[1];
+  for (int i = 0; i < subs.size(); ++i)
+    for (int j = 0; j < subs[i][1].size(); ++j)
+      if (static_cast<std::string>(subs[i][1][j]) == node)
+        out.push_back(static_cast<std::string>(subs[i][0]));
+  return out;
+}
+
+/// The estimators never read the simulator's ground truth (msg/GroundTruth.msg: evaluation
+/// only): `node` does not subscribe to it, while it subscribes to its inputs.
+void expectBlindToTheTruth(const std::string& node, const std::string& input) {
+  const auto topics = subscriptionsOf(node);
+  std::string all;
+  for (const auto& t : topics) all += t + " ";
+  EXPECT_NE(std::find(topics.begin(), topics.end(), input), topics.end()) << node << ": " << all;
+  for (const auto& t : topics)
+    EXPECT_EQ(t.find("ground_truth"), std::string::npos) << node << " subscribes to " << t;
+}
+
+/// The latest message of a topic.
+template <class M>
+class LatestOf {
+ public:
+  LatestOf(ros::NodeHandle& nh, const std::string& topic)
+      : sub_(nh.subscribe<M>(topic, 5, [this](const boost::shared_ptr<const M>& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          latest_ = m;
+          ++count_;
+        })) {}
+  boost::shared_ptr<const M> waitForMore(int seen, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (count_ > seen) return latest_;
+      }
+      ros::WallDuration(0.01).sleep();
+    }
+    return nullptr;
+  }
+  int count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+
+ private:
+  std::mutex mutex_;
+  boost::shared_ptr<const M> latest_;
+  int count_ = 0;
+  ros::Subscriber sub_;
+};
+
 active_pose_estimation::SearchObjectGoal searchGoal(const std::string& object, int max_steps) {
   active_pose_estimation::SearchObjectGoal g;
   g.object = object;
@@ -304,16 +370,54 @@ TEST_F(SearchFixture, RefusesBadGoalsAndInputThenMovesOnGoodViews) {
   EXPECT_FALSE(client.getState().isDone());
 
   // Good views (bgr8 is accepted too): a move per view until the budget of 3 ends it.
+  LatestOf<active_pose_estimation::BeliefArray> published(nh, "search/belief");
+  ros::WallDuration(0.3).sleep();  // the latched belief of an earlier episode, if any
+  const int beliefs_before = published.count();
   sim.publish(tableImage(sim.header(), "bgr8"));
   ASSERT_TRUE(sim.waitForCalls(1, 5.0)) << "no sim/move call after a valid image";
+  expectBlindToTheTruth("/search_node", "/camera/rgb/image_raw");
   sim.startCamera();
   ASSERT_TRUE(client.waitForResult(ros::Duration(20.0)));
   sim.stopCamera();
   EXPECT_EQ(client.getState(), GoalState::ABORTED);  // an empty table: the budget ends it
-  EXPECT_EQ(client.getResult()->stop, "budget");
-  EXPECT_EQ(client.getResult()->steps, 3);
+  const auto result = client.getResult();
+  EXPECT_EQ(result->stop, "budget");
+  EXPECT_EQ(result->steps, 3);
   EXPECT_EQ(sim.calls(), 3);
-  EXPECT_FALSE(client.getResult()->belief.particles.empty());
+  ASSERT_FALSE(result->belief.particles.empty());
+
+  // What search/belief carries: the result's belief, of the goal's object on the node's grid,
+  // from the camera's last cell, its weights a distribution, every particle's pose on the grid
+  // and consistent with the map the views built (nothing seen: no cell is object).
+  const auto b = published.waitForMore(beliefs_before, 5.0);
+  ASSERT_TRUE(b) << "nothing published on search/belief at the end of the episode";
+  EXPECT_EQ(b->header.frame_id, "table");
+  EXPECT_EQ(b->object, "L");
+  EXPECT_EQ(b->grid_width, static_cast<uint32_t>(kGrid.width));
+  EXPECT_EQ(b->grid_height, static_cast<uint32_t>(kGrid.height));
+  EXPECT_EQ(b->grid_levels, static_cast<uint32_t>(kGrid.levels));
+  EXPECT_DOUBLE_EQ(b->cell_size_m, kGrid.cell_size_m);
+  EXPECT_EQ(b->agent_x, sim.cell().x);
+  EXPECT_EQ(b->agent_y, sim.cell().y);
+  ASSERT_EQ(b->map.size(), static_cast<size_t>(kGrid.numCells()));
+  EXPECT_EQ(b->particles.size(), result->belief.particles.size());
+  EXPECT_EQ(b->map, result->belief.map);
+  double sum = 0;
+  for (const auto& p : b->particles) {
+    EXPECT_GE(p.weight, 0.0);
+    sum += p.weight;
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  int empty_seen = 0;
+  for (uint8_t v : b->map) {
+    EXPECT_NE(v, 2) << "an object cell on an empty table";
+    empty_seen += v == 0;
+  }
+  EXPECT_GT(empty_seen, 0) << "four views of an empty table marked no cell empty";
+  // And it is a hand-off the pose estimation accepts.
+  const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(
+      ape_nodes::packageDirectory() + "/config/objects.yaml");
+  EXPECT_NO_THROW(ape::validateHandOff(ape_nodes::fromBeliefArray(*b), lib, kGrid));
 }
 
 TEST_F(SearchFixture, ContinuesFromTheRealCellAfterARestart) {
@@ -484,6 +588,7 @@ TEST(PoseNodeIo, RefusesBadBeliefsThenEstimatesFromAGoodOne) {
   EXPECT_EQ(sim.calls(), 0);
   belief_pub.publish(toMsg(sampleHandOff()));
   EXPECT_TRUE(sim.waitForCalls(2, 10.0)) << "no moves after a good search/belief";
+  expectBlindToTheTruth("/pose_estimation_node", "/camera/depth/points");
 
   // A goal takes over from the topic's episode, and is served.
   active_pose_estimation::EstimatePoseGoal g;
@@ -495,6 +600,64 @@ TEST(PoseNodeIo, RefusesBadBeliefsThenEstimatesFromAGoodOne) {
   EXPECT_GE(sim.calls(), before + 1);
   EXPECT_GE(client.getResult()->steps, 1);
   EXPECT_NE(client.getResult()->stop, "error") << client.getResult()->message;
+  sim.stopCamera();
+  EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
+}
+
+TEST(PoseNodeIo, RefusesAnotherGridAndAnUnknownObjectAndIgnoresASecondBelief) {
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(4);
+  spinner.start();
+  StandIn sim("", "camera_optical_frame", true);
+  PoseClient client(nh, "pose_estimation_node/estimate", true);
+  Progress progress(nh, "pose_estimation_node/progress");
+  auto belief_pub = nh.advertise<active_pose_estimation::BeliefArray>("search/belief", 2, true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
+  ASSERT_TRUE(sim.waitForSubscriber(10.0));
+  sim.startCamera();
+
+  // A belief built on another grid (size, or cell size), and one of an object the library
+  // does not have: refused by goal with the field named, ignored on the topic; nothing moves.
+  ape::BeliefHandOff small = sampleHandOff();
+  small.grid.width = small.grid.height = 10;
+  small.map = ape::Grid2D(10, 10);
+  for (auto& p : small.particles) p.pose.anchor = {2, 2};
+  ape::BeliefHandOff coarse = sampleHandOff();
+  coarse.grid.cell_size_m = 0.03;
+  ape::BeliefHandOff unknown = sampleHandOff();
+  unknown.object = "Q";
+  for (auto& p : unknown.particles) p.pose.object = "Q";
+  const int calls0 = sim.calls();
+  for (const auto& [h, field] : {std::pair{small, "grid"}, std::pair{coarse, "grid"},
+                                 std::pair{unknown, "object"}}) {
+    const auto r = refusedGoal(client, toMsg(h));
+    EXPECT_EQ(r.first, GoalState::ABORTED) << field;
+    EXPECT_NE(r.second.find(field), std::string::npos) << r.second;
+    belief_pub.publish(toMsg(h));
+  }
+  ros::WallDuration(1.0).sleep();
+  EXPECT_EQ(sim.calls(), calls0) << "a refused belief moved the camera";
+  EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
+
+  // A good belief starts an episode; a second one while it runs is ignored: the episode goes
+  // on (same episode number, not cancelled) and no new one starts.
+  belief_pub.publish(toMsg(sampleHandOff()));
+  ASSERT_TRUE(sim.waitForCalls(calls0 + 2, 10.0)) << "no moves after a good search/belief";
+  ASSERT_TRUE(progress.waitFor([](const EpisodeProgress& p) { return p.step >= 1; }, 5.0));
+  const uint32_t episode = progress.all().back().episode;
+  ape::BeliefHandOff second = sampleHandOff();
+  second.object = "T";
+  for (auto& p : second.particles) p.pose.object = "T";
+  const size_t seen = progress.size();
+  belief_pub.publish(toMsg(second));
+  const int calls1 = sim.calls();
+  EXPECT_TRUE(sim.waitForCalls(calls1 + 2, 10.0)) << "the episode stopped at a second belief";
+  const auto all = progress.all();
+  ASSERT_GT(all.size(), seen);
+  for (size_t i = seen; i < all.size(); ++i) {
+    EXPECT_EQ(all[i].episode, episode) << "a second belief started another episode";
+    EXPECT_NE(all[i].stop, "cancelled");
+  }
   sim.stopCamera();
   EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
 }
