@@ -227,7 +227,8 @@ def main(argv=None):
                     count.fail(f"{os.path.basename(x)}: no exit status recorded ({status_file}; "
                                "is launch-prefix=\"$(optenv APE_TEST_LAUNCH_PREFIX)\" set?)")
                     continue
-                if rc != "0":
+                # A node whose results show a failure exits non-zero for it: not a second one.
+                if rc != "0" and os.path.realpath(x) not in failed_real:
                     count.fail(f"{os.path.basename(x)[len('rosunit-'):-4]}: the test node exited "
                                f"with status {rc} after writing its results")
 

@@ -178,6 +178,14 @@ class CountResultsTest(unittest.TestCase):
         self.assertEqual(rc, 1)
         self.assertIn("FAILED: test_node: the test node exited with status 134", out)
 
+    def test_a_rostest_node_failing_a_case_is_one_failure_not_two(self):
+        self.t.rostest("test/ros/node.test", "test_node", [("C", "fail")], exit_status="1")
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1)
+        self.assertIn("FAILED: S.C", out)
+        self.assertNotIn("exited with status", out)
+        self.assertEqual(self.last_line(out), "0 passed, 1 failed")
+
     def test_a_rostest_node_without_a_recorded_exit_status_fails(self):
         self.t.rostest("test/ros/node.test", "test_node", [("C", "pass")], exit_status=None)
         rc, out = self.t.run()
