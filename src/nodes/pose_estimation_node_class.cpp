@@ -60,9 +60,12 @@ bool PoseEstimationNode::start(const active_pose_estimation::BeliefArray& msg, u
 }
 
 void PoseEstimationNode::onGoal() {
+  // End a running episode before accepting: its result belongs to the goal (or the topic's
+  // belief) that started it. After acceptNewGoal() the new goal is the active one, and it was
+  // answered "cancelled: a goal took over" in the old episode's place (test_node_io).
+  if (running()) endEpisode(ape::pomcp::StopReason::kCancelled, "a goal took over");
   const auto goal = server_.acceptNewGoal();
   if (!goal) return;
-  if (running()) endEpisode(ape::pomcp::StopReason::kCancelled, "a goal took over");
   std::string why;
   if (!start(goal->belief, goal->seed, goal->max_steps, &why)) {
     ROS_ERROR("pose_estimation_node: goal refused: %s", why.c_str());
@@ -210,7 +213,9 @@ bool PoseEstimationNode::publishEstimate(active_pose_estimation::EstimatePoseRes
   result->pose_with_covariance.pose.pose = result->pose.pose;
   const auto cov = covariance(refined.pose, refined.fit.rms_m);
   std::copy(cov.begin(), cov.end(), result->pose_with_covariance.pose.covariance.begin());
-  result->confidence = e.summary().top_share * refined.fit.inlier_fraction;
+  // 0..1 as the action promises: a belief share summed from normalised weights can exceed 1
+  // by a rounding error (test_pipeline saw 1 + 2e-16).
+  result->confidence = std::clamp(e.summary().top_share * refined.fit.inlier_fraction, 0.0, 1.0);
   result->icp_rms_mm = 1e3 * refined.fit.rms_m;
   result->target_points = static_cast<uint32_t>(target_points_.size());
   result->cells = toObjectCells(estimate, voxels);
