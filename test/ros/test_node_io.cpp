@@ -599,7 +599,10 @@ TEST(PoseNodeIo, RefusesBadBeliefsThenEstimatesFromAGoodOne) {
   ASSERT_TRUE(client.waitForResult(ros::Duration(20.0)));
   EXPECT_GE(sim.calls(), before + 1);
   EXPECT_GE(client.getResult()->steps, 1);
+  // Its own episode's end, not the cancelled topic episode's.
   EXPECT_NE(client.getResult()->stop, "error") << client.getResult()->message;
+  EXPECT_NE(client.getResult()->stop, "cancelled") << client.getResult()->message;
+  EXPECT_NE(client.getState(), GoalState::PREEMPTED) << client.getResult()->message;
   sim.stopCamera();
   EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
 }
