@@ -161,6 +161,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_experiment_tool ape_experiment)
   # scripts/count_results.py, which decides what scripts/test reports, on made-up results.
   ape_add_pyunit(count_results test/test_count_results.py)
+  # The quick sweep through two Dask workers gives the local runner's rows.
+  ape_add_pyunit(sweep_dask test/test_sweep_dask.py
+    ARGS --bin ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ape_experiment)
   include(cmake/sim_tests.cmake)
   include(cmake/perception_tests.cmake)
   if(APE_BUILD_NODES)

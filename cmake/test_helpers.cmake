@@ -44,12 +44,14 @@ function(ape_add_rostest launch)
   _ape_test_manifest(rostest rostest ${launch})
 endfunction()
 
-# ape_add_pyunit(name script): a Python unittest that writes JUnit XML to the path given by
-# --junit (run through catkin like the others; its exit status counts too).
+# ape_add_pyunit(name script [ARGS arg...]): a Python test that writes JUnit XML to the path
+# given by --junit (run through catkin like the others; its exit status counts too).
 function(ape_add_pyunit name script)
+  cmake_parse_arguments(PY "" "" "ARGS" ${ARGN})
+  string(REPLACE ";" " " extra "${PY_ARGS}")
   set(xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-${name}.xml)
   catkin_run_tests_target("pyunit" ${name} "pyunit-${name}.xml"
-    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/${script} --junit ${xml}"
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/${script} --junit ${xml} ${extra}"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   _ape_test_manifest(${name} pyunit ${script})
 endfunction()
