@@ -76,14 +76,7 @@ void PoseEstimationNode::onGoal() {
   }
 }
 
-void PoseEstimationNode::onPreempt() {
-  if (running()) {
-    if (pose_) pose_->episode().stop(ape::pomcp::StopReason::kCancelled, "cancelled");
-    endEpisode(ape::pomcp::StopReason::kCancelled, "cancelled");
-  } else if (server_.isActive()) {
-    server_.setPreempted();
-  }
-}
+void PoseEstimationNode::onPreempt() { preemptEpisode(server_, pose_); }
 
 void PoseEstimationNode::onBelief(const active_pose_estimation::BeliefArrayConstPtr& msg) {
   if (running()) {

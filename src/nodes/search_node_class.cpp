@@ -65,14 +65,7 @@ void SearchNode::onGoal() {
            ape::toString(config_.search.observation));
 }
 
-void SearchNode::onPreempt() {
-  if (running()) {
-    if (search_) search_->episode().stop(ape::pomcp::StopReason::kCancelled, "cancelled");
-    endEpisode(ape::pomcp::StopReason::kCancelled, "cancelled");
-  } else if (server_.isActive()) {
-    server_.setPreempted();
-  }
-}
+void SearchNode::onPreempt() { preemptEpisode(server_, search_); }
 
 void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
   handleView(

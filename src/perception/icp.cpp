@@ -36,6 +36,18 @@ class CountingIcp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointX
   int iterationsRun() const { return nr_iterations_; }
 };
 
+// The mean of the finite points (zero when there is none); *count: how many.
+Eigen::Vector3d finiteCentroid(const std::vector<Eigen::Vector3d>& points, int* count) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& p : points)
+    if (p.allFinite()) {
+      centre += p;
+      ++n;
+    }
+  *count = n;
+  return n > 0 ? Eigen::Vector3d(centre / n) : centre;
+}
 }  // namespace
 
 IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
@@ -46,14 +58,8 @@ IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
     throw std::invalid_argument("refineByIcp: max_correspondence_m must be > 0");
   IcpResult result;
   // Work about the model's centroid, in float (PCL's point type).
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   int n = 0;
-  for (const auto& p : model)
-    if (p.allFinite()) {
-      centre += p;
-      ++n;
-    }
-  if (n > 0) centre /= n;
+  const Eigen::Vector3d centre = finiteCentroid(model, &n);
   const auto source = toCloud(observed, centre);
   const auto target = toCloud(model, centre);
   if (source->size() < 3 || target->size() < 3) return result;
@@ -122,15 +128,9 @@ FitQuality fitQuality(const std::vector<Eigen::Vector3d>& observed,
   if (!(inlier_distance_m > 0))
     throw std::invalid_argument("fitQuality: inlier_distance_m must be > 0");
   FitQuality q;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   int n = 0;
-  for (const auto& p : model)
-    if (p.allFinite()) {
-      centre += p;
-      ++n;
-    }
+  const Eigen::Vector3d centre = finiteCentroid(model, &n);
   if (n == 0) return q;
-  centre /= n;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(toCloud(model, centre));
   std::vector<int> index(1);

@@ -36,6 +36,7 @@
 #include "active_pose_estimation/core/scene.h"
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/estimate_check.h"
+#include "test_params.h"
 #include "active_pose_estimation/sim/rgbd_camera.h"
 #include "active_pose_estimation/sim/scene_world.h"
 #include "active_pose_estimation/sim/world.h"
@@ -44,12 +45,7 @@ namespace {
 
 using Client = actionlib::SimpleActionClient<active_pose_estimation::FindObjectAction>;
 
-template <class T>
-T param(const std::string& name, T fallback) {
-  T v = fallback;
-  ros::NodeHandle("~").param(name, v, fallback);
-  return v;
-}
+using ape_test::param;
 
 Eigen::Isometry3d translation(double x, double y, double z) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

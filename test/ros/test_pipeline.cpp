@@ -36,6 +36,7 @@
 #include "active_pose_estimation/Reset.h"
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/nodes/estimate_check.h"
+#include "test_params.h"
 #include "active_pose_estimation/nodes/node_params.h"
 
 namespace {
@@ -43,12 +44,7 @@ namespace {
 using active_pose_estimation::GroundTruth;
 using Client = actionlib::SimpleActionClient<active_pose_estimation::FindObjectAction>;
 
-template <class T>
-T param(const std::string& name, T fallback) {
-  T v = fallback;
-  ros::NodeHandle("~").param(name, v, fallback);
-  return v;
-}
+using ape_test::param;
 
 /// The latest sim/ground_truth and how many have arrived.
 class Truth {

@@ -138,6 +138,17 @@ class EstimatorNode {
   /// Ends the running episode (no more views used) with `reason` and `message`, then calls
   /// finishEpisode() for the phase's result. Nothing when no episode is running.
   void endEpisode(ape::pomcp::StopReason reason, const std::string& message);
+  /// The action's preempt callback: cancels the running episode (`run` holds it, null before
+  /// the first view), or answers a goal that has not started one yet.
+  template <class Server, class Run>
+  void preemptEpisode(Server& server, const Run& run) {
+    if (running()) {
+      if (run) run->episode().stop(ape::pomcp::StopReason::kCancelled, "cancelled");
+      endEpisode(ape::pomcp::StopReason::kCancelled, "cancelled");
+    } else if (server.isActive()) {
+      server.setPreempted();
+    }
+  }
   /// Why the last episode ended (kNone while one runs or before the first).
   ape::pomcp::StopReason stopReason() const { return stop_; }
   const std::string& stopMessage() const { return stop_message_; }
