@@ -171,6 +171,14 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 endif()
 
+# ---------------------------------------------------------------- fuzz targets (clang)
+# libFuzzer targets of the loaders and message conversions (cmake/fuzz.cmake), built by
+# scripts/test_sanitizers.sh in its own build folder; off in the catkin build.
+option(APE_FUZZ "build the libFuzzer targets (clang, with the sanitizer flags)" OFF)
+if(APE_FUZZ)
+  include(cmake/fuzz.cmake)
+endif()
+
 # ---------------------------------------------------------------- install
 install(TARGETS ${APE_INSTALL_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -1,0 +1,46 @@
+# libFuzzer targets (test/fuzz/), built only with -DAPE_FUZZ=ON and clang by
+# scripts/test_sanitizers.sh, which also sets the sanitizer flags of the whole build
+# (-fsanitize=address,undefined,fuzzer-no-link): the libraries are instrumented for coverage,
+# the fuzz targets add libFuzzer's main (-fsanitize=fuzzer). Included by the top-level
+# CMakeLists.txt after the libraries and tests; shares its scope.
+#
+# The targets of ROS messages (belief, image, cloud) compile the message conversions of the
+# nodes layer (src/nodes/belief_conversions.cpp) against the generated message headers and
+# link roscpp's serialisation only; the ROS nodes themselves are not built.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "APE_FUZZ=ON needs clang (libFuzzer): CC=clang CXX=clang++")
+endif()
+
+set(APE_FUZZ_MSG_INCLUDE ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+set(APE_FUZZ_TARGETS)
+
+# ape_fuzz_target(<name> <sources>... [MESSAGES]): test/fuzz/<name>.cpp plus the sources.
+function(ape_fuzz_target name)
+  cmake_parse_arguments(F "MESSAGES" "" "" ${ARGN})
+  add_executable(${name} test/fuzz/${name}.cpp ${F_UNPARSED_ARGUMENTS})
+  target_compile_definitions(${name} PRIVATE APE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} ape_config)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  if(F_MESSAGES)
+    target_include_directories(${name} PRIVATE ${APE_FUZZ_MSG_INCLUDE})
+    target_link_libraries(${name} ${roscpp_LIBRARIES})
+    add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
+  endif()
+  set(APE_FUZZ_TARGETS ${APE_FUZZ_TARGETS} ${name} PARENT_SCOPE)
+endfunction()
+
+ape_fuzz_target(fuzz_objects)
+ape_fuzz_target(fuzz_scene)
+ape_fuzz_target(fuzz_config)
+ape_fuzz_target(fuzz_belief src/nodes/belief_conversions.cpp MESSAGES)
+ape_fuzz_target(fuzz_image src/nodes/belief_conversions.cpp MESSAGES)
+ape_fuzz_target(fuzz_cloud src/nodes/belief_conversions.cpp MESSAGES)
+
+# The seeds of the message targets (a program, not a fuzzer).
+add_executable(fuzz_seeds test/fuzz/fuzz_seeds.cpp src/nodes/belief_conversions.cpp)
+target_compile_definitions(fuzz_seeds PRIVATE APE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(fuzz_seeds PRIVATE ${APE_FUZZ_MSG_INCLUDE})
+target_link_libraries(fuzz_seeds ape_config ${roscpp_LIBRARIES})
+add_dependencies(fuzz_seeds ${PROJECT_NAME}_generate_messages_cpp)
+
+add_custom_target(ape_fuzz_all DEPENDS ${APE_FUZZ_TARGETS} fuzz_seeds)

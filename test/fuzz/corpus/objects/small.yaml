@@ -1,0 +1,4 @@
+objects:
+  - {name: I, glyph: ["#", "#"]}
+  - name: L
+    glyph: ["#.", "##"]
