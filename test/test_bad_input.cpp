@@ -62,7 +62,9 @@ TEST(BadInput, LoadersRefuseWhatIsNotARegularFile) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {fifo, "a FIFO"}, {"/dev/zero", "a character device"}, {dir.root(), "a directory"}};
   for (const Loader& l : loaders()) {
-    for (const auto& [path, kind] : cases) {
+    for (const auto& c : cases) {
+      // Not a structured binding: clang 14 (the sanitizer build) cannot capture one.
+      const std::string &path = c.first, &kind = c.second;
       const std::string e = errorOf([&] { l.load(path); });
       EXPECT_TRUE(contains(e, path + ": <file>: not a regular file (" + kind + ")"))
           << l.name << ": " << e;
@@ -157,7 +159,8 @@ TEST(BadInput, TheConfigurationRefusesMeaninglessNumbersNamingTheField) {
       {"perception: {icp: {max_iterations: 0}}", "perception.icp.max_iterations"},
       {"perception: {icp: {max_correction_deg: .nan}}", "perception.icp.max_correction_deg"},
   };
-  for (const auto& [yaml, field] : cases) {
+  for (const auto& c : cases) {
+    const std::string &yaml = c.first, &field = c.second;  // clang 14 captures no bindings
     const std::string e = errorOf([&] { loadConfigurationString(yaml, "test.yaml"); });
     EXPECT_TRUE(contains(e, "test.yaml: " + field + ": ")) << yaml << "\n  -> " << e;
   }
