@@ -238,5 +238,29 @@ TEST(BadInput, OverridesNameTheOptionAsTheCommandLineSpellsIt) {
                        "--pose-placement: "));
 }
 
+// Found by fuzz_objects (test/fuzz/): a key that is a list, a map or null made checkKeys()
+// throw yaml-cpp's TypedBadConversion, which names no file and no field.
+TEST(BadInput, AKeyThatIsNoNameIsRefusedNamingTheSection) {
+  const ObjectLibrary lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
+  const std::vector<std::pair<const char*, std::function<void(const std::string&)>>> load = {
+      {"objects", [](const std::string& t) { ObjectLibrary::loadString(t, "t.yaml"); }},
+      {"scene", [&](const std::string& t) { loadSceneString(t, lib, "t.yaml"); }},
+      {"configuration", [](const std::string& t) { loadConfigurationString(t, "t.yaml"); }}};
+  for (const auto& loader : load) {
+    const char* name = loader.first;
+    const auto& f = loader.second;
+    for (const char* text : {"{[a, b]: 1}\n", "{{a: 1}: 2}\n", "? \n: 1\n"}) {
+      const std::string e = errorOf([&] { f(text); });
+      EXPECT_TRUE(contains(e, "t.yaml: <root>: a key must be a name")) << name << ": " << e;
+    }
+  }
+  const std::string nested =
+      errorOf([] { loadConfigurationString("search:\n  {[x]: 1}\n", "t.yaml"); });
+  EXPECT_TRUE(contains(nested, "t.yaml: search: a key must be a name")) << nested;
+  const std::string object =
+      errorOf([] { ObjectLibrary::loadString("objects:\n  - {[name]: X}\n", "t.yaml"); });
+  EXPECT_TRUE(contains(object, "t.yaml: objects[0]: a key must be a name")) << object;
+}
+
 }  // namespace
 }  // namespace ape

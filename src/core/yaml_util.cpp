@@ -13,7 +13,12 @@ void checkKeys(const YAML::Node& node, const std::set<std::string>& allowed,
                const std::string& path, const std::string& origin) {
   if (!node.IsMap()) throw ConfigError(origin, path.empty() ? "<root>" : path, "expected a map");
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    // A key that is a list, a map or null ("{[a, b]: 1}", "? : 1") is no name: as<std::string>()
+    // would throw YAML's own exception, which names no field.
+    if (!kv.first.IsScalar())
+      throw ConfigError(origin, path.empty() ? "<root>" : path,
+                        "a key must be a name, not a list, a map or null");
+    const std::string key = kv.first.Scalar();
     if (!allowed.count(key)) {
       std::string known;
       for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
