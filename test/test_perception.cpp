@@ -692,6 +692,32 @@ TEST(Perception, BadImagesAreRefusedAndNanPointsSkipped) {
     EXPECT_TRUE(std::binary_search(clean_core.begin(), clean_core.end(), v));
 }
 
+// Found by fuzz_cloud (test/fuzz/): a finite point far off the grid (1e30 m, a broken
+// driver) overflowed the plane index (std::lround) and the voxel indices: undefined
+// behaviour, which the sanitizer build reports. Such points lie on no voxel: skipped.
+TEST(Perception, FarFinitePointsAreSkipped) {
+  const ObjectLibrary lib = library();
+  const Scene scene = sceneWith(PlacedObject{"L", 0, Cell2{8, 8}});
+  sim::RgbdFrame f;
+  const PoseObservation clean = observeScene(scene, lib, Cell2{9, 9}, 4, &f);
+  const PerceptionOptions opt;
+  std::vector<Eigen::Vector3f> far = f.points;
+  const float scales[] = {1e30f, 1e20f, 3e9f, -1e30f};
+  for (size_t i = 0; i < far.size(); i += 7) far[i] *= scales[(i / 7) % 4];
+  far[1] = Eigen::Vector3f(std::numeric_limits<float>::max(), 0.0f, 1.0f);
+  far[2] = Eigen::Vector3f(0.0f, -std::numeric_limits<float>::max(), 1e-30f);
+  for (const bool organised : {true, false}) {
+    const size_t n = organised ? far.size() : far.size() - 1;  // unorganised: one point less
+    const PoseObservation o =
+        voxelObservation(CloudView{far.data(), f.point_rgb.data(), n}, f.camera_pose, f.K,
+                         scene.grid, opt);
+    const auto clean_core = coreVoxels(clean);
+    for (int v : coreVoxels(o))
+      EXPECT_TRUE(std::binary_search(clean_core.begin(), clean_core.end(), v)) << v;
+    EXPECT_EQ(o.voxels.size(), o.values.size());
+  }
+}
+
 }  // namespace
 }  // namespace perception
 }  // namespace ape

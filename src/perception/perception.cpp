@@ -209,6 +209,12 @@ PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d
     if (!pf.allFinite() || !(pf.z() > 0)) continue;
     ++finite;
     const Eigen::Vector3d p = camera_pose * pf.cast<double>();
+    // A point more than a cell outside the grid's box lies on no voxel of it (the face found
+    // below is within a cell of the point); far ones (a finite 1e30 from a broken driver)
+    // would overflow the plane and cell indices.
+    if (!(p.x() >= -c && p.y() >= -c && p.z() >= -c && p.x() <= (grid.width + 1) * c &&
+          p.y() <= (grid.height + 1) * c && p.z() <= (grid.levels + 1) * c))
+      continue;
     const Eigen::Vector3d d = p - o;  // the ray, scaled to reach p at parameter 1
     // Distances along the ray, metres. A point about as near to a second plane is on an edge
     // (within the depth noise either face could have returned it): it is dropped, so that no
