@@ -47,16 +47,17 @@ start_s=$SECONDS
 
 # The ROS-free unit tests (test_experiment_tool runs ape_experiment as a subprocess: its code is
 # what test_core and test_search cover, and building the tool adds minutes). Each with the
-# gtest filter of the cases it runs under the sanitizers: the slow cases (whole episodes of the
-# planner, seconds each without the sanitizers) are left out, as their code runs in the
-# short cases too.
+# gtest filter of the cases it runs under the sanitizers: left out are the whole-episode
+# statistics (many planned episodes; measured under ASan on a loaded 2-core machine: covering
+# the grid 213 s, every letter 21 s, every pose 72 s, hand-off vs prior > 4 min, ICP 20 s,
+# the reference-camera sweep 132 s). Their code runs in the short cases too.
 declare -A filters=(
   [test_core]="*"
   [test_pomcp]="*"
-  [test_search]="*"
-  [test_pose]="*"
+  [test_search]="-Planner.CoversTheGridWellEnoughToFindAnUprightIAnywhere:Planner.FindsEveryShippedLetterInAFixedScene"
+  [test_pose]="-PoseModel.EstimatesEveryShippedLetterFlatAndUpright:PoseModel.HandOffNeedsFewerStepsThanAUniformPrior"
   [test_sim]="*"
-  [test_perception]="*"
+  [test_perception]="-Perception.GridObservationMatchesTheTruthAtTheReferenceCamera:Perception.IcpRecoversAKnownOffsetOfTheModelCloud"
   [test_camera_model]="*"
 )
 tests=(test_core test_pomcp test_search test_pose test_sim test_perception test_camera_model)
@@ -81,11 +82,14 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   }
 fi
 make_targets=()
-[ $run_tests -eq 1 ] && make_targets+=("${tests[@]}")
-[ $run_fuzz -eq 1 ] && make_targets+=("${targets[@]}" fuzz_seeds)
+[ $run_tests -eq 1 ] && make_targets+=(ape_sanitize_tests)
+[ $run_fuzz -eq 1 ] && make_targets+=(ape_fuzz_all)
 ape_log "sanitizers: building ${make_targets[*]}"
-make -C "$build" -j2 "${make_targets[@]}" > "$san/build.log" 2>&1 || {
-  grep -E 'error|Error' "$san/build.log" | head -n 40 >&2
+# cmake_check_build_system first: it re-runs cmake when a CMake file changed, so that a new
+# target's name is known to make.
+(make -C "$build" cmake_check_build_system && make -C "$build" -j2 "${make_targets[@]}") \
+    > "$san/build.log" 2>&1 || {
+  { grep -E 'error:' "$san/build.log" | head -n 30; tail -n 15 "$san/build.log"; } >&2
   ape_log "sanitizers: build failed; the whole log is $san/build.log"
   exit 1
 }
