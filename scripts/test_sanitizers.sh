@@ -103,14 +103,18 @@ export LSAN_OPTIONS="suppressions=$APE_ROOT/test/fuzz/lsan.supp:print_suppressio
 # One JUnit file with one test case: junit FILE CLASS NAME SECONDS [FAILURE-MESSAGE [DETAILS-FILE]]
 junit() {
   /usr/bin/python3 - "$@" <<'EOF'
+import re
 import sys
-from xml.sax.saxutils import quoteattr, escape
+from xml.sax.saxutils import quoteattr, escape as xml_escape
+def escape(text):  # and the control characters XML cannot hold (a crash may print input bytes)
+    return xml_escape(re.sub(r"[\x00-\x08\x0b\x0c\x0e-\x1f]", "?", text))
 path, cls, name, secs = sys.argv[1:5]
 msg = sys.argv[5] if len(sys.argv) > 5 else ""
 details = ""
 if len(sys.argv) > 6:
     with open(sys.argv[6], errors="replace") as f:
         details = f.read()[-20000:]
+msg = re.sub(r"[\x00-\x1f]", "?", msg)
 fail = f"<failure message={quoteattr(msg)}>{escape(details)}</failure>" if msg else ""
 out = f"<system-out>{escape(details)}</system-out>" if details and not msg else ""
 with open(path, "w") as f:
