@@ -24,8 +24,9 @@ struct FuzzView {
 
 //   byte 0, 1: image width, height - 1 (mod max_px)    byte 2: field of view 10 + b deg (mod 150)
 //   byte 3, 4: the cell under the camera (mod the grid)  byte 5: height 0.05 m + b * 2 mm
-//   byte 6: tilt about the table x axis, (b - 128) / 4 deg   byte 7: bit 0 binary, bits 1..7:
-//   tilt about the table y axis, (b / 2 - 64) / 2 deg
+//   byte 6: tilt about the table x axis, (b - 128) * 90 / 128 deg   byte 7: bit 0 binary,
+//   bits 1..7: tilt about the table y axis, (b / 2 - 64) * 90 / 64 deg (up to a camera
+//   looking sideways: rays that meet the table far away, or never)
 inline FuzzView decodeView(const uint8_t* h, const ape::GridSpec& grid, int max_px) {
   FuzzView v;
   const int w = 1 + h[0] % max_px, ht = 1 + h[1] % max_px;
@@ -33,8 +34,8 @@ inline FuzzView decodeView(const uint8_t* h, const ape::GridSpec& grid, int max_
   v.K = ape::Intrinsics::fromFieldOfView(w, ht, fov_deg * M_PI / 180.0);
   const ape::Cell2 cell{h[3] % grid.width, h[4] % grid.height};
   v.camera_pose = ape::cameraPoseOverCell(grid, cell, 0.05 + 0.002 * h[5]);
-  const double rx = (h[6] - 128) / 4.0 * M_PI / 180.0;
-  const double ry = ((h[7] >> 1) - 64) / 2.0 * M_PI / 180.0;
+  const double rx = (h[6] - 128) * 90.0 / 128.0 * M_PI / 180.0;
+  const double ry = ((h[7] >> 1) - 64) * 90.0 / 64.0 * M_PI / 180.0;
   v.camera_pose.linear() = (Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()) *
                             Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()))
                                .toRotationMatrix() *
