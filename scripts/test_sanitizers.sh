@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer and fuzzing step of scripts/test (issue 13): builds the ROS-free libraries,
+# The sanitizer and fuzzing step of scripts/test: builds the ROS-free libraries,
 # their unit tests and the libFuzzer targets of cmake/fuzz.cmake with clang under
 # AddressSanitizer + UndefinedBehaviorSanitizer in $APE_WS/sanitize (a build of its own, not
 # the catkin workspace), then
