@@ -20,6 +20,8 @@ APE_DEBIAN_PACKAGES=(
   # build tools
   cmake g++ catkin python3-catkin-pkg catkin-lint colcon python3-colcon-ros python3-colcon-cmake
   python3-colcon-bash
+  # the sanitizer and fuzzing step of scripts/test (clang with libFuzzer's runtime)
+  clang libclang-rt-14-dev
   # ROS 1 (Debian's packages)
   ros-core-dev ros-base-dev ros-message-generation libroscpp-dev libroslib-dev libstd-msgs-dev libgeometry-msgs-dev
   libsensor-msgs-dev libvisualization-msgs-dev libstd-srvs-dev libtf2-dev libtf2-ros-dev
