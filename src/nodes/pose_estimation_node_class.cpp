@@ -252,13 +252,7 @@ void PoseEstimationNode::finishEpisode() {
     ROS_ERROR("pose_estimation_node: episode %u: the belief is empty; no estimate",
               episodeNumber());
   }
-  if (!server_.isActive()) return;
-  if (stop == ape::pomcp::StopReason::kCancelled)
-    server_.setPreempted(result, result.message);
-  else if (stop == ape::pomcp::StopReason::kTerminal)
-    server_.setSucceeded(result, result.message);
-  else
-    server_.setAborted(result, result.message);
+  answerGoal(server_, result);
 }
 
 }  // namespace ape_nodes

@@ -143,13 +143,7 @@ void SearchNode::finishEpisode() {
              episodeNumber(), ape::pomcp::toString(stop), e.steps(), result.top_share,
              fp.str().c_str(), medianLatencyMs());
   }
-  if (!server_.isActive()) return;
-  if (stop == ape::pomcp::StopReason::kCancelled)
-    server_.setPreempted(result, result.message);
-  else if (stop == ape::pomcp::StopReason::kTerminal)
-    server_.setSucceeded(result, result.message);
-  else
-    server_.setAborted(result, result.message);
+  answerGoal(server_, result);
 }
 
 }  // namespace ape_nodes

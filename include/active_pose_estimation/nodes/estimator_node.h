@@ -149,6 +149,19 @@ class EstimatorNode {
       server.setPreempted();
     }
   }
+  /// Answers the action's goal with the ended episode's result: succeeded after the terminal
+  /// rule, preempted after a cancel, aborted otherwise. Nothing when no goal is active (an
+  /// episode started from a topic, or passive).
+  template <class Server, class Result>
+  void answerGoal(Server& server, const Result& result) const {
+    if (!server.isActive()) return;
+    if (stop_ == ape::pomcp::StopReason::kCancelled)
+      server.setPreempted(result, result.message);
+    else if (stop_ == ape::pomcp::StopReason::kTerminal)
+      server.setSucceeded(result, result.message);
+    else
+      server.setAborted(result, result.message);
+  }
   /// Why the last episode ended (kNone while one runs or before the first).
   ape::pomcp::StopReason stopReason() const { return stop_; }
   const std::string& stopMessage() const { return stop_message_; }
