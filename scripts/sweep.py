@@ -54,7 +54,8 @@ LIST_KEYS = ("observation", "distractors", "n_sim", "particles")
 # run (machine load, which host); every other column is a function of the seed and options
 # (no config sets planner.time_budget_ms, so N_sim, not the clock, ends a planning step).
 TIMING_COLUMNS = ("mean_planning_ms", "p95_planning_ms", "pose_mean_planning_ms", "wall_s")
-TIMING_SUMMARY_KEYS = ("mean_planning_ms", "p95_planning_ms", "mean_pose_planning_ms", "wall_s")
+TIMING_SUMMARY_KEYS = ("mean_planning_ms", "p95_planning_ms", "mean_pose_planning_ms", "wall_s",
+                       "time_s")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
          "particles", "episodes", "seed", "shards", "search_config"}
 

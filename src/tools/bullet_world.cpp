@@ -1,5 +1,6 @@
 #include "bullet_world.h"
 
+#include <chrono>
 #include <stdexcept>
 
 #include "active_pose_estimation/core/grid_moves.h"
@@ -23,6 +24,21 @@ sim::SimOptions simOptions(const Scene& scene, const CameraSpec& camera, uint64_
 }
 
 Cell2 simCell(const sim::Simulator& sim) { return Cell2{sim.cell().i, sim.cell().j}; }
+
+// Adds the time from its construction to its destruction to *total.
+class AddElapsed {
+ public:
+  explicit AddElapsed(double* total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~AddElapsed() {
+    *total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  AddElapsed(const AddElapsed&) = delete;
+  AddElapsed& operator=(const AddElapsed&) = delete;
+
+ private:
+  double* total_;
+  std::chrono::steady_clock::time_point start_;
+};
 
 }  // namespace
 
@@ -54,11 +70,17 @@ BulletSearchWorld::BulletSearchWorld(BulletEpisodeSim* episode,
 Cell2 BulletSearchWorld::agentCell() const { return simCell(episode_->sim); }
 
 bool BulletSearchWorld::move(int action, std::string* error) {
+  AddElapsed timer(&episode_->times.move_s);
   return bulletMove(&episode_->sim, episode_->grid, action, error);
 }
 
 SearchObservation BulletSearchWorld::observe() {
-  const sim::RgbdFrame f = episode_->sim.render();
+  sim::RgbdFrame f;
+  {
+    AddElapsed timer(&episode_->times.render_s);
+    f = episode_->sim.render();
+  }
+  AddElapsed timer(&episode_->times.perception_s);
   return perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
                                      episode_->grid, perception_, kind_);
 }
@@ -72,11 +94,17 @@ BulletPoseWorld::BulletPoseWorld(BulletEpisodeSim* episode,
 Cell2 BulletPoseWorld::agentCell() const { return simCell(episode_->sim); }
 
 bool BulletPoseWorld::move(int action, std::string* error) {
+  AddElapsed timer(&episode_->times.move_s);
   return bulletMove(&episode_->sim, episode_->grid, action, error);
 }
 
 PoseObservation BulletPoseWorld::observe() {
-  const sim::RgbdFrame f = episode_->sim.render();
+  sim::RgbdFrame f;
+  {
+    AddElapsed timer(&episode_->times.render_s);
+    f = episode_->sim.render();
+  }
+  AddElapsed timer(&episode_->times.perception_s);
   const perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
   const auto pts = perception::targetPoints(cloud, f.camera_pose, perception_.colours);
   target_points_.insert(target_points_.end(), pts.begin(), pts.end());

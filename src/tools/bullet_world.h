@@ -19,6 +19,15 @@
 
 namespace ape {
 
+// Where a Bullet episode's time went, seconds (the summary's "time_s", doc/results.md): the
+// simulator's construction, the moves (IK), the renders, and the perception of the frames.
+struct BulletTimes {
+  double setup_s = 0.0;
+  double move_s = 0.0;
+  double render_s = 0.0;
+  double perception_s = 0.0;
+};
+
 // The simulator of one episode: the scene's boxes (worldFromScene), the arm over the scene's
 // start cell, camera noise seeded by noise_seed. Throws std::runtime_error when the URDF does
 // not load or the start cell is out of reach.
@@ -27,6 +36,7 @@ struct BulletEpisodeSim {
                    const CameraSpec& camera, uint64_t noise_seed);
   sim::Simulator sim;
   GridSpec grid;
+  BulletTimes times;  // setup_s: this constructor's time, measured by its caller
 };
 
 // Moves refused off the grid (as the grid world) or by the simulator (out of reach).

@@ -52,6 +52,31 @@ void checkTargetAdmitted(const ExperimentConfig& cfg, const Scene& scene, Placem
                               " or any");
 }
 
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double sumSeconds(const std::vector<double>& ms) {
+  double s = 0.0;
+  for (double x : ms) s += x;
+  return 1e-3 * s;
+}
+
+// r->times from the simulator's parts (nullptr: grid world), the planners' times and ICP.
+void fillTimes(EpisodeRecord* r, const BulletTimes* bullet) {
+  EpisodeTimes& t = r->times;
+  if (bullet) {
+    t.setup_s = bullet->setup_s;
+    t.move_s = bullet->move_s;
+    t.render_s = bullet->render_s;
+    t.perception_s = bullet->perception_s;
+  }
+  t.search_planning_s = sumSeconds(r->search.planning_ms);
+  t.pose_planning_s = sumSeconds(r->pose.planning_ms);
+  t.other_s = std::max(0.0, r->wall_s - t.setup_s - t.move_s - t.render_s - t.perception_s -
+                                t.search_planning_s - t.pose_planning_s - t.icp_s);
+}
+
 }  // namespace
 
 std::vector<EpisodeRecord> runExperiment(
@@ -108,6 +133,7 @@ std::vector<EpisodeRecord> runExperiment(
       if (cfg.world == "bullet") {
         bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, r.scene, lib, search.camera,
                                                     Rng::derive(r.seed, 2));
+        bullet->times.setup_s = secondsSince(start);
         world = std::make_unique<BulletSearchWorld>(bullet.get(), perception, search.observation);
       } else {
         world = std::make_unique<GridWorld>(r.scene, lib, search, Rng::derive(r.seed, 2));
@@ -142,6 +168,7 @@ std::vector<EpisodeRecord> runExperiment(
         if (r.pose.stop == pomcp::StopReason::kCancelled) return out;
         r.pose_ran = true;
         if (bullet_pose && !r.pose.estimated_voxels.empty()) {
+          const auto icp_start = std::chrono::steady_clock::now();
           const double cell = r.scene.grid.cell_size_m;
           const perception::RefinedPose refined = perception::refineEstimate(
               r.pose.estimate, lib, cell, bullet_pose->targetPoints(), perception.icp);
@@ -150,9 +177,11 @@ std::vector<EpisodeRecord> runExperiment(
           r.pose_refined = true;
           r.pose_error_mm = 1e3 * error.translation_m;
           r.pose_error_deg = error.rotation_rad * 180.0 / M_PI;
+          r.times.icp_s = secondsSince(icp_start);
         }
       }
-      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      r.wall_s = secondsSince(start);
+      fillTimes(&r, bullet ? &bullet->times : nullptr);
       if (on_episode) on_episode(r);
       out.push_back(std::move(r));
     }
@@ -188,6 +217,14 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
     successes += r->search.success;
     steps += r->search.steps;
     f.wall_s += r->wall_s;
+    f.times.setup_s += r->times.setup_s;
+    f.times.move_s += r->times.move_s;
+    f.times.render_s += r->times.render_s;
+    f.times.perception_s += r->times.perception_s;
+    f.times.search_planning_s += r->times.search_planning_s;
+    f.times.pose_planning_s += r->times.pose_planning_s;
+    f.times.icp_s += r->times.icp_s;
+    f.times.other_s += r->times.other_s;
     plan_ms.insert(plan_ms.end(), r->search.planning_ms.begin(), r->search.planning_ms.end());
     if (r->pose_ran) {
       ++pose_runs;
@@ -280,8 +317,17 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
     if (!per.count(r.object)) order.push_back(r.object);
     per[r.object].push_back(&r);
   }
-  nlohmann::json j = figures(summarise(all));
+  const Figures total = summarise(all);
+  nlohmann::json j = figures(total);
   j["wall_s"] = wall_s;
+  // Where the episodes' time went (seconds, summed over the episodes; EpisodeTimes).
+  const EpisodeTimes& t = total.times;
+  j["time_s"] = {{"setup", t.setup_s},           {"move", t.move_s},
+                 {"render", t.render_s},         {"perception", t.perception_s},
+                 {"search_planning", t.search_planning_s},
+                 {"pose_planning", t.pose_planning_s},
+                 {"icp", t.icp_s},               {"other", t.other_s},
+                 {"episodes", total.wall_s}};
   nlohmann::json po = nlohmann::json::object();
   for (const auto& name : order) {
     nlohmann::json f = figures(summarise(per[name]));

@@ -34,6 +34,20 @@ struct ExperimentConfig {
   bool withPose() const { return phase == "search+pose"; }
 };
 
+// Where an episode's time went, seconds: the Bullet world's parts (BulletTimes), the planners'
+// searches, the final ICP; `other` is the rest of wall_s (belief updates, stop rules, the
+// hand-off, scene generation). The grid world has planning and other only.
+struct EpisodeTimes {
+  double setup_s = 0.0;
+  double move_s = 0.0;
+  double render_s = 0.0;
+  double perception_s = 0.0;
+  double search_planning_s = 0.0;
+  double pose_planning_s = 0.0;
+  double icp_s = 0.0;
+  double other_s = 0.0;
+};
+
 struct EpisodeRecord {
   int index = 0;  // in the unsharded episode list
   std::string object;
@@ -48,6 +62,7 @@ struct EpisodeRecord {
   double pose_error_mm = 0.0;
   double pose_error_deg = 0.0;
   double wall_s = 0.0;
+  EpisodeTimes times;
 };
 
 struct Figures {
@@ -63,6 +78,7 @@ struct Figures {
   double mean_planning_ms = 0.0;
   double p95_planning_ms = 0.0;
   double wall_s = 0.0;
+  EpisodeTimes times;  // summed over the episodes
 };
 
 // Throws std::invalid_argument on a bad configuration.
