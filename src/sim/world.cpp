@@ -57,8 +57,18 @@ std::optional<std::pair<double, Eigen::Vector3d>> intersectRayBox(
   return std::make_pair(t_near, normal);
 }
 
+// The world only answers ray casts: no contact pairs, so the dispatcher's pools of persistent
+// manifolds and collision algorithms (4096 each by default, several MB zeroed per world, a
+// quarter of a short episode) are kept small; Bullet allocates beyond a pool if it ever must.
+btDefaultCollisionConstructionInfo rayCastOnly() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 16;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 16;
+  return info;
+}
+
 struct World::Impl {
-  btDefaultCollisionConfiguration configuration;
+  btDefaultCollisionConfiguration configuration{rayCastOnly()};
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btCollisionWorld world{&dispatcher, &broadphase, &configuration};
