@@ -235,6 +235,43 @@ void expectACleanEndOn(int sig, const std::string& name, int code) {
   EXPECT_EQ(untimedRows(readFile(csv)), untimedRows(readFile(full)));
 }
 
+// In the Bullet world one simulator serves a run's episodes, reset between them: an episode's
+// row must not depend on the episodes run before it in the same process. Every shard's rows
+// are the whole run's rows of those episodes, and the summary says where the time went.
+TEST(ExperimentTool, BulletShardsRepeatTheWholeRunsEpisodesExactly) {
+  testing::TempDir dir;
+  const std::vector<std::string> bullet = {
+      "--world", "bullet", "--phase", "search+pose", "--objects",
+      kSource + "/config/objects.yaml", "--object", "L", "--object", "T", "--episodes", "3",
+      "--n-sim", "50", "--particles", "50", "--placement", "any", "--seed", "11"};
+  const Result whole =
+      run(bullet + std::vector<std::string>{"--csv", dir.file("whole.csv")}, dir.file("w.json"));
+  ASSERT_EQ(exitCode(whole.status), 0) << whole.err;
+  const auto all = untimedRows(readFile(dir.file("whole.csv")));
+  ASSERT_EQ(all.size(), 6u);
+  const nlohmann::json summary = lastLineJson(readFile(dir.file("w.json")));
+  ASSERT_TRUE(summary.contains("time_s")) << summary.dump();
+  double parts = 0.0;
+  for (const char* k : {"setup", "move", "render", "perception", "search_planning",
+                        "pose_planning", "icp", "other"}) {
+    ASSERT_TRUE(summary["time_s"].contains(k)) << k;
+    EXPECT_GE(summary["time_s"][k].get<double>(), 0.0) << k;
+    parts += summary["time_s"][k].get<double>();
+  }
+  EXPECT_GT(summary["time_s"]["render"].get<double>(), 0.0);
+  EXPECT_NEAR(parts, summary["time_s"]["episodes"].get<double>(), 1e-6);
+  for (int shard = 0; shard < 2; ++shard) {
+    const std::string csv = dir.file("shard" + std::to_string(shard) + ".csv");
+    const Result r = run(bullet + std::vector<std::string>{"--shard", std::to_string(shard) + "/2",
+                                                           "--csv", csv},
+                         dir.file("s.json"));
+    ASSERT_EQ(exitCode(r.status), 0) << r.err;
+    std::vector<std::vector<std::string>> want;
+    for (size_t i = shard; i < all.size(); i += 2) want.push_back(all[i]);
+    EXPECT_EQ(untimedRows(readFile(csv)), want) << "shard " << shard << "/2";
+  }
+}
+
 TEST(ExperimentTool, SigintEndsTheRunWithEveryFinishedRowAndTheSummary) {
   expectACleanEndOn(SIGINT, "SIGINT", 130);
 }

@@ -43,9 +43,37 @@ Simulator::Simulator(const std::string& urdf_path, const SimOptions& options)
                   options.ik),
       camera_(options.intrinsics, options.noise, options.shading),
       world_(std::make_unique<World>()) {
+  const size_t cells = static_cast<size_t>(options_.grid_width) * options_.grid_height;
+  cell_joints_.resize(cells);
+  cell_solved_.assign(cells, false);
   joints_ = kinematics_.homeJoints();
   const MoveResult start = moveToCell(options_.start_i, options_.start_j);
   if (!start.success) throw std::runtime_error("start_i/start_j: " + start.message);
+}
+
+void Simulator::reset(const WorldDescription& description, uint64_t noise_seed, int start_i,
+                      int start_j) {
+  if (!onGrid(start_i, start_j))
+    throw std::invalid_argument("start_i/start_j: cell (" + std::to_string(start_i) + ", " +
+                                std::to_string(start_j) + ") is off the grid");
+  if (!cellJoints(start_i, start_j))
+    throw std::runtime_error("start_i/start_j: cell (" + std::to_string(start_i) + ", " +
+                             std::to_string(start_j) + ") is out of the arm's reach");
+  auto world = std::make_unique<World>(description);  // throws before anything changes
+  world_ = std::move(world);
+  camera_.reseed(noise_seed);
+  moveToCell(start_i, start_j);
+}
+
+const std::optional<Joints>& Simulator::cellJoints(int i, int j) {
+  const size_t k = static_cast<size_t>(j) * options_.grid_width + i;
+  if (!cell_solved_[k]) {
+    const Eigen::Vector2d c = cellCenter(i, j);
+    cell_joints_[k] = kinematics_.solveCameraOver(c.x(), c.y(), options_.camera_height_m,
+                                                  kinematics_.homeJoints());
+    cell_solved_[k] = true;
+  }
+  return cell_joints_[k];
 }
 
 Simulator::~Simulator() = default;
@@ -69,8 +97,7 @@ MoveResult Simulator::moveToCell(int i, int j) {
         << options_.grid_height << " grid; staying at (" << cell_.i << ", " << cell_.j << ")";
     return {false, msg.str()};
   }
-  const Eigen::Vector2d c = cellCenter(i, j);
-  const auto q = kinematics_.solveCameraOver(c.x(), c.y(), options_.camera_height_m, joints_);
+  const std::optional<Joints>& q = cellJoints(i, j);
   if (!q) {
     msg << "cell (" << i << ", " << j << ") is out of the arm's reach at camera height "
         << options_.camera_height_m << " m (no IK solution within the joint limits); staying at ("

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <utility>
 
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/sim/scene_world.h"
@@ -42,11 +43,23 @@ class AddElapsed {
 
 }  // namespace
 
-BulletEpisodeSim::BulletEpisodeSim(const std::string& urdf_path, const Scene& scene,
-                                   const ObjectLibrary& lib, const CameraSpec& camera,
-                                   uint64_t noise_seed)
-    : sim(urdf_path, simOptions(scene, camera, noise_seed)), grid(scene.grid) {
-  sim.setWorld(sim::worldFromScene(scene, lib));
+BulletEpisodeSim::BulletEpisodeSim(std::string urdf_path, CameraSpec camera)
+    : urdf_path_(std::move(urdf_path)), camera_(std::move(camera)) {}
+
+void BulletEpisodeSim::begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed) {
+  times = BulletTimes();
+  AddElapsed timer(&times.setup_s);
+  const sim::WorldDescription world = sim::worldFromScene(scene, lib);
+  if (!sim_) {
+    sim_ = std::make_unique<sim::Simulator>(urdf_path_, simOptions(scene, camera_, noise_seed));
+    grid_ = scene.grid;
+    sim_->setWorld(world);
+    return;
+  }
+  if (scene.grid.width != grid_.width || scene.grid.height != grid_.height ||
+      scene.grid.cell_size_m != grid_.cell_size_m)
+    throw std::invalid_argument("BulletEpisodeSim: every scene of a run must be on one grid");
+  sim_->reset(world, noise_seed, scene.agent_start.x, scene.agent_start.y);
 }
 
 bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::string* error) {
@@ -67,22 +80,22 @@ BulletSearchWorld::BulletSearchWorld(BulletEpisodeSim* episode,
   if (!episode_) throw std::invalid_argument("BulletSearchWorld: no simulator");
 }
 
-Cell2 BulletSearchWorld::agentCell() const { return simCell(episode_->sim); }
+Cell2 BulletSearchWorld::agentCell() const { return simCell(episode_->sim()); }
 
 bool BulletSearchWorld::move(int action, std::string* error) {
   AddElapsed timer(&episode_->times.move_s);
-  return bulletMove(&episode_->sim, episode_->grid, action, error);
+  return bulletMove(&episode_->sim(), episode_->grid(), action, error);
 }
 
 SearchObservation BulletSearchWorld::observe() {
   sim::RgbdFrame f;
   {
     AddElapsed timer(&episode_->times.render_s);
-    f = episode_->sim.render();
+    f = episode_->sim().render();
   }
   AddElapsed timer(&episode_->times.perception_s);
   return perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
-                                     episode_->grid, perception_, kind_);
+                                     episode_->grid(), perception_, kind_);
 }
 
 BulletPoseWorld::BulletPoseWorld(BulletEpisodeSim* episode,
@@ -91,24 +104,24 @@ BulletPoseWorld::BulletPoseWorld(BulletEpisodeSim* episode,
   if (!episode_) throw std::invalid_argument("BulletPoseWorld: no simulator");
 }
 
-Cell2 BulletPoseWorld::agentCell() const { return simCell(episode_->sim); }
+Cell2 BulletPoseWorld::agentCell() const { return simCell(episode_->sim()); }
 
 bool BulletPoseWorld::move(int action, std::string* error) {
   AddElapsed timer(&episode_->times.move_s);
-  return bulletMove(&episode_->sim, episode_->grid, action, error);
+  return bulletMove(&episode_->sim(), episode_->grid(), action, error);
 }
 
 PoseObservation BulletPoseWorld::observe() {
   sim::RgbdFrame f;
   {
     AddElapsed timer(&episode_->times.render_s);
-    f = episode_->sim.render();
+    f = episode_->sim().render();
   }
   AddElapsed timer(&episode_->times.perception_s);
   const perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
   const auto pts = perception::targetPoints(cloud, f.camera_pose, perception_.colours);
   target_points_.insert(target_points_.end(), pts.begin(), pts.end());
-  return perception::voxelObservation(cloud, f.camera_pose, f.K, episode_->grid, perception_);
+  return perception::voxelObservation(cloud, f.camera_pose, f.K, episode_->grid(), perception_);
 }
 
 }  // namespace ape

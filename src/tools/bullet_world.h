@@ -28,15 +28,27 @@ struct BulletTimes {
   double perception_s = 0.0;
 };
 
-// The simulator of one episode: the scene's boxes (worldFromScene), the arm over the scene's
-// start cell, camera noise seeded by noise_seed. Throws std::runtime_error when the URDF does
-// not load or the start cell is out of reach.
-struct BulletEpisodeSim {
-  BulletEpisodeSim(const std::string& urdf_path, const Scene& scene, const ObjectLibrary& lib,
-                   const CameraSpec& camera, uint64_t noise_seed);
-  sim::Simulator sim;
-  GridSpec grid;
-  BulletTimes times;  // setup_s: this constructor's time, measured by its caller
+// The simulator of a run, one episode at a time: begin() gives it the episode's scene (the
+// scene's boxes, worldFromScene), the arm over the scene's start cell and the camera noise
+// seeded by noise_seed. The first episode builds the Simulator (the URDF, the kinematics);
+// the next ones reset it (Simulator::reset), which leaves it in the state a new one would be
+// in, so an episode's outcome does not depend on the episodes before it. One run has one
+// grid and one camera. Throws std::runtime_error when the URDF does not load or the start
+// cell is out of reach, std::invalid_argument for a scene on another grid.
+class BulletEpisodeSim {
+ public:
+  BulletEpisodeSim(std::string urdf_path, CameraSpec camera);
+  void begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed);
+
+  sim::Simulator& sim() { return *sim_; }
+  const GridSpec& grid() const { return grid_; }
+  BulletTimes times;  // of the current episode; begin() sets setup_s and clears the rest
+
+ private:
+  std::string urdf_path_;
+  CameraSpec camera_;
+  GridSpec grid_;
+  std::unique_ptr<sim::Simulator> sim_;
 };
 
 // Moves refused off the grid (as the grid world) or by the simulator (out of reach).

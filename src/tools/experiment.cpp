@@ -100,6 +100,10 @@ std::vector<EpisodeRecord> runExperiment(
       checkTargetAdmitted(cfg, fixed, pose.placement, "the pose phase", "pose.placement",
                           "--pose-placement");
   }
+  // The bullet world's simulator, shared by the run's episodes (reset for each one).
+  std::unique_ptr<BulletEpisodeSim> bullet;
+  if (cfg.world == "bullet")
+    bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, search.camera);
   std::vector<EpisodeRecord> out;
   int index = 0;
   for (const std::string& object : objects) {
@@ -128,12 +132,9 @@ std::vector<EpisodeRecord> runExperiment(
       const auto start = std::chrono::steady_clock::now();
       // The world: the grid world's ground truth with flipped cells, or one simulator shared
       // by both phases (bullet).
-      std::unique_ptr<BulletEpisodeSim> bullet;
       std::unique_ptr<SearchWorld> world;
-      if (cfg.world == "bullet") {
-        bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, r.scene, lib, search.camera,
-                                                    Rng::derive(r.seed, 2));
-        bullet->times.setup_s = secondsSince(start);
+      if (bullet) {
+        bullet->begin(r.scene, lib, Rng::derive(r.seed, 2));
         world = std::make_unique<BulletSearchWorld>(bullet.get(), perception, search.observation);
       } else {
         world = std::make_unique<GridWorld>(r.scene, lib, search, Rng::derive(r.seed, 2));

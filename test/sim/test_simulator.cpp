@@ -139,6 +139,61 @@ TEST(Simulator, SameSeedSameFrames) {
   }
 }
 
+// The joints over a cell are a function of the cell: two different walks to (13, 6) end in
+// the same posture, so what the camera sees never depends on the path (episodes and shards
+// repeat exactly).
+TEST(Simulator, TheJointsOverACellDoNotDependOnThePath) {
+  Simulator a(kUrdf), b(kUrdf);
+  for (int i = 0; i <= 13; ++i) ASSERT_TRUE(a.moveToCell(i, 0).success);
+  for (int j = 1; j <= 6; ++j) ASSERT_TRUE(a.moveToCell(13, j).success);
+  for (int j = 19; j >= 6; --j) ASSERT_TRUE(b.moveToCell(0, j).success);
+  for (int i = 1; i <= 13; ++i) ASSERT_TRUE(b.moveToCell(i, 6).success);
+  EXPECT_EQ(a.cell(), b.cell());
+  EXPECT_EQ(a.joints(), b.joints());
+  EXPECT_TRUE(a.cameraPose().isApprox(b.cameraPose(), 0.0));
+  expectPoseOverCell(a, 13, 6);
+}
+
+// reset() leaves a used Simulator in the state of a new one: the same frames follow.
+TEST(Simulator, ResetGivesTheFramesOfANewSimulator) {
+  WorldDescription w1, w2;
+  w1.boxes.push_back(cellCube(1, 1, 0, kCell, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
+  w2.boxes.push_back(cellCube(4, 3, 0, kCell, Eigen::Vector3f(0.1f, 0.1f, 0.9f), kLabelTarget));
+  SimOptions options;
+  options.noise.seed = 9;
+  options.start_i = 3;
+  options.start_j = 2;
+  Simulator fresh(kUrdf, options);
+  fresh.setWorld(w2);
+
+  SimOptions other;
+  other.noise.seed = 4;
+  Simulator used(kUrdf, other);
+  used.setWorld(w1);
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_TRUE(used.moveToCell(k, 1).success);
+    used.render();
+  }
+  used.reset(w2, 9, 3, 2);
+  EXPECT_EQ(used.cell(), (GridCell{3, 2}));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(used.joints(), fresh.joints());
+    const RgbdFrame fu = used.render(), ff = fresh.render();
+    EXPECT_EQ(fu.rgb, ff.rgb);
+    EXPECT_EQ(fu.depth, ff.depth);
+    ASSERT_TRUE(used.moveToCell(3 + k + 1, 2).success);
+    ASSERT_TRUE(fresh.moveToCell(3 + k + 1, 2).success);
+  }
+  // A start off the grid, or a bad scene, throws and changes nothing.
+  const GridCell before = used.cell();
+  EXPECT_THROW(used.reset(w1, 1, 20, 0), std::invalid_argument);
+  WorldDescription bad;
+  bad.table_size_x_m = 0.0;
+  EXPECT_THROW(used.reset(bad, 1, 0, 0), std::invalid_argument);
+  EXPECT_EQ(used.cell(), before);
+  EXPECT_EQ(used.world().boxes().size(), w2.boxes.size() + 1);  // still w2 (and the table)
+}
+
 TEST(Simulator, BadOptionsAndMissingUrdfThrowNamingTheField) {
   auto expectThrowWith = [](const SimOptions& o, const std::string& field) {
     try {

@@ -6,12 +6,16 @@
 // ((i + 0.5) cell_size_m, (j + 0.5) cell_size_m). Units: metres, radians.
 //
 // What the camera sees is what the arm does: cameraPose() and render() use the forward
-// kinematics of the joints actually reached by the IK, not the requested pose.
+// kinematics of the joints actually reached by the IK, not the requested pose. The joints
+// over a cell depend on the cell alone (moveToCell).
 // Not thread-safe; use one Simulator per thread.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -61,8 +65,21 @@ class Simulator {
   /// Replaces the scene. Throws std::invalid_argument for an invalid description.
   void setWorld(const WorldDescription& description);
 
-  /// Moves the camera over cell (i, j): IK seeded from the current joints. Refuses a cell off
-  /// the grid or out of reach with a message saying why, and then changes nothing.
+  /// Starts over in the state a new Simulator would be in: the scene `description`, the
+  /// camera's noise generator reseeded with `noise_seed`, the camera over the start cell
+  /// (start_i, start_j). Keeps the kinematics and the cells' joints (they depend on nothing
+  /// that changes), so it costs far less than a new Simulator. Throws std::invalid_argument
+  /// for an invalid description or a start cell off the grid, std::runtime_error for one out
+  /// of reach; on a throw nothing has changed.
+  void reset(const WorldDescription& description, uint64_t noise_seed, int start_i, int start_j);
+
+  /// Moves the camera over cell (i, j). Refuses a cell off the grid or out of reach with a
+  /// message saying why, and then changes nothing. The joints over a cell are a function of
+  /// the cell alone: the IK from the home posture (PandaKinematics::solve also tries its
+  /// fixed extra seeds and walks the self-motion to the largest joint-limit margin), solved
+  /// on the first visit and remembered. So where the camera is, and what it sees, never
+  /// depends on the path that led there (episodes and shards repeat exactly), and a move to a
+  /// cell visited before costs a look-up.
   MoveResult moveToCell(int i, int j);
 
   /// Cell centre in the table frame, metres (no range check).
@@ -86,8 +103,14 @@ class Simulator {
   PandaKinematics kinematics_;
   RgbdCamera camera_;
   std::unique_ptr<World> world_;
+  /// The joints over cell (i, j) (on the grid): solved on the first call, then remembered;
+  /// nullopt if out of reach.
+  const std::optional<Joints>& cellJoints(int i, int j);
+
   GridCell cell_;
   Joints joints_;
+  std::vector<std::optional<Joints>> cell_joints_;  ///< per cell, row-major in j
+  std::vector<bool> cell_solved_;
   Eigen::Isometry3d camera_pose_ = Eigen::Isometry3d::Identity();
 };
 
