@@ -11,7 +11,8 @@ find_package(PCL REQUIRED COMPONENTS common kdtree search registration)
 add_library(ape_perception
   src/perception/perception.cpp
   src/perception/object_geometry.cpp
-  src/perception/icp.cpp)
+  src/perception/icp.cpp
+  src/perception/nearest_points.cpp)
 target_include_directories(ape_perception PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(ape_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})

@@ -17,6 +17,7 @@
 #include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/core/scene.h"
 #include "active_pose_estimation/core/yaml_util.h"
+#include "active_pose_estimation/perception/nearest_points.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/sim/scene_world.h"
 #include "active_pose_estimation/sim/simulator.h"
@@ -638,6 +639,72 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
     }
   }
   std::printf("[ measured ] worst ICP residual %.3f mm, %.3f deg\n", worst.first, worst.second);
+}
+
+// The reference: every point, nearest first, then the lowest index; none beyond the radius.
+ape::perception::NearestPoints::Match bruteNearest(const std::vector<Eigen::Vector3f>& pts,
+                                                   const Eigen::Vector3f& q, float radius) {
+  ape::perception::NearestPoints::Match best;
+  float best2 = std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (!pts[i].allFinite()) continue;
+    const float d2 = (pts[i] - q).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best.index = static_cast<int>(i);
+    }
+  }
+  if (best.index < 0 || best2 > radius * radius) return {};
+  best.squared_distance = best2;
+  return best;
+}
+
+TEST(NearestPoints, AgreesWithABruteForceSearchInsideOutsideAndBeyondTheRadius) {
+  ape::Rng rng(7);
+  for (const float radius : {0.002f, 0.01f, 0.05f}) {
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 1500; ++i)  // a 6 x 4 x 2 cm box, and a lattice with exact ties
+      pts.emplace_back(0.06f * static_cast<float>(rng.uniform01()), 0.04f * static_cast<float>(rng.uniform01()), 0.02f * static_cast<float>(rng.uniform01()));
+    for (int i = 0; i < 10; ++i)
+      for (int j = 0; j < 10; ++j) pts.emplace_back(0.001f * i, 0.001f * j, 0.0f);
+    pts.emplace_back(0.001f, 0.001f, 0.0f);  // a duplicate: the lower index wins
+    pts.emplace_back(std::nanf(""), 0.0f, 0.0f);
+    pts.emplace_back(std::numeric_limits<float>::infinity(), 0.0f, 0.0f);
+    const ape::perception::NearestPoints grid(pts, radius);
+    EXPECT_EQ(grid.size(), pts.size() - 2);
+    int matched = 0, unmatched = 0;
+    for (int k = 0; k < 3000; ++k) {
+      // From well inside the box to 10 cm outside it, and lattice points exactly.
+      Eigen::Vector3f q(0.26f * static_cast<float>(rng.uniform01()) - 0.1f, 0.24f * static_cast<float>(rng.uniform01()) - 0.1f,
+                        0.22f * static_cast<float>(rng.uniform01()) - 0.1f);
+      if (k % 10 == 0) q = Eigen::Vector3f(0.001f * (k % 7), 0.001f * (k % 9), 0.0f);
+      if (k % 10 == 1) q = pts[rng.uniformInt(1500)] + Eigen::Vector3f(1e-4f, -2e-4f, 3e-4f);
+      const auto got = grid.nearest(q);
+      const auto want = bruteNearest(pts, q, radius);
+      ASSERT_EQ(got.index, want.index) << "query " << q.transpose() << " radius " << radius;
+      if (want.index >= 0) {
+        EXPECT_EQ(got.squared_distance, want.squared_distance);
+      }
+      (want.index >= 0 ? matched : unmatched)++;
+    }
+    EXPECT_GT(matched, 300);  // both cases are exercised at every radius
+    EXPECT_GT(unmatched, 300);
+  }
+}
+
+TEST(NearestPoints, SparseEmptyAndBadInputs) {
+  // Points 100 m apart with a 1 mm radius: the grid coarsens instead of growing.
+  const std::vector<Eigen::Vector3f> far{{0, 0, 0}, {100, 0, 0}, {0, 100, 50}};
+  const ape::perception::NearestPoints sparse(far, 0.001f);
+  EXPECT_EQ(sparse.nearest({100.0005f, 0, 0}).index, 1);
+  EXPECT_EQ(sparse.nearest({50, 50, 25}).index, -1);
+  const ape::perception::NearestPoints empty({}, 0.01f);
+  EXPECT_EQ(empty.nearest({0, 0, 0}).index, -1);
+  const ape::perception::NearestPoints one({{1, 2, 3}}, 0.01f);
+  EXPECT_EQ(one.nearest({1, 2, 3.005f}).index, 0);
+  EXPECT_EQ(one.nearest({std::nanf(""), 2, 3}).index, -1);
+  for (float bad : {0.0f, -1.0f, std::nanf(""), std::numeric_limits<float>::infinity()})
+    EXPECT_THROW(ape::perception::NearestPoints(far, bad), std::invalid_argument);
 }
 
 TEST(Perception, IcpWithTooFewPointsReturnsTheIdentity) {

@@ -2,13 +2,15 @@
 // translation unit of ape_perception that includes PCL.
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/registration/correspondence_estimation.h>
 #include <pcl/registration/icp.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 
-
+#include "active_pose_estimation/perception/nearest_points.h"
 #include "active_pose_estimation/perception/perception.h"
 
 namespace ape {
@@ -29,11 +31,54 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr toCloud(const std::vector<Eigen::Vector3d>& 
   return cloud;
 }
 
+std::vector<Eigen::Vector3f> points(const pcl::PointCloud<pcl::PointXYZ>& cloud) {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(cloud.size());
+  for (const auto& p : cloud) out.push_back(p.getVector3fMap());
+  return out;
+}
+
 // PCL's ICP (transformations in double) with the number of iterations it ran (a protected
 // member of pcl::Registration).
 class CountingIcp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> {
  public:
   int iterationsRun() const { return nr_iterations_; }
+};
+
+// ICP's correspondences (each source point to its nearest target point within the distance)
+// from NearestPoints instead of PCL's default kd-tree search, whose per-query overhead
+// (FLANN's matrix wrappers and OpenMP region per point) made ICP a third of a Bullet
+// episode. The same pairs up to ties.
+class GridCorrespondences
+    : public pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ, double> {
+ public:
+  explicit GridCorrespondences(std::shared_ptr<const NearestPoints> target)
+      : target_points_(std::move(target)) {
+    corr_name_ = "GridCorrespondences";
+    force_no_recompute_ = true;  // PCL's own tree of the target is never built
+  }
+  void determineCorrespondences(pcl::Correspondences& out, double max_distance) override {
+    out.clear();
+    if (!input_) return;
+    const float max_sq = static_cast<float>(max_distance * max_distance);
+    out.reserve(input_->size());
+    for (int i = 0; i < static_cast<int>(input_->size()); ++i) {
+      const NearestPoints::Match m = target_points_->nearest((*input_)[i].getVector3fMap());
+      if (m.index < 0 || m.squared_distance > max_sq) continue;
+      out.emplace_back(i, m.index, m.squared_distance);
+    }
+  }
+  void determineReciprocalCorrespondences(pcl::Correspondences& out,
+                                          double max_distance) override {
+    determineCorrespondences(out, max_distance);  // not used: ICP here is not reciprocal
+  }
+  pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ, double>::Ptr
+  clone() const override {
+    return std::make_shared<GridCorrespondences>(target_points_);
+  }
+
+ private:
+  std::shared_ptr<const NearestPoints> target_points_;
 };
 
 // The mean of the finite points (zero when there is none); *count: how many.
@@ -65,7 +110,13 @@ IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
   if (source->size() < 3 || target->size() < 3) return result;
 
   // Observed points onto the model: every observed point lies on a model face.
+  const auto nearest = std::make_shared<const NearestPoints>(
+      points(*target), static_cast<float>(max_correspondence_m));
   CountingIcp icp;
+  icp.setCorrespondenceEstimation(std::make_shared<GridCorrespondences>(nearest));
+  // An empty tree, never filled (force_no_recompute): the correspondences come from
+  // `nearest`, and the fitness below too.
+  icp.setSearchMethodTarget(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(), true);
   icp.setInputSource(source);
   icp.setInputTarget(target);
   icp.setMaximumIterations(max_iterations);
@@ -78,7 +129,17 @@ IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
   pcl::PointCloud<pcl::PointXYZ> aligned;
   icp.align(aligned);
   result.converged = icp.hasConverged();
-  result.fitness = icp.getFitnessScore(max_correspondence_m);
+  // PCL's getFitnessScore(max_correspondence_m): the mean squared distance of the aligned
+  // source points that have a target point within that distance.
+  double sum_sq = 0.0;
+  int matched = 0;
+  for (const auto& p : aligned) {
+    const NearestPoints::Match m = nearest->nearest(p.getVector3fMap());
+    if (m.index < 0) continue;
+    sum_sq += m.squared_distance;
+    ++matched;
+  }
+  result.fitness = matched > 0 ? sum_sq / matched : std::numeric_limits<double>::max();
   result.iterations = icp.iterationsRun();
   if (!result.converged) return result;
   // T maps observed (centred) to model (centred); the model's correction is its inverse,
@@ -131,21 +192,24 @@ FitQuality fitQuality(const std::vector<Eigen::Vector3d>& observed,
   int n = 0;
   const Eigen::Vector3d centre = finiteCentroid(model, &n);
   if (n == 0) return q;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(toCloud(model, centre));
-  std::vector<int> index(1);
-  std::vector<float> sq(1);
+  // Every observed point counts with its nearest model point: looked up within a few inlier
+  // distances, and the rare farther one (a wrong estimate) by going through the whole model.
+  const std::vector<Eigen::Vector3f> model_points = points(*toCloud(model, centre));
+  const NearestPoints tree(model_points, 4.0f * static_cast<float>(inlier_distance_m));
   double sum_sq = 0.0;
   int inliers = 0;
   for (const auto& p : observed) {
     if (!p.allFinite()) continue;
-    const Eigen::Vector3d c = p - centre;
-    const pcl::PointXYZ query(static_cast<float>(c.x()), static_cast<float>(c.y()),
-                              static_cast<float>(c.z()));
-    if (tree.nearestKSearch(query, 1, index, sq) < 1) continue;
+    const Eigen::Vector3f c = (p - centre).cast<float>();
+    const NearestPoints::Match match = tree.nearest(c);
+    float sq = match.squared_distance;
+    if (match.index < 0) {
+      sq = std::numeric_limits<float>::infinity();
+      for (const auto& m : model_points) sq = std::min(sq, (m - c).squaredNorm());
+    }
     ++q.points;
-    sum_sq += sq[0];
-    if (sq[0] <= inlier_distance_m * inlier_distance_m) ++inliers;
+    sum_sq += sq;
+    if (sq <= inlier_distance_m * inlier_distance_m) ++inliers;
   }
   if (q.points > 0) {
     q.rms_m = std::sqrt(sum_sq / q.points);
