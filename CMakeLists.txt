@@ -65,7 +65,8 @@ add_library(ape_core
   src/core/grid_moves.cpp
   src/core/observation.cpp
   src/core/view_raster.cpp
-  src/core/yaml_util.cpp)
+  src/core/yaml_util.cpp
+  src/core/rng.cpp)
 target_include_directories(ape_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(ape_core PUBLIC yaml-cpp)
 
@@ -140,7 +141,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_scene.cpp
     test/test_camera.cpp
     test/test_config_files.cpp
-    test/test_bad_input.cpp)
+    test/test_bad_input.cpp
+    test/test_rng.cpp)
   target_link_libraries(test_core ape_config gtest_main)
   # The planner and the episode stepper on a toy model (the tiger problem), no package model.
   ape_add_gtest(test_pomcp test/test_planner_toy.cpp)

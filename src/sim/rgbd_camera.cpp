@@ -56,7 +56,7 @@ Eigen::Vector3d RgbdCamera::pixelRay(int u, int v) const {
 
 void RgbdCamera::reseed(uint64_t seed) {
   noise_.seed = seed;
-  rng_.seed(seed);
+  rng_.reseed(seed);
 }
 
 RgbdFrame RgbdCamera::render(const World& world, const Eigen::Isometry3d& table_T_optical) {
@@ -73,7 +73,6 @@ RgbdFrame RgbdCamera::render(const World& world, const Eigen::Isometry3d& table_
 
   const Eigen::Matrix3d R = table_T_optical.linear();
   const Eigen::Vector3d origin = table_T_optical.translation();
-  std::normal_distribution<double> gauss(0.0, 1.0);
   const bool depth_noise = noise_.depth_sigma_m > 0.0;
   const bool colour_noise = noise_.colour_sigma > 0.0;
 
@@ -85,11 +84,11 @@ RgbdFrame RgbdCamera::render(const World& world, const Eigen::Isometry3d& table_
     const double lambert = std::max(0.0, hit->normal.dot(shading_.towards_light));
     const double shade = shading_.ambient + shading_.diffuse * lambert;
     double depth = hit->t;
-    if (depth_noise) depth += noise_.depth_sigma_m * gauss(rng_);
+    if (depth_noise) depth += noise_.depth_sigma_m * rng_.normal();
     uint8_t c8[3];
     for (int ch = 0; ch < 3; ++ch) {
       double c = shade * box.rgb(ch);
-      if (colour_noise) c += noise_.colour_sigma * gauss(rng_);
+      if (colour_noise) c += noise_.colour_sigma * rng_.normal();
       c = std::clamp(c, 0.0, 1.0);
       c8[ch] = static_cast<uint8_t>(std::lround(255.0 * c));
       frame.rgb[3 * p + ch] = c8[ch];

@@ -42,6 +42,10 @@ class Rng {
   // Uniform double in [0, 1).
   double uniform01() { return ((*this)() >> 11) * 0x1.0p-53; }
   bool bernoulli(double p) { return uniform01() < p; }
+  // Standard normal (mean 0, variance 1): the ziggurat method (Marsaglia and Tsang 2000, with
+  // Doornik's 2005 correction: the box and the sign come from independent bits). One
+  // 64-bit draw for 98.8 % of the samples; src/core/rng.cpp.
+  double normal();
 
   // A seed derived from this seed and a stream id, for independent sub-generators.
   static uint64_t derive(uint64_t seed, uint64_t stream) {

@@ -7,13 +7,13 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "active_pose_estimation/core/camera.h"
+#include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/sim/world.h"
 
 namespace ape::sim {
@@ -30,7 +30,7 @@ Intrinsics intrinsicsFromFootprint(int width, int height, double footprint_m, do
 struct CameraNoise {
   double depth_sigma_m = 0.001;  ///< Gaussian, added to the depth (metres along optical z)
   double colour_sigma = 0.02;    ///< Gaussian, per channel, on the [0, 1] scale
-  uint64_t seed = 1;             ///< the noise generator's seed (std::mt19937_64)
+  uint64_t seed = 1;             ///< the noise generator's seed (ape::Rng)
   void validate() const;
 };
 
@@ -77,7 +77,7 @@ class RgbdCamera {
   CameraNoise noise_;
   Shading shading_;
   double max_range_m_ = 10.0;
-  std::mt19937_64 rng_;
+  Rng rng_;  ///< the frames' noise (ape::Rng::normal)
   std::vector<Eigen::Vector3d> rays_;  ///< per pixel, optical frame, z = 1
 };
 
