@@ -1,8 +1,11 @@
 // Google Benchmark microbenchmarks of perception (ape_perception) at the reference camera:
-// one 64 x 64 RGB image -> grid observation, one organised cloud -> 3D voxel observation.
+// one 64 x 64 RGB image -> grid observation, one organised cloud -> 3D voxel observation, and
+// the final ICP refinement of the pose from the target's points of three views.
 // The frames are rendered once by ape_sim (an upright T among distractors). BENCHMARK_MAIN
 // lives in bench_main.cpp.
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -59,5 +62,32 @@ void BM_PerceptionVoxels(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PerceptionVoxels)->Unit(benchmark::kMicrosecond);
+
+void BM_PerceptionIcpRefinement(benchmark::State& state) {
+  const auto lib = ape::ObjectLibrary::loadFile(ape::packageFile("config/objects.yaml"));
+  ape::Scene scene;
+  scene.target = ape::PlacedObject{"T", 4, ape::Cell2{9, 9}};
+  ape::sim::SimOptions sim_options;
+  sim_options.start_i = 9;
+  sim_options.start_j = 9;
+  ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), sim_options);
+  sim.setWorld(ape::sim::worldFromScene(scene, lib));
+  const ape::perception::PerceptionOptions options;
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& cell : {std::pair{9, 9}, std::pair{11, 9}, std::pair{9, 11}}) {
+    sim.moveToCell(cell.first, cell.second);
+    const ape::sim::RgbdFrame f = sim.render();
+    const ape::perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
+    const auto p = ape::perception::targetPoints(cloud, f.camera_pose, options.colours);
+    points.insert(points.end(), p.begin(), p.end());
+  }
+  for (auto _ : state) {
+    const auto refined = ape::perception::refineEstimate(scene.target, lib, scene.grid.cell_size_m,
+                                                         points, options.icp);
+    benchmark::DoNotOptimize(refined.pose);
+  }
+  state.counters["points"] = static_cast<double>(points.size());
+}
+BENCHMARK(BM_PerceptionIcpRefinement)->Unit(benchmark::kMillisecond);
 
 }  // namespace

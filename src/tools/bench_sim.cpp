@@ -1,5 +1,6 @@
 // Google Benchmark microbenchmarks of the simulator (ape_sim): one rendered 64 x 64 RGB-D +
-// cloud frame, and one move (IK + render). BENCHMARK_MAIN lives in bench_main.cpp.
+// cloud frame; one move to a visited cell (look-up + render); the IK of a cell's first visit;
+// an episode's start, by reset and by a new simulator. BENCHMARK_MAIN lives in bench_main.cpp.
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -58,5 +59,45 @@ void BM_SimMove(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SimMove)->Unit(benchmark::kMillisecond);
+
+// The IK a cell costs on its first visit (Simulator::moveToCell solves it once per cell).
+void BM_SimIkFirstVisit(benchmark::State& state) {
+  ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"));
+  const auto& kinematics = sim.kinematics();
+  int k = 0;
+  for (auto _ : state) {
+    const int i = k % 20, j = (7 * k) % 20;
+    const auto q = kinematics.solveCameraOver((i + 0.5) * 0.02, (j + 0.5) * 0.02, 0.20,
+                                              kinematics.homeJoints());
+    if (!q) state.SkipWithError("unreachable cell");
+    benchmark::DoNotOptimize(q);
+    ++k;
+  }
+}
+BENCHMARK(BM_SimIkFirstVisit)->Unit(benchmark::kMillisecond);
+
+// An episode's start in ape_experiment: the run's simulator reset to a new scene and seed.
+void BM_SimEpisodeStartByReset(benchmark::State& state) {
+  ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"));
+  const ape::sim::WorldDescription world = benchWorld();
+  uint64_t seed = 1;
+  for (auto _ : state) sim.reset(world, seed++, 8, 8);
+}
+BENCHMARK(BM_SimEpisodeStartByReset)->Unit(benchmark::kMicrosecond);
+
+// The same start by a new simulator (the URDF, the kinematics, the start cell's IK), as the
+// tool did per episode before.
+void BM_SimEpisodeStartByNewSimulator(benchmark::State& state) {
+  ape::sim::SimOptions options;
+  options.start_i = 8;
+  options.start_j = 8;
+  const ape::sim::WorldDescription world = benchWorld();
+  for (auto _ : state) {
+    ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
+    sim.setWorld(world);
+    benchmark::DoNotOptimize(&sim);
+  }
+}
+BENCHMARK(BM_SimEpisodeStartByNewSimulator)->Unit(benchmark::kMillisecond);
 
 }  // namespace
