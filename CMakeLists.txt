@@ -163,6 +163,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_experiment_tool ape_experiment)
   # scripts/count_results.py, which decides what scripts/test reports, on made-up results.
   ape_add_pyunit(count_results test/test_count_results.py)
+  # scripts/intervals.py, the study's intervals and paired tests.
+  ape_add_pyunit(intervals test/test_intervals.py)
   # The quick sweep through two Dask workers gives the local runner's rows.
   ape_add_pyunit(sweep_dask test/test_sweep_dask.py
     ARGS --bin ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ape_experiment)

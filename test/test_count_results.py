@@ -12,11 +12,11 @@ import os
 import shutil
 import sys
 import tempfile
-import time
 import unittest
-import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import pyunit_junit  # noqa: E402  (test/pyunit_junit.py)
 SCRIPT = os.path.join(HERE, "..", "scripts", "count_results.py")
 spec = importlib.util.spec_from_file_location("count_results", SCRIPT)
 count_results = importlib.util.module_from_spec(spec)
@@ -282,60 +282,5 @@ class CountResultsTest(unittest.TestCase):
         self.assertEqual(self.last_line(out), "3 passed, 0 failed")
 
 
-class JUnitResult(unittest.TextTestResult):
-    """Collects each case's outcome for a JUnit file."""
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self.cases = []
-        self._start = 0.0
-
-    def startTest(self, test):
-        self._start = time.time()
-        super().startTest(test)
-
-    def _record(self, test, kind, text=""):
-        self.cases.append((test.id().split(".")[-1], kind, text, time.time() - self._start))
-
-    def addSuccess(self, test):
-        super().addSuccess(test)
-        self._record(test, "pass")
-
-    def addFailure(self, test, err):
-        super().addFailure(test, err)
-        self._record(test, "failure", self._exc_info_to_string(err, test))
-
-    def addError(self, test, err):
-        super().addError(test, err)
-        self._record(test, "error", self._exc_info_to_string(err, test))
-
-    def addSkip(self, test, reason):
-        super().addSkip(test, reason)
-        self._record(test, "skipped", reason)
-
-
-def write_junit(path, result):
-    suite = ET.Element("testsuite", name="CountResults", tests=str(len(result.cases)),
-                       failures=str(len(result.failures)), errors=str(len(result.errors)))
-    for name, kind, text, seconds in result.cases:
-        case = ET.SubElement(suite, "testcase", name=name, classname="CountResults",
-                             time=f"{seconds:.3f}")
-        if kind != "pass":
-            ET.SubElement(case, kind, message=text.splitlines()[-1] if text else kind).text = text
-    root = ET.Element("testsuites")
-    root.append(suite)
-    ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
-
-
 if __name__ == "__main__":
-    junit = None
-    if "--junit" in sys.argv:
-        i = sys.argv.index("--junit")
-        junit = sys.argv[i + 1]
-        del sys.argv[i:i + 2]
-    runner = unittest.TextTestRunner(resultclass=JUnitResult, verbosity=2)
-    result = runner.run(unittest.defaultTestLoader.loadTestsFromTestCase(CountResultsTest))
-    if junit:
-        os.makedirs(os.path.dirname(os.path.abspath(junit)), exist_ok=True)
-        write_junit(junit, result)
-    sys.exit(0 if result.wasSuccessful() else 1)
+    pyunit_junit.main(CountResultsTest, "CountResults")
