@@ -10,6 +10,8 @@
 #   distractors  random distractor objects per scene   (list allowed)
 #   n_sim        simulations per planning step (N_sim) (list allowed)
 #   particles    particles K                             (list allowed)
+#   pose_prior   handoff | uniform: the pose phase's prior (search+pose; list allowed;
+#                default handoff)
 #   episodes     episodes per object and setting
 #   seed         master seed. The same seed in every setting of a group means every
 #                setting sees the same scenes (common random numbers), so differences
@@ -31,7 +33,7 @@ defaults:
   distractors: 0
   n_sim: 200
   particles: 200
-  episodes: 20
+  episodes: 100
   seed: 1
   shards: 1
 
@@ -42,21 +44,26 @@ groups:
     objects: [L]
     n_sim: [25, 50, 100, 200, 400, 800]
     particles: [25, 50, 100, 200, 400]
-    episodes: 10
+    episodes: 50
 
   # (b) Every letter at N_sim = K = 200, grid vs binary, search only, alone on the table
   #     and with 2 random distractor objects.  2 x 2 = 4 settings x 7 letters.
   - name: letters
     distractors: [0, 2]
-    episodes: 20
 
   # (c) Every letter, search + pose (the hand-off from the 2D belief to the 3D prior),
   #     any placement (flat or upright, 8 orientations), N_sim = K = 200.
   - name: letters_pose
     phase: search+pose
     placement: any
-    episodes: 20
-    shards: 2
+
+  # (c') The grid setting of (c) with a uniform 3D prior instead of the hand-off: the same
+  #     scenes and searches, so the report pairs it with (c).
+  - name: letters_pose_prior
+    phase: search+pose
+    placement: any
+    observation: grid
+    pose_prior: uniform
 
   # (d) The paper's panel (a) again with the paper's own planner (config/ape_paper.yaml:
   #     uniformly random rollouts, discount 0.95, R_exploration 1, c 10, no coverage
@@ -65,5 +72,10 @@ groups:
     objects: [L]
     n_sim: [25, 50, 100, 200, 400, 800]
     particles: [25, 100, 400]
-    episodes: 10
+    episodes: 50
+    search_config: config/ape_paper.yaml
+
+  # (e) Every letter with the paper's planner at N_sim = K = 200, grid vs binary, alone on
+  #     the table: the scenes of (b) without distractors, so the report pairs the planners.
+  - name: letters_paper
     search_config: config/ape_paper.yaml

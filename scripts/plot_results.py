@@ -12,8 +12,9 @@ Figures (each only if its group's CSVs are there):
   fig4_planning_time.png        planning time per step against N_sim
   fig5_pose_error.png           refined pose error (mm, deg) per letter
   fig6_L_paper_planner.png      fig1 with the paper's planner (config/ape_paper.yaml)
-and tables.md (markdown tables of the same figures, and paired comparisons of settings that
-share scenes). Every success rate has its Wilson 95 % interval, every mean a seeded percentile
+  fig7_letters_paper_planner.png  every letter alone: our planner vs the paper's, same scenes
+and tables.md (markdown tables of the same figures, paired comparisons of settings that
+share scenes, and every setting against the same setting in another world, --against). Every success rate has its Wilson 95 % interval, every mean a seeded percentile
 bootstrap 95 % interval (2000 resamples), in the tables ([lo, hi]) and as error bars; paired
 comparisons give the difference of rates with Newcombe's paired interval and the exact McNemar
 p-value, and the mean difference of steps with a paired bootstrap interval (scripts/intervals.py).
@@ -47,7 +48,7 @@ def load_group(csvdir, group):
     for p in sorted(glob.glob(os.path.join(csvdir, group, "*.csv"))):
         part = load(p)
         # The CSV has no distractor column: take it from the setting's name (..._d<N>.csv).
-        m = re.search(r"_d(\d+)\.csv$", p)
+        m = re.search(r"_d(\d+)(_[a-z]+)?\.csv$", p)
         for r in part:
             r.setdefault("distractors", m.group(1) if m else "0")
         rows += part
@@ -217,6 +218,41 @@ def fig_letters(rows, out, tables):
         lines.append("| %s | %s |" % (l, " | ".join(cells)))
     tables.append(("Every letter, search only, N_sim = K = 200 (n = %d episodes per cell)" %
                    series[0][3][letters[0]]["n"], lines))
+
+
+def fig_planners(ours, paper, out, tables):
+    """Every letter, alone on the table, N_sim = K = 200: our planner against the paper's, on the
+    same scenes (groups letters, distractors 0, and letters_paper)."""
+    letters = letters_of(ours + paper)
+    series = []
+    for o in ("grid", "binary"):
+        for name, rows, hatch in (("our planner", ours, ""), ("paper's planner", paper, "//")):
+            sel = select(rows, observation=o)
+            if not sel:
+                continue
+            per = {l: stats(select(sel, object=l)) for l in letters}
+            per["all"] = stats(sel)
+            series.append(("%s, %s" % (o, name), OBS_COLOUR[o], hatch, per))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
+    bars(a1, letters, series, "steps", True)
+    a1.set_ylabel("mean steps (95 % CI)")
+    a1.set_title("Search, every letter, N_sim = K = 200, no distractors: our planner vs the paper's")
+    bars(a2, letters, series, "success", True)
+    a2.set_ylabel("success rate (Wilson 95 %)")
+    a2.set_ylim(0, 1.05)
+    a2.set_xlabel("letter")
+    a1.set_ylim(0, 112)
+    a1.legend(ncol=4, fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.02), frameon=False)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    head = "| letter | " + " | ".join("%s: success / steps [95 %% CI]" % x[0] for x in series) + " |"
+    lines = [head, "|---" * (len(series) + 1) + "|"]
+    for l in letters + ["all"]:
+        lines.append("| %s | %s |" % (l, " | ".join(
+            "%s / %s" % (ci(x[3][l], "success"), ci(x[3][l], "steps", "%.1f")) for x in series)))
+    tables.append(("Every letter, our planner vs the paper's, N_sim = K = 200, no distractors "
+                   "(n = %d episodes per cell)" % series[0][3][letters[0]]["n"], lines))
 
 
 def pose_stats(rows):
@@ -423,7 +459,8 @@ def paired_line(label, pairs, succ="success", meas="steps", only_ran=False):
     p = iv.mcnemar_exact(b, c)
     head = "| %s | %d | %d | %s | %.2f | %.2f | %+.2f [%+.2f, %+.2f] | %d / %d | %s |" % (
         label, len(pairs), len({(x["object"], x["seed"]) for x, _ in pairs}), succ, (a + b) / len(pairs),
-        (a + c) / len(pairs), th, lo, hi, b, c, ("%.2g" % p) if p >= 1e-4 else "%.1e" % p)
+        (a + c) / len(pairs), th, lo, hi, b, c,
+        ("%.2g" % p) if p >= 1e-4 else ("%.1e" % p) if p > 0 else "< 1e-300")
     if meas is None:
         return head + " – | | | |"
     mp = [(x, y) for x, y in pairs if not only_ran or (num(x, "pose_ran") == 1 and num(y, "pose_ran") == 1)]
@@ -438,7 +475,7 @@ def paired_line(label, pairs, succ="success", meas="steps", only_ran=False):
         meas_name, len(mp), ma, mb, md, mlo, mhi)
 
 
-def paired_tables(L, L_paper, letters, pose, prior, tables):
+def paired_tables(L, L_paper, letters, letters_paper, pose, prior, tables):
     lines = list(PAIRED_HEAD)
     notes = []
 
@@ -502,8 +539,17 @@ def paired_tables(L, L_paper, letters, pose, prior, tables):
             ours = [r for r in select(L, observation=o) if r["particles"] in ks]
             add("L, %s, the paper's (N_sim, K): our planner vs the paper's" % o, ours,
                 select(L_paper, observation=o), ("n_sim", "particles"))
-    if prior:
-        h, u = select(prior, pose_prior="handoff"), select(prior, pose_prior="uniform")
+    if letters and letters_paper:
+        for o in ("grid", "binary"):
+            ours = select(letters, observation=o, distractors=0)
+            theirs = select(letters_paper, observation=o)
+            add("letters, %s, no distractors: our planner vs the paper's" % o, ours, theirs)
+            for l in letters_of(ours):
+                add("&nbsp;&nbsp;letter %s" % l, select(ours, object=l), select(theirs, object=l))
+    if prior and pose:
+        # The uniform prior's group against the hand-off setting of letters_pose (same scenes).
+        h = select(pose, observation=prior[0]["observation"], pose_prior="handoff")
+        u = select(prior, pose_prior="uniform")
         if h and u:
             w = "%s world, search + pose, %s observation" % (prior[0]["world"], prior[0]["observation"])
             add("%s: hand-off vs uniform pose prior" % w, h, u, succ="pose_success", meas="pose_steps",
@@ -523,14 +569,55 @@ def paired_tables(L, L_paper, letters, pose, prior, tables):
         tables.append(("Paired comparisons (settings that share scenes)", lines))
 
 
+def world_table(csv_dir, other_dir, tables):
+    """Every setting of the sweep in this world (the Bullet world) against the same setting in
+    another (the grid world), on the same scenes: the rates in both, their paired difference,
+    and the share of episodes with the same outcome."""
+    lines = ["| group | setting | pairs | success here | success there | here − there [95 % CI] | "
+             "same outcome | pose success here | pose success there | mean steps here / there |",
+             "|---" * 10 + "|"]
+    total = [0, 0]
+    for path in sorted(glob.glob(os.path.join(csv_dir, "*", "*.csv"))):
+        if ".part" in path:
+            continue
+        rel = os.path.relpath(path, csv_dir)
+        there = os.path.join(other_dir, rel)
+        if not os.path.exists(there):
+            continue
+        pairs = pair_up(load(path), load(there))
+        if not pairs:
+            continue
+        ok = lambda r, k="success": num(r, k) == 1  # noqa: E731
+        a = sum(1 for x, y in pairs if ok(x) and ok(y))
+        b = sum(1 for x, y in pairs if ok(x) and not ok(y))
+        c = sum(1 for x, y in pairs if not ok(x) and ok(y))
+        th, lo, hi = iv.newcombe_paired(a, b, c, len(pairs) - a - b - c)
+        same = sum(1 for x, y in pairs if ok(x) == ok(y) and
+                   ok(x, "pose_success") == ok(y, "pose_success"))
+        total[0] += same
+        total[1] += len(pairs)
+        pose = pairs[0][0]["phase"] == "search+pose"
+        lines.append("| %s | %s | %d | %.3f | %.3f | %+.3f [%+.3f, %+.3f] | %d (%.3f) | %s | %s | %.1f / %.1f |" % (
+            os.path.dirname(rel), os.path.basename(rel)[:-4], len(pairs), (a + b) / len(pairs),
+            (a + c) / len(pairs), th, lo, hi, same, same / len(pairs),
+            "%.3f" % mean([num(x, "pose_success") for x, _ in pairs]) if pose else "–",
+            "%.3f" % mean([num(y, "pose_success") for _, y in pairs]) if pose else "–",
+            mean([num(x, "steps") for x, _ in pairs]), mean([num(y, "steps") for _, y in pairs])))
+    if total[1]:
+        lines += ["", "Same outcome: the search's success and the pose phase's success agree in both "
+                  "worlds; in all: %d of %d episodes (%.3f)." % (total[0], total[1], total[0] / total[1])]
+        tables.append(("This world (%s) against %s, every setting, the same scenes" % (
+            os.path.relpath(csv_dir, ROOT), os.path.relpath(other_dir, ROOT)), lines))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--csv", default=os.path.join(ROOT, "doc/results/csv"), help="sweep output dir")
     ap.add_argument("--out", default=os.path.join(ROOT, "doc/results"), help="where the PNGs go")
     ap.add_argument("--prefix", default="", help="prefix of the PNG names")
-    ap.add_argument("--pose-prior-csv", default=os.path.join(ROOT, "doc/results/csv_grid"),
-                    help="a sweep-like dir whose letters_pose_prior/ holds search + pose CSVs with "
-                         "--pose-prior handoff and uniform on the same scenes (paired comparison)")
+    ap.add_argument("--against", default=os.path.join(ROOT, "doc/results/csv_grid"),
+                    help="another world's sweep of the same settings (default: the grid world's); "
+                         "its rows are paired with these, setting by setting ('' for none)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     plt.rcParams.update({"font.size": 10})
@@ -555,9 +642,15 @@ def main():
         fig_pose(pose, path("fig3_letters_search_pose.png"), tables)
         if any(not math.isnan(num(r, "pose_error_mm")) for r in pose):
             fig_pose_error(pose, path("fig5_pose_error.png"), tables)
-    prior = load_group(a.pose_prior_csv, "letters_pose_prior")
-    paired_tables(L, L_paper, letters, pose, prior, tables)
-    errors = [r for r in L + L_paper + letters + pose if r.get("error")]
+    letters_paper = load_group(a.csv, "letters_paper")
+    if letters and letters_paper:
+        fig_planners(select(letters, distractors=0), letters_paper,
+                     path("fig7_letters_paper_planner.png"), tables)
+    prior = load_group(a.csv, "letters_pose_prior")
+    paired_tables(L, L_paper, letters, letters_paper, pose, prior, tables)
+    if a.against and os.path.isdir(a.against) and os.path.abspath(a.against) != os.path.abspath(a.csv):
+        world_table(a.csv, a.against, tables)
+    errors = [r for r in L + L_paper + letters + letters_paper + pose + prior if r.get("error")]
     with open(os.path.join(a.out, a.prefix + "tables.md"), "w") as f:
         f.write("<!-- written by scripts/plot_results.py from %s -->\n" % os.path.relpath(a.csv, a.out))
         for title, lines in tables:

@@ -49,7 +49,7 @@ def default_bin():
     ws = os.environ.get("APE_WS") or subprocess.run(
         ["bash", os.path.join(ROOT, "scripts/ws")], capture_output=True, text=True).stdout.strip()
     return os.path.join(ws, "devel/lib/active_pose_estimation/ape_experiment")
-LIST_KEYS = ("observation", "distractors", "n_sim", "particles")
+LIST_KEYS = ("observation", "distractors", "n_sim", "particles", "pose_prior")
 # The measured times in ape_experiment's CSV rows and JSON summaries: they differ from run to
 # run (machine load, which host); every other column is a function of the seed and options
 # (no config sets planner.time_budget_ms, so N_sim, not the clock, ends a planning step).
@@ -57,7 +57,7 @@ TIMING_COLUMNS = ("mean_planning_ms", "p95_planning_ms", "pose_mean_planning_ms"
 TIMING_SUMMARY_KEYS = ("mean_planning_ms", "p95_planning_ms", "mean_pose_planning_ms", "wall_s",
                        "time_s")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
-         "particles", "episodes", "seed", "shards", "search_config"}
+         "particles", "episodes", "seed", "shards", "search_config", "pose_prior"}
 
 
 def load_config(path):
@@ -87,15 +87,20 @@ def expand(cfg, only=None):
         bad = set(g) - KNOWN - {"name"}
         if bad:
             sys.exit("sweep.py: group %s: unknown key(s) %s" % (name, sorted(bad)))
-        p = dict(defaults)
+        p = {"pose_prior": "handoff"}
+        p.update(defaults)
         p.update({k: v for k, v in g.items() if k != "name"})
         lists = [as_list(p[k]) for k in LIST_KEYS]
-        for obs, dis, n, k in itertools.product(*lists):
+        for obs, dis, n, k, prior in itertools.product(*lists):
+            if prior not in ("handoff", "uniform"):
+                sys.exit("sweep.py: group %s: pose_prior %r (handoff, uniform)" % (name, prior))
             s = dict(p, observation=obs, distractors=int(dis), n_sim=int(n), particles=int(k),
-                     group=name)
+                     pose_prior=prior, group=name)
             s["objects"] = as_list(p.get("objects") or [])
-            s["name"] = "%s_%s_n%d_k%d_d%d" % (
-                s["phase"].replace("+", "_"), obs, s["n_sim"], s["particles"], s["distractors"])
+            # The name of a hand-off setting stays what it was before pose_prior existed.
+            s["name"] = "%s_%s_n%d_k%d_d%d%s" % (
+                s["phase"].replace("+", "_"), obs, s["n_sim"], s["particles"], s["distractors"],
+                "" if prior == "handoff" else "_" + prior)
             settings.append(s)
     return settings
 
@@ -126,6 +131,8 @@ def command(a, s, shard, nshards, csv=None):
            "--distractors", str(s["distractors"]), "--n-sim", str(s["n_sim"]),
            "--particles", str(s["particles"]), "--episodes", str(s["episodes"]),
            "--seed", str(s["seed"]), "--shard", "%d/%d" % (shard, nshards)]
+    if s["phase"] == "search+pose":
+        cmd += ["--pose-prior", s["pose_prior"]]
     for o in s["objects"]:
         cmd += ["--object", str(o)]
     if csv is not None:
@@ -309,10 +316,26 @@ def main():
         if a.scheduler:
             rec["hosts"] = sorted({r["host"] for _, r in parts})
         record["settings"].append(rec)
+    # Where the time went: the episodes' parts (ape_experiment's time_s) summed over every
+    # shard, and the shards' processes (their wall time, start-up and writing included).
+    parts_s = {}
+    for rs in results.values():
+        for _, r in rs:
+            for k, v in ((r["summary"] or {}).get("time_s") or {}).items():
+                parts_s[k] = parts_s.get(k, 0.0) + v
+    record["time_s"] = dict(parts_s, processes=sum(r["wall_s"] for rs in results.values()
+                                                   for _, r in rs))
+    record["episodes"] = sum((r["summary"] or {}).get("episodes", 0)
+                             for rs in results.values() for _, r in rs)
     with open(os.path.join(a.out, "sweep.json"), "w") as f:
         json.dump(record, f, indent=1)
-    print("sweep: done, %d settings, %d failed runs, total wall time %.1f s (%.1f min), %s" %
-          (len(settings), failed, wall, wall / 60, where))
+    print("sweep: done, %d settings, %d episodes, %d failed runs, total wall time %.1f s "
+          "(%.1f min), %s" % (len(settings), record["episodes"], failed, wall, wall / 60, where))
+    if parts_s:
+        print("sweep: process time %.0f s, of which episodes %.0f s: %s" % (
+            record["time_s"]["processes"], parts_s.get("episodes", 0.0),
+            ", ".join("%s %.0f" % (k, v) for k, v in sorted(parts_s.items(), key=lambda x: -x[1])
+                      if k != "episodes")))
     sys.exit(1 if failed else 0)
 
 
