@@ -698,6 +698,11 @@ TEST(NearestPoints, SparseEmptyAndBadInputs) {
   const ape::perception::NearestPoints sparse(far, 0.001f);
   EXPECT_EQ(sparse.nearest({100.0005f, 0, 0}).index, 1);
   EXPECT_EQ(sparse.nearest({50, 50, 25}).index, -1);
+  // Queries and sets at the ends of the float range: no overflow, no match, no UB.
+  EXPECT_EQ(sparse.nearest({3e38f, -3e38f, 1e30f}).index, -1);
+  const ape::perception::NearestPoints huge({{-3e38f, 0, 0}, {3e38f, 0, 0}}, 1.0f);
+  EXPECT_EQ(huge.nearest({3e38f, 0, 0}).index, 1);
+  EXPECT_EQ(huge.nearest({0, 0, 0}).index, -1);
   const ape::perception::NearestPoints empty({}, 0.01f);
   EXPECT_EQ(empty.nearest({0, 0, 0}).index, -1);
   const ape::perception::NearestPoints one({{1, 2, 3}}, 0.01f);

@@ -32,7 +32,7 @@ NearestPoints::NearestPoints(const std::vector<Eigen::Vector3f>& points, float m
     cell_start_.assign(1, 0);
     return;
   }
-  const Eigen::Vector3d extent = (hi - lo).cast<double>();
+  const Eigen::Vector3d extent = hi.cast<double>() - lo.cast<double>();  // finite in double
   auto cellsFor = [&](double edge) {
     return ((extent / edge).array().floor() + 1.0).prod();
   };
@@ -43,7 +43,7 @@ NearestPoints::NearestPoints(const std::vector<Eigen::Vector3f>& points, float m
   auto cellOf = [&](const Eigen::Vector3f& p) {
     Eigen::Vector3i c;
     for (int a = 0; a < 3; ++a)
-      c(a) = std::clamp(static_cast<int>(std::floor((p(a) - origin_(a)) / cell_)), 0, dims_(a) - 1);
+      c(a) = cellIndex(p(a), a);
     return (c.z() * dims_.y() + c.y()) * dims_.x() + c.x();
   };
   const size_t cells = static_cast<size_t>(dims_.prod());
@@ -64,22 +64,29 @@ NearestPoints::NearestPoints(const std::vector<Eigen::Vector3f>& points, float m
   }
 }
 
+int NearestPoints::cellIndex(float coordinate, int axis) const {
+  // In double: across the float range the difference overflows a float. Within the grid's
+  // box (plus the radius) the index fits an int.
+  const double cell = std::floor((static_cast<double>(coordinate) - origin_(axis)) / cell_);
+  return static_cast<int>(std::clamp(cell, 0.0, static_cast<double>(dims_(axis) - 1)));
+}
+
 NearestPoints::Match NearestPoints::nearest(const Eigen::Vector3f& query) const {
   Match best;
   if (order_.empty() || !query.allFinite()) return best;
   const float r2 = max_radius_ * max_radius_;
-  // The query's cell, clamped onto the grid; a query farther than the radius from the
-  // grid's box has no match.
-  Eigen::Vector3i q;
-  float outside2 = 0.0f;
+  // A query farther than the radius from the grid's box has no match (checked in double
+  // first: a far query's cell index would not fit an int). Else its cell, clamped onto the
+  // grid.
+  double outside2 = 0.0;
   for (int a = 0; a < 3; ++a) {
-    const float rel = query(a) - origin_(a);
-    const float below = -rel, above = rel - dims_(a) * cell_;
-    const float gap = std::max({below, above, 0.0f});
+    const double rel = static_cast<double>(query(a)) - origin_(a);
+    const double gap = std::max({-rel, rel - static_cast<double>(dims_(a)) * cell_, 0.0});
     outside2 += gap * gap;
-    q(a) = std::clamp(static_cast<int>(std::floor(rel / cell_)), 0, dims_(a) - 1);
   }
-  if (outside2 > r2) return best;
+  if (outside2 > static_cast<double>(r2)) return best;
+  Eigen::Vector3i q;
+  for (int a = 0; a < 3; ++a) q(a) = cellIndex(query(a), a);
   float best2 = std::numeric_limits<float>::infinity();
   const int max_shell = static_cast<int>(std::ceil(max_radius_ / cell_)) + 1;
   const int reach = std::max({q.x(), q.y(), q.z(), dims_.x() - 1 - q.x(), dims_.y() - 1 - q.y(),

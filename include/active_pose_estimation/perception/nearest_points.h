@@ -32,6 +32,9 @@ class NearestPoints {
   float maxRadius() const { return max_radius_; }
 
  private:
+  /// The cell along `axis` of `coordinate`, clamped onto the grid.
+  int cellIndex(float coordinate, int axis) const;
+
   float max_radius_;
   float cell_;                   ///< edge of a grid cell
   Eigen::Vector3f origin_;       ///< corner of cell (0, 0, 0)
