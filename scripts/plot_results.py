@@ -184,63 +184,23 @@ def bars(ax, letters, series, key, err=None):
     ax.grid(axis="y", alpha=0.3)
 
 
-def fig_letters(rows, out, tables):
-    letters = letters_of(rows)
-    series = []
-    for d in sorted({int(r["distractors"]) for r in rows}):
-        for o in ("grid", "binary"):
-            sel = select(rows, observation=o, distractors=d)
-            if not sel:
-                continue
-            per = {l: stats(select(sel, object=l)) for l in letters}
-            per["all"] = stats(sel)
-            series.append(("%s, %d distractors" % (o, d), OBS_COLOUR[o], "//" if d else "", per))
+def letter_series(rows, letters, label, colour, hatch):
+    """One bar series of a per-letter figure: the stats of each letter and of all."""
+    per = {l: stats(select(rows, object=l)) for l in letters}
+    per["all"] = stats(rows)
+    return (label, colour, hatch, per)
+
+
+def letters_figure(series, letters, out, title, xlabel, table_title, tables):
+    """Mean steps above success rates, one group of bars per letter, and their table."""
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
     bars(a1, letters, series, "steps", True)
     a1.set_ylabel("mean steps (95 % CI)")
-    a1.set_title("Search, every letter, N_sim = K = 200 (flat placement)")
+    a1.set_title(title)
     bars(a2, letters, series, "success", True)
     a2.set_ylabel("success rate (Wilson 95 %)")
     a2.set_ylim(0, 1.05)
-    a2.set_xlabel("letter (number of cubes: I 3, O 4, L 4, T 5, U 5, Z 5, H 7)")
-    a1.set_ylim(0, 112)
-    a1.legend(ncol=4, fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.02), frameon=False)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    head = "| letter | " + " | ".join("%s: success / steps [95 %% CI]" % s[0] for s in series) + " |"
-    lines = [head, "|---" * (len(series) + 1) + "|"]
-    for l in letters + ["all"]:
-        cells = []
-        for s in series:
-            st = s[3][l]
-            cells.append("%s / %s" % (ci(st, "success"), ci(st, "steps", "%.1f")))
-        lines.append("| %s | %s |" % (l, " | ".join(cells)))
-    tables.append(("Every letter, search only, N_sim = K = 200 (n = %d episodes per cell)" %
-                   series[0][3][letters[0]]["n"], lines))
-
-
-def fig_planners(ours, paper, out, tables):
-    """Every letter, alone on the table, N_sim = K = 200: our planner against the paper's, on the
-    same scenes (groups letters, distractors 0, and letters_paper)."""
-    letters = letters_of(ours + paper)
-    series = []
-    for o in ("grid", "binary"):
-        for name, rows, hatch in (("our planner", ours, ""), ("paper's planner", paper, "//")):
-            sel = select(rows, observation=o)
-            if not sel:
-                continue
-            per = {l: stats(select(sel, object=l)) for l in letters}
-            per["all"] = stats(sel)
-            series.append(("%s, %s" % (o, name), OBS_COLOUR[o], hatch, per))
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
-    bars(a1, letters, series, "steps", True)
-    a1.set_ylabel("mean steps (95 % CI)")
-    a1.set_title("Search, every letter, N_sim = K = 200, no distractors: our planner vs the paper's")
-    bars(a2, letters, series, "success", True)
-    a2.set_ylabel("success rate (Wilson 95 %)")
-    a2.set_ylim(0, 1.05)
-    a2.set_xlabel("letter")
+    a2.set_xlabel(xlabel)
     a1.set_ylim(0, 112)
     a1.legend(ncol=4, fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.02), frameon=False)
     fig.tight_layout()
@@ -251,8 +211,38 @@ def fig_planners(ours, paper, out, tables):
     for l in letters + ["all"]:
         lines.append("| %s | %s |" % (l, " | ".join(
             "%s / %s" % (ci(x[3][l], "success"), ci(x[3][l], "steps", "%.1f")) for x in series)))
-    tables.append(("Every letter, our planner vs the paper's, N_sim = K = 200, no distractors "
-                   "(n = %d episodes per cell)" % series[0][3][letters[0]]["n"], lines))
+    tables.append(("%s (n = %d episodes per cell)" % (table_title, series[0][3][letters[0]]["n"]),
+                   lines))
+
+
+def fig_letters(rows, out, tables):
+    letters = letters_of(rows)
+    series = []
+    for d in sorted({int(r["distractors"]) for r in rows}):
+        for o in ("grid", "binary"):
+            sel = select(rows, observation=o, distractors=d)
+            if sel:
+                series.append(letter_series(sel, letters, "%s, %d distractors" % (o, d),
+                                            OBS_COLOUR[o], "//" if d else ""))
+    letters_figure(series, letters, out, "Search, every letter, N_sim = K = 200 (flat placement)",
+                   "letter (number of cubes: I 3, O 4, L 4, T 5, U 5, Z 5, H 7)",
+                   "Every letter, search only, N_sim = K = 200", tables)
+
+
+def fig_planners(ours, paper, out, tables):
+    """Every letter, alone on the table, N_sim = K = 200: our planner against the paper's, on the
+    same scenes (groups letters, distractors 0, and letters_paper)."""
+    letters = letters_of(ours + paper)
+    series = []
+    for o in ("grid", "binary"):
+        for name, rows, hatch in (("our planner", ours, ""), ("paper's planner", paper, "//")):
+            sel = select(rows, observation=o)
+            if sel:
+                series.append(letter_series(sel, letters, "%s, %s" % (o, name), OBS_COLOUR[o], hatch))
+    letters_figure(series, letters, out,
+                   "Search, every letter, N_sim = K = 200, no distractors: our planner vs the paper's",
+                   "letter", "Every letter, our planner vs the paper's, N_sim = K = 200, no distractors",
+                   tables)
 
 
 def pose_stats(rows):
