@@ -47,7 +47,7 @@ BulletEpisodeSim::BulletEpisodeSim(std::string urdf_path, CameraSpec camera)
     : urdf_path_(std::move(urdf_path)), camera_(std::move(camera)) {}
 
 void BulletEpisodeSim::begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed) {
-  times = BulletTimes();
+  times = EpisodeTimes();
   AddElapsed timer(&times.setup_s);
   const sim::WorldDescription world = sim::worldFromScene(scene, lib);
   if (!sim_) {

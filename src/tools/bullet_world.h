@@ -16,17 +16,9 @@
 #include "active_pose_estimation/pose/pose_episode.h"
 #include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/sim/simulator.h"
+#include "experiment.h"
 
 namespace ape {
-
-// Where a Bullet episode's time went, seconds (the summary's "time_s", doc/results.md): the
-// simulator's construction, the moves (IK), the renders, and the perception of the frames.
-struct BulletTimes {
-  double setup_s = 0.0;
-  double move_s = 0.0;
-  double render_s = 0.0;
-  double perception_s = 0.0;
-};
 
 // The simulator of a run, one episode at a time: begin() gives it the episode's scene (the
 // scene's boxes, worldFromScene), the arm over the scene's start cell and the camera noise
@@ -42,7 +34,9 @@ class BulletEpisodeSim {
 
   sim::Simulator& sim() { return *sim_; }
   const GridSpec& grid() const { return grid_; }
-  BulletTimes times;  // of the current episode; begin() sets setup_s and clears the rest
+  // The current episode's setup, moves, renders, perception (and its ICP, timed by the
+  // caller); begin() clears them and times itself as setup_s.
+  EpisodeTimes times;
 
  private:
   std::string urdf_path_;

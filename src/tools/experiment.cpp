@@ -62,19 +62,14 @@ double sumSeconds(const std::vector<double>& ms) {
   return 1e-3 * s;
 }
 
-// r->times from the simulator's parts (nullptr: grid world), the planners' times and ICP.
-void fillTimes(EpisodeRecord* r, const BulletTimes* bullet) {
+// r->times: the simulator's parts and ICP (nullptr: grid world), the planners' times, and the
+// rest of wall_s.
+void fillTimes(EpisodeRecord* r, const EpisodeTimes* bullet) {
   EpisodeTimes& t = r->times;
-  if (bullet) {
-    t.setup_s = bullet->setup_s;
-    t.move_s = bullet->move_s;
-    t.render_s = bullet->render_s;
-    t.perception_s = bullet->perception_s;
-  }
+  t = bullet ? *bullet : EpisodeTimes();
   t.search_planning_s = sumSeconds(r->search.planning_ms);
   t.pose_planning_s = sumSeconds(r->pose.planning_ms);
-  t.other_s = std::max(0.0, r->wall_s - t.setup_s - t.move_s - t.render_s - t.perception_s -
-                                t.search_planning_s - t.pose_planning_s - t.icp_s);
+  t.other_s = std::max(0.0, r->wall_s - t.measured());
 }
 
 }  // namespace
@@ -178,7 +173,7 @@ std::vector<EpisodeRecord> runExperiment(
           r.pose_refined = true;
           r.pose_error_mm = 1e3 * error.translation_m;
           r.pose_error_deg = error.rotation_rad * 180.0 / M_PI;
-          r.times.icp_s = secondsSince(icp_start);
+          bullet->times.icp_s = secondsSince(icp_start);
         }
       }
       r.wall_s = secondsSince(start);
@@ -188,6 +183,18 @@ std::vector<EpisodeRecord> runExperiment(
     }
   }
   return out;
+}
+
+EpisodeTimes& EpisodeTimes::operator+=(const EpisodeTimes& o) {
+  setup_s += o.setup_s;
+  move_s += o.move_s;
+  render_s += o.render_s;
+  perception_s += o.perception_s;
+  search_planning_s += o.search_planning_s;
+  pose_planning_s += o.pose_planning_s;
+  icp_s += o.icp_s;
+  other_s += o.other_s;
+  return *this;
 }
 
 namespace {
@@ -218,14 +225,7 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
     successes += r->search.success;
     steps += r->search.steps;
     f.wall_s += r->wall_s;
-    f.times.setup_s += r->times.setup_s;
-    f.times.move_s += r->times.move_s;
-    f.times.render_s += r->times.render_s;
-    f.times.perception_s += r->times.perception_s;
-    f.times.search_planning_s += r->times.search_planning_s;
-    f.times.pose_planning_s += r->times.pose_planning_s;
-    f.times.icp_s += r->times.icp_s;
-    f.times.other_s += r->times.other_s;
+    f.times += r->times;
     plan_ms.insert(plan_ms.end(), r->search.planning_ms.begin(), r->search.planning_ms.end());
     if (r->pose_ran) {
       ++pose_runs;

@@ -46,6 +46,12 @@ struct EpisodeTimes {
   double pose_planning_s = 0.0;
   double icp_s = 0.0;
   double other_s = 0.0;
+  // Every part but other_s.
+  double measured() const {
+    return setup_s + move_s + render_s + perception_s + search_planning_s + pose_planning_s +
+           icp_s;
+  }
+  EpisodeTimes& operator+=(const EpisodeTimes& o);
 };
 
 struct EpisodeRecord {
