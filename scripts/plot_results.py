@@ -26,7 +26,6 @@ import glob
 import math
 import os
 import re
-import statistics
 
 import matplotlib
 matplotlib.use("Agg")
@@ -68,11 +67,6 @@ def mean(xs):
     return sum(xs) / len(xs) if xs else float("nan")
 
 
-def sem(xs):
-    xs = [x for x in xs if not math.isnan(x)]
-    return statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else 0.0
-
-
 def pct(xs, q):
     xs = sorted(x for x in xs if not math.isnan(x))
     if not xs:
@@ -91,12 +85,16 @@ def select(rows, **kw):
     return [r for r in rows if all(str(r.get(k)) == str(v) for k, v in kw.items())]
 
 
-def rate(rows, key, prefix, into):
-    """into[prefix], into[prefix_lo], into[prefix_hi]: the rate of key == 1 and its Wilson 95 %."""
-    k = sum(1 for r in rows if num(r, key) == 1)
-    into[prefix] = k / len(rows) if rows else float("nan")
-    into[prefix + "_lo"], into[prefix + "_hi"] = iv.wilson(k, len(rows))
+def rate_kn(k, n, prefix, into):
+    """into[prefix], into[prefix_lo], into[prefix_hi]: the rate k / n and its Wilson 95 %."""
+    into[prefix] = k / n if n else float("nan")
+    into[prefix + "_lo"], into[prefix + "_hi"] = iv.wilson(k, n)
     return into
+
+
+def rate(rows, key, prefix, into):
+    """rate_kn of the rows whose key == 1."""
+    return rate_kn(sum(1 for r in rows if num(r, key) == 1), len(rows), prefix, into)
 
 
 def avg(xs, prefix, into):
@@ -108,9 +106,9 @@ def avg(xs, prefix, into):
 
 def stats(rows):
     """n, success rate (Wilson 95 %), mean steps (all episodes; a failure counts its budget;
-    bootstrap 95 %), sem."""
+    bootstrap 95 %)."""
     st = [num(r, "steps") for r in rows]
-    out = {"n": len(rows), "steps_sem": sem(st)}
+    out = {"n": len(rows)}
     rate(rows, "success", "success", out)
     return avg(st, "steps", out)
 
@@ -166,17 +164,14 @@ def fig_L(rows, out, tables, planner="our planner"):
     tables.append(("The L: every (N_sim, K), %s" % planner, lines))
 
 
-def bars(ax, letters, series, key, err=None):
-    """Grouped bars: series = [(label, colour, hatch, {letter: stats})]; err=True draws the
-    95 % interval of key (key_lo, key_hi), a string the symmetric error of that key."""
+def bars(ax, letters, series, key):
+    """Grouped bars: series = [(label, colour, hatch, {letter: stats})], with the 95 % interval
+    of key (key_lo, key_hi) as error bars."""
     w = 0.8 / len(series)
     for i, (label, col, hatch, per) in enumerate(series):
         xs = [j + (i - (len(series) - 1) / 2) * w for j in range(len(letters))]
         ys = [per.get(l, {}).get(key, float("nan")) for l in letters]
-        if err is True:
-            es = errs([per.get(l) for l in letters], key)
-        else:
-            es = [per.get(l, {}).get(err, 0) for l in letters] if err else None
+        es = errs([per.get(l) for l in letters], key)
         ax.bar(xs, ys, w, yerr=es, color=col, hatch=hatch, edgecolor="black", linewidth=0.5,
                label=label, capsize=2, alpha=0.9 if not hatch else 0.6)
     ax.set_xticks(range(len(letters)))
@@ -194,10 +189,10 @@ def letter_series(rows, letters, label, colour, hatch):
 def letters_figure(series, letters, out, title, xlabel, table_title, tables):
     """Mean steps above success rates, one group of bars per letter, and their table."""
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
-    bars(a1, letters, series, "steps", True)
+    bars(a1, letters, series, "steps")
     a1.set_ylabel("mean steps (95 % CI)")
     a1.set_title(title)
-    bars(a2, letters, series, "success", True)
+    bars(a2, letters, series, "success")
     a2.set_ylabel("success rate (Wilson 95 %)")
     a2.set_ylim(0, 1.05)
     a2.set_xlabel(xlabel)
@@ -253,17 +248,8 @@ def pose_stats(rows):
     st["pose_success_given_ran"] = mean([num(r, "pose_success") for r in ran]) if ran else float("nan")
     ps = [num(r, "pose_steps") for r in ran]
     avg(ps, "pose_steps", st)
-    st["pose_steps_sem"] = sem(ps)
-    for k in ("", "_lo", "_hi"):
-        st["search_steps" + k] = st["steps" + k]
-    st["search_steps_sem"] = st["steps_sem"]
-    both = [{"b": 1 if num(r, "success") == 1 and num(r, "pose_success") == 1 else 0} for r in rows]
-    rate(both, "b", "both", st)
-    mm = [num(r, "pose_error_mm") for r in ran]
-    deg = [num(r, "pose_error_deg") for r in ran]
-    st["mm_med"], st["mm_p95"] = pct(mm, 0.5), pct(mm, 0.95)
-    st["deg_med"], st["deg_p95"] = pct(deg, 0.5), pct(deg, 0.95)
-    st["pose_ms"] = mean([num(r, "pose_mean_planning_ms") for r in ran])
+    both = sum(1 for r in rows if num(r, "success") == 1 and num(r, "pose_success") == 1)
+    rate_kn(both, len(rows), "both", st)
     return st
 
 
@@ -278,15 +264,15 @@ def fig_pose(rows, out, tables):
         per["all"] = pose_stats(sel)
         series.append(("%s search, hand-off" % o, OBS_COLOUR[o], "", per))
     fig, ax = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
-    bars(ax[0], letters, series, "search_steps", True)
+    bars(ax[0], letters, series, "steps")
     ax[0].set_ylabel("search steps")
     ax[0].set_title("Search + pose, every letter, any placement, N_sim = K = 200 (bars: 95 % intervals)")
-    bars(ax[1], letters, series, "pose_steps", True)
+    bars(ax[1], letters, series, "pose_steps")
     ax[1].set_ylabel("pose steps\n(episodes that ran it)")
-    bars(ax[2], letters, series, "success", True)
+    bars(ax[2], letters, series, "success")
     ax[2].set_ylabel("search success")
     ax[2].set_ylim(0, 1.05)
-    bars(ax[3], letters, series, "pose_success", True)
+    bars(ax[3], letters, series, "pose_success")
     ax[3].set_ylabel("pose success\n(of all episodes)")
     ax[3].set_ylim(0, 1.05)
     ax[3].set_xlabel("letter")
@@ -302,7 +288,7 @@ def fig_pose(rows, out, tables):
         for l in letters + ["all"]:
             st = s[3][l]
             lines.append("| %s | %s | %d | %s | %s | %.2f | %s | %s | %.2f | %s |" % (
-                s[0].split()[0], l, st["n"], ci(st, "success"), ci(st, "search_steps", "%.1f"),
+                s[0].split()[0], l, st["n"], ci(st, "success"), ci(st, "steps", "%.1f"),
                 st["pose_ran"], ci(st, "pose_steps", "%.1f"), ci(st, "pose_success"),
                 st["pose_success_given_ran"], ci(st, "both")))
     tables.append(("Search + pose, any placement, N_sim = K = 200", lines))
@@ -435,16 +421,21 @@ PAIRED_HEAD = ["| comparison (A vs B) | pairs | scenes | rate of | A | B | A −
                "| McNemar p | mean of | A | B | A − B [95 % CI] |", "|---" * 13 + "|"]
 
 
+def paired_counts(pairs, succ):
+    """(both, only A, only B, neither) of the pairs' successes in the column succ."""
+    ok = lambda r: num(r, succ) == 1  # noqa: E731
+    a = sum(1 for x, y in pairs if ok(x) and ok(y))
+    b = sum(1 for x, y in pairs if ok(x) and not ok(y))
+    c = sum(1 for x, y in pairs if not ok(x) and ok(y))
+    return a, b, c, len(pairs) - a - b - c
+
+
 def paired_line(label, pairs, succ="success", meas="steps", only_ran=False):
     """One row of the paired table: the rates of succ (Newcombe's paired interval, exact
     McNemar) and the means of meas (paired bootstrap, resampling whole scenes)."""
     if not pairs:
         return None
-    ok = lambda r: num(r, succ) == 1  # noqa: E731
-    a = sum(1 for x, y in pairs if ok(x) and ok(y))
-    b = sum(1 for x, y in pairs if ok(x) and not ok(y))
-    c = sum(1 for x, y in pairs if not ok(x) and ok(y))
-    d = len(pairs) - a - b - c
+    a, b, c, d = paired_counts(pairs, succ)
     th, lo, hi = iv.newcombe_paired(a, b, c, d)
     p = iv.mcnemar_exact(b, c)
     head = "| %s | %d | %d | %s | %.2f | %.2f | %+.2f [%+.2f, %+.2f] | %d / %d | %s |" % (
@@ -578,10 +569,8 @@ def world_table(csv_dir, other_dir, tables):
         if not pairs:
             continue
         ok = lambda r, k="success": num(r, k) == 1  # noqa: E731
-        a = sum(1 for x, y in pairs if ok(x) and ok(y))
-        b = sum(1 for x, y in pairs if ok(x) and not ok(y))
-        c = sum(1 for x, y in pairs if not ok(x) and ok(y))
-        th, lo, hi = iv.newcombe_paired(a, b, c, len(pairs) - a - b - c)
+        a, b, c, d = paired_counts(pairs, "success")
+        th, lo, hi = iv.newcombe_paired(a, b, c, d)
         same = sum(1 for x, y in pairs if ok(x) == ok(y) and
                    ok(x, "pose_success") == ok(y, "pose_success"))
         total[0] += same

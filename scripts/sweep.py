@@ -120,8 +120,8 @@ def quick(settings):
     return out
 
 
-def command(a, s, shard, nshards, csv=None):
-    """ape_experiment's command line for one shard (with --csv csv unless csv is None)."""
+def command(a, s, shard, nshards):
+    """ape_experiment's command line for one shard (run_shard adds --csv)."""
     search_config = a.search_config
     if s.get("search_config"):  # a group's own planner settings, relative to the repository
         search_config = os.path.join(ROOT, s["search_config"])
@@ -135,8 +135,6 @@ def command(a, s, shard, nshards, csv=None):
         cmd += ["--pose-prior", s["pose_prior"]]
     for o in s["objects"]:
         cmd += ["--object", str(o)]
-    if csv is not None:
-        cmd += ["--csv", csv]
     return cmd
 
 
@@ -268,7 +266,7 @@ def main():
                           "cmd": command(a, s, i, n)})  # run_shard adds --csv
     if a.dry_run:
         for u in units:
-            print(" ".join(command(a, u["setting"], u["shard"], u["nshards"], u["csv"])))
+            print(" ".join(u["cmd"] + ["--csv", u["csv"]]))
         return
     # Longest first (pose and large N_sim * K), so that the pool ends together.
     def cost(u):
