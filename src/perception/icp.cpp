@@ -55,7 +55,6 @@ class GridCorrespondences
   explicit GridCorrespondences(std::shared_ptr<const NearestPoints> target)
       : target_points_(std::move(target)) {
     corr_name_ = "GridCorrespondences";
-    force_no_recompute_ = true;  // PCL's own tree of the target is never built
   }
   void determineCorrespondences(pcl::Correspondences& out, double max_distance) override {
     out.clear();
@@ -165,8 +164,8 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
   out.discrete = objectPose(estimate, lib, cell_size_m);
   out.pose = out.discrete;
   const auto model = modelCloud(estimate.voxels(lib), cell_size_m, options.model_samples_per_edge);
-  out.icp = refineByIcp(downsample(observed_target_points, options.downsample_leaf_m), model,
-                        options.max_iterations, options.max_correspondence_m);
+  const auto observed = downsample(observed_target_points, options.downsample_leaf_m);
+  out.icp = refineByIcp(observed, model, options.max_iterations, options.max_correspondence_m);
   // How far the correction moves the object: its centroid's shift and the rotation angle.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : model) centroid += p;
@@ -179,8 +178,7 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
   std::vector<Eigen::Vector3d> final_model = model;
   if (out.corrected)
     for (auto& p : final_model) p = out.icp.correction * p;
-  out.fit = fitQuality(downsample(observed_target_points, options.downsample_leaf_m), final_model,
-                       options.inlier_distance_m);
+  out.fit = fitQuality(observed, final_model, options.inlier_distance_m);
   return out;
 }
 
@@ -192,21 +190,16 @@ FitQuality fitQuality(const std::vector<Eigen::Vector3d>& observed,
   int n = 0;
   const Eigen::Vector3d centre = finiteCentroid(model, &n);
   if (n == 0) return q;
-  // Every observed point counts with its nearest model point: looked up within a few inlier
-  // distances, and the rare farther one (a wrong estimate) by going through the whole model.
-  const std::vector<Eigen::Vector3f> model_points = points(*toCloud(model, centre));
-  const NearestPoints tree(model_points, 4.0f * static_cast<float>(inlier_distance_m));
+  // Every observed point counts with its nearest model point, however far (a wrong estimate);
+  // the grid's cells are sized for the inlier distance, where most points are.
+  const NearestPoints tree(points(*toCloud(model, centre)),
+                           4.0f * static_cast<float>(inlier_distance_m));
   double sum_sq = 0.0;
   int inliers = 0;
   for (const auto& p : observed) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3f c = (p - centre).cast<float>();
-    const NearestPoints::Match match = tree.nearest(c);
-    float sq = match.squared_distance;
-    if (match.index < 0) {
-      sq = std::numeric_limits<float>::infinity();
-      for (const auto& m : model_points) sq = std::min(sq, (m - c).squaredNorm());
-    }
+    const float sq = tree.nearest(c, std::numeric_limits<float>::infinity()).squared_distance;
     ++q.points;
     sum_sq += sq;
     if (sq <= inlier_distance_m * inlier_distance_m) ++inliers;

@@ -71,10 +71,10 @@ int NearestPoints::cellIndex(float coordinate, int axis) const {
   return static_cast<int>(std::clamp(cell, 0.0, static_cast<double>(dims_(axis) - 1)));
 }
 
-NearestPoints::Match NearestPoints::nearest(const Eigen::Vector3f& query) const {
+NearestPoints::Match NearestPoints::nearest(const Eigen::Vector3f& query, float radius) const {
   Match best;
-  if (order_.empty() || !query.allFinite()) return best;
-  const float r2 = max_radius_ * max_radius_;
+  if (order_.empty() || !query.allFinite() || !(radius > 0.0f)) return best;
+  const float r2 = radius * radius;  // +infinity for an unbounded search
   // A query farther than the radius from the grid's box has no match (checked in double
   // first: a far query's cell index would not fit an int). Else its cell, clamped onto the
   // grid.
@@ -88,10 +88,12 @@ NearestPoints::Match NearestPoints::nearest(const Eigen::Vector3f& query) const 
   Eigen::Vector3i q;
   for (int a = 0; a < 3; ++a) q(a) = cellIndex(query(a), a);
   float best2 = std::numeric_limits<float>::infinity();
-  const int max_shell = static_cast<int>(std::ceil(max_radius_ / cell_)) + 1;
+  // The shells that can hold a point within the radius, and no more than the grid has.
   const int reach = std::max({q.x(), q.y(), q.z(), dims_.x() - 1 - q.x(), dims_.y() - 1 - q.y(),
                               dims_.z() - 1 - q.z()});
-  for (int s = 0; s <= std::min(max_shell, reach); ++s) {
+  const double shells = std::ceil(static_cast<double>(radius) / cell_) + 1.0;
+  const int last = shells < reach ? static_cast<int>(shells) : reach;
+  for (int s = 0; s <= last; ++s) {
     // Every point in a cell s shells away differs from the query by at least (s - 1) cells
     // along some axis: once the best is nearer than that, no farther shell can beat it.
     const float bound = std::max(0, s - 1) * cell_;

@@ -56,13 +56,12 @@ void Simulator::reset(const WorldDescription& description, uint64_t noise_seed, 
   if (!onGrid(start_i, start_j))
     throw std::invalid_argument("start_i/start_j: cell (" + std::to_string(start_i) + ", " +
                                 std::to_string(start_j) + ") is off the grid");
-  if (!cellJoints(start_i, start_j))
-    throw std::runtime_error("start_i/start_j: cell (" + std::to_string(start_i) + ", " +
-                             std::to_string(start_j) + ") is out of the arm's reach");
   auto world = std::make_unique<World>(description);  // throws before anything changes
+  // As the constructor's start; a refused move changes nothing.
+  const MoveResult start = moveToCell(start_i, start_j);
+  if (!start.success) throw std::runtime_error("start_i/start_j: " + start.message);
   world_ = std::move(world);
   camera_.reseed(noise_seed);
-  moveToCell(start_i, start_j);
 }
 
 const std::optional<Joints>& Simulator::cellJoints(int i, int j) {

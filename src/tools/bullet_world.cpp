@@ -49,17 +49,26 @@ BulletEpisodeSim::BulletEpisodeSim(std::string urdf_path, CameraSpec camera)
 void BulletEpisodeSim::begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed) {
   times = EpisodeTimes();
   AddElapsed timer(&times.setup_s);
-  const sim::WorldDescription world = sim::worldFromScene(scene, lib);
   if (!sim_) {
     sim_ = std::make_unique<sim::Simulator>(urdf_path_, simOptions(scene, camera_, noise_seed));
     grid_ = scene.grid;
-    sim_->setWorld(world);
-    return;
-  }
-  if (scene.grid.width != grid_.width || scene.grid.height != grid_.height ||
-      scene.grid.cell_size_m != grid_.cell_size_m)
+  } else if (scene.grid.width != grid_.width || scene.grid.height != grid_.height ||
+             scene.grid.cell_size_m != grid_.cell_size_m) {
     throw std::invalid_argument("BulletEpisodeSim: every scene of a run must be on one grid");
-  sim_->reset(world, noise_seed, scene.agent_start.x, scene.agent_start.y);
+  }
+  // A new simulator is in the state reset() gives, so every episode starts the same way.
+  sim_->reset(sim::worldFromScene(scene, lib), noise_seed, scene.agent_start.x,
+              scene.agent_start.y);
+}
+
+bool BulletEpisodeSim::move(int action, std::string* error) {
+  AddElapsed timer(&times.move_s);
+  return bulletMove(sim_.get(), grid_, action, error);
+}
+
+sim::RgbdFrame BulletEpisodeSim::render() {
+  AddElapsed timer(&times.render_s);
+  return sim_->render();
 }
 
 bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::string* error) {
@@ -83,16 +92,11 @@ BulletSearchWorld::BulletSearchWorld(BulletEpisodeSim* episode,
 Cell2 BulletSearchWorld::agentCell() const { return simCell(episode_->sim()); }
 
 bool BulletSearchWorld::move(int action, std::string* error) {
-  AddElapsed timer(&episode_->times.move_s);
-  return bulletMove(&episode_->sim(), episode_->grid(), action, error);
+  return episode_->move(action, error);
 }
 
 SearchObservation BulletSearchWorld::observe() {
-  sim::RgbdFrame f;
-  {
-    AddElapsed timer(&episode_->times.render_s);
-    f = episode_->sim().render();
-  }
+  const sim::RgbdFrame f = episode_->render();
   AddElapsed timer(&episode_->times.perception_s);
   return perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
                                      episode_->grid(), perception_, kind_);
@@ -107,16 +111,11 @@ BulletPoseWorld::BulletPoseWorld(BulletEpisodeSim* episode,
 Cell2 BulletPoseWorld::agentCell() const { return simCell(episode_->sim()); }
 
 bool BulletPoseWorld::move(int action, std::string* error) {
-  AddElapsed timer(&episode_->times.move_s);
-  return bulletMove(&episode_->sim(), episode_->grid(), action, error);
+  return episode_->move(action, error);
 }
 
 PoseObservation BulletPoseWorld::observe() {
-  sim::RgbdFrame f;
-  {
-    AddElapsed timer(&episode_->times.render_s);
-    f = episode_->sim().render();
-  }
+  const sim::RgbdFrame f = episode_->render();
   AddElapsed timer(&episode_->times.perception_s);
   const perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
   const auto pts = perception::targetPoints(cloud, f.camera_pose, perception_.colours);

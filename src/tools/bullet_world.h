@@ -31,6 +31,9 @@ class BulletEpisodeSim {
  public:
   BulletEpisodeSim(std::string urdf_path, CameraSpec camera);
   void begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed);
+  // A move (bulletMove) and a render of the current episode, timed into `times`.
+  bool move(int action, std::string* error);
+  sim::RgbdFrame render();
 
   sim::Simulator& sim() { return *sim_; }
   const GridSpec& grid() const { return grid_; }

@@ -34,9 +34,9 @@ struct ExperimentConfig {
   bool withPose() const { return phase == "search+pose"; }
 };
 
-// Where an episode's time went, seconds: the Bullet world's parts (BulletTimes), the planners'
-// searches, the final ICP; `other` is the rest of wall_s (belief updates, stop rules, the
-// hand-off, scene generation). The grid world has planning and other only.
+// Where an episode's time went, seconds: the Bullet world's parts (BulletEpisodeSim::times),
+// the planners' searches, the final ICP; `other` is the rest of wall_s (belief updates, stop
+// rules, the hand-off, scene generation). The grid world has planning and other only.
 struct EpisodeTimes {
   double setup_s = 0.0;
   double move_s = 0.0;

@@ -26,10 +26,12 @@ class NearestPoints {
   };
   /// The nearest point to `query` no farther than the radius (of equally near ones, the
   /// lowest index). A non-finite query has no match.
-  Match nearest(const Eigen::Vector3f& query) const;
+  Match nearest(const Eigen::Vector3f& query) const { return nearest(query, max_radius_); }
+  /// The same within `radius` instead (> 0; +infinity: the nearest point of all). The grid's
+  /// cells are sized for the constructor's radius: a much larger one searches more of them.
+  Match nearest(const Eigen::Vector3f& query, float radius) const;
 
   size_t size() const { return order_.size(); }
-  float maxRadius() const { return max_radius_; }
 
  private:
   /// The cell along `axis` of `coordinate`, clamped onto the grid.
