@@ -46,19 +46,15 @@ mkdir -p "$build" "$results"
 start_s=$SECONDS
 
 # The ROS-free unit tests (test_experiment_tool runs ape_experiment as a subprocess: its code is
-# what test_core and test_search cover, and building the tool adds minutes). Each with the
-# gtest filter of the cases it runs under the sanitizers: left out are the whole-episode
-# statistics (many planned episodes; measured under ASan on a loaded 2-core machine: covering
+# what test_core and test_search cover, and building the tool adds minutes), with the gtest
+# filter of the cases they run under the sanitizers (a test not listed: all). Left out are the
+# whole-episode statistics (many planned episodes; measured under ASan on a loaded 2-core machine: covering
 # the grid 213 s, every letter 21 s, every pose 72 s, hand-off vs prior > 4 min, ICP 20 s,
 # the reference-camera sweep 132 s). Their code runs in the short cases too.
 declare -A filters=(
-  [test_core]="*"
-  [test_pomcp]="*"
   [test_search]="-Planner.CoversTheGridWellEnoughToFindAnUprightIAnywhere:Planner.FindsEveryShippedLetterInAFixedScene"
   [test_pose]="-PoseModel.EstimatesEveryShippedLetterFlatAndUpright:PoseModel.HandOffNeedsFewerStepsThanAUniformPrior"
-  [test_sim]="*"
   [test_perception]="-Perception.GridObservationMatchesTheTruthAtTheReferenceCamera:Perception.IcpRecoversAKnownOffsetOfTheModelCloud"
-  [test_camera_model]="*"
 )
 tests=(test_core test_pomcp test_search test_pose test_sim test_perception test_camera_model)
 targets=(fuzz_objects fuzz_scene fuzz_config fuzz_belief fuzz_image fuzz_cloud)
@@ -133,7 +129,7 @@ if [ $run_tests -eq 1 ]; then
     rm -f "$xml"
     t0=$SECONDS
     rc=0
-    "$bin/$t" --gtest_filter="${filters[$t]}" --gtest_output="xml:$xml" > "$log" 2>&1 || rc=$?
+    "$bin/$t" --gtest_filter="${filters[$t]:-*}" --gtest_output="xml:$xml" > "$log" 2>&1 || rc=$?
     ape_log "sanitizers: $t exit $rc in $((SECONDS - t0)) s"
     if [ $rc -ne 0 ]; then
       summary=$(grep -m1 -E '^SUMMARY: |runtime error:|ERROR: (Address|Leak)Sanitizer' "$log" || true)
@@ -164,7 +160,7 @@ fuzz_one() {
     objects) cp "$APE_ROOT/config/objects.yaml" "$APE_ROOT/test/data/"*.yaml "$seeds/" ;;
     scene) cp "$APE_ROOT/config/scenes/"*.yaml "$seeds/" ;;
     config) cp "$APE_ROOT/config/ape.yaml" "$seeds/" ;;
-    *) "$bin/fuzz_seeds" "$san/generated" > /dev/null && cp "$san/generated/$name/"* "$seeds/" ;;
+    *) cp "$san/generated/$name/"* "$seeds/" ;;  # written once, below, before any target runs
   esac
   [ -d "$APE_ROOT/test/fuzz/corpus/$name" ] && cp "$APE_ROOT/test/fuzz/corpus/$name/"* "$seeds/"
   local t0=$SECONDS rc=0
@@ -190,6 +186,9 @@ fuzz_one() {
 
 if [ $run_fuzz -eq 1 ]; then
   ape_log "sanitizers: fuzzing ${targets[*]}, $fuzz_seconds s each, 2 at a time"
+  # The message targets' seeds (all three sets at once), before two targets run side by side:
+  # each writing them again raced with the other's copy.
+  "$bin/fuzz_seeds" "$san/generated" > /dev/null || { echo "sanitizers: fuzz_seeds failed" >&2; exit 1; }
   pids=()
   for t in "${targets[@]}"; do
     fuzz_one "$t" > "$san/$t.result" 2>&1 &

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/search/grid_world.h"
@@ -24,8 +25,9 @@ struct Trace {
 
 SearchResult run(const SearchOptions& o, const ObjectLibrary& lib, const Scene& scene,
                  uint64_t seed, Trace* trace = nullptr, SearchWorld* custom = nullptr) {
-  GridWorld world(scene, lib, o, seed + 100);
-  return runSearchEpisode(o, lib, scene, custom ? custom : &world, seed,
+  std::optional<GridWorld> own;  // the episode's world unless the test brings its own
+  SearchWorld* world = custom ? custom : &own.emplace(scene, lib, o, seed + 100);
+  return runSearchEpisode(o, lib, scene, world, seed,
                           [&](const pomcp::StepRecord& r) {
     if (!trace) return;
     trace->actions.push_back(r.action);

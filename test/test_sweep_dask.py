@@ -12,7 +12,6 @@ Needs python3-distributed (Debian) and a built ape_experiment (default: the work
 """
 import argparse
 import csv
-import io
 import json
 import os
 import shutil
@@ -36,9 +35,8 @@ def run_sweep(bin_path, out, extra):
 
 
 def read_rows(path):
-    with open(path) as f:
-        text = f.read()
-    rows = list(csv.reader(io.StringIO(text)))
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
     return (rows[0], rows[1:]) if rows else ([], [])
 
 

@@ -40,9 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (size_t i = 0; i < obs.voxels.size(); ++i) {
     APE_FUZZ_CHECK(i == 0 || obs.voxels[i - 1] < obs.voxels[i]);
     APE_FUZZ_CHECK(obs.voxels[i] >= 0 && obs.voxels[i] < grid.numVoxels());
-    APE_FUZZ_CHECK(obs.values[i] == ape::CellValue::kEmpty ||
-                   obs.values[i] == ape::CellValue::kObject ||
-                   obs.values[i] == ape::CellValue::kOtherObject);
+    APE_FUZZ_CHECK(ape_fuzz::isReportedValue(obs.values[i]));
   }
   for (const Eigen::Vector3d& p : target) APE_FUZZ_CHECK(p.allFinite());
   return 0;

@@ -41,9 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (size_t i = 0; i < obs.cells.size(); ++i) {
     APE_FUZZ_CHECK(i == 0 || obs.cells[i - 1] < obs.cells[i]);
     APE_FUZZ_CHECK(std::binary_search(footprint.begin(), footprint.end(), obs.cells[i]));
-    APE_FUZZ_CHECK(obs.values[i] == ape::CellValue::kEmpty ||
-                   obs.values[i] == ape::CellValue::kObject ||
-                   obs.values[i] == ape::CellValue::kOtherObject);
+    APE_FUZZ_CHECK(ape_fuzz::isReportedValue(obs.values[i]));
   }
   return 0;
 }

@@ -16,6 +16,12 @@ namespace ape_fuzz {
 
 constexpr size_t kViewHeaderBytes = 8;
 
+// The values an observation may report for a cell or a voxel (never kCandidate).
+inline bool isReportedValue(ape::CellValue v) {
+  return v == ape::CellValue::kEmpty || v == ape::CellValue::kObject ||
+         v == ape::CellValue::kOtherObject;
+}
+
 struct FuzzView {
   ape::Intrinsics K;
   Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity();

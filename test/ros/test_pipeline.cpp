@@ -19,7 +19,6 @@
 //   ~timeout_s (double, 100)    per goal
 //   ~translation_tolerance_m (0.005), ~rotation_tolerance_rad (0.05)
 #include <atomic>
-#include <csignal>
 #include <mutex>
 #include <string>
 
