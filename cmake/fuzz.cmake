@@ -4,15 +4,22 @@
 # the fuzz targets add libFuzzer's main (-fsanitize=fuzzer). Included by the top-level
 # CMakeLists.txt after the libraries and tests; shares its scope.
 #
-# The targets of ROS messages (belief, image, cloud) compile the message conversions of the
-# nodes layer (src/nodes/belief_conversions.cpp) against the generated message headers and
-# link roscpp's serialisation only; the ROS nodes themselves are not built.
+# The targets of ROS messages (belief, image, cloud) link the message conversions of the nodes
+# layer (src/nodes/belief_conversions.cpp, compiled once as ape_fuzz_messages) against the
+# generated message headers and roscpp's serialisation only; the ROS nodes are not built.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "APE_FUZZ=ON needs clang (libFuzzer): CC=clang CXX=clang++")
 endif()
 
 set(APE_FUZZ_MSG_INCLUDE ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 set(APE_FUZZ_TARGETS)
+
+# The nodes layer's message conversions against the generated headers and roscpp's
+# serialisation, compiled once for the message targets and fuzz_seeds.
+add_library(ape_fuzz_messages OBJECT src/nodes/belief_conversions.cpp)
+target_include_directories(ape_fuzz_messages PUBLIC ${APE_FUZZ_MSG_INCLUDE})
+target_link_libraries(ape_fuzz_messages PUBLIC ape_config ${roscpp_LIBRARIES})
+add_dependencies(ape_fuzz_messages ${PROJECT_NAME}_generate_messages_cpp)
 
 # ape_fuzz_target(<name> <sources>... [MESSAGES]): test/fuzz/<name>.cpp plus the sources.
 function(ape_fuzz_target name)
@@ -22,9 +29,7 @@ function(ape_fuzz_target name)
   target_link_libraries(${name} ape_config)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   if(F_MESSAGES)
-    target_include_directories(${name} PRIVATE ${APE_FUZZ_MSG_INCLUDE})
-    target_link_libraries(${name} ${roscpp_LIBRARIES})
-    add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
+    target_link_libraries(${name} ape_fuzz_messages)
   endif()
   set(APE_FUZZ_TARGETS ${APE_FUZZ_TARGETS} ${name} PARENT_SCOPE)
 endfunction()
@@ -32,16 +37,14 @@ endfunction()
 ape_fuzz_target(fuzz_objects)
 ape_fuzz_target(fuzz_scene)
 ape_fuzz_target(fuzz_config)
-ape_fuzz_target(fuzz_belief src/nodes/belief_conversions.cpp MESSAGES)
-ape_fuzz_target(fuzz_image src/nodes/belief_conversions.cpp MESSAGES)
-ape_fuzz_target(fuzz_cloud src/nodes/belief_conversions.cpp MESSAGES)
+ape_fuzz_target(fuzz_belief MESSAGES)
+ape_fuzz_target(fuzz_image MESSAGES)
+ape_fuzz_target(fuzz_cloud MESSAGES)
 
 # The seeds of the message targets (a program, not a fuzzer).
-add_executable(fuzz_seeds test/fuzz/fuzz_seeds.cpp src/nodes/belief_conversions.cpp)
+add_executable(fuzz_seeds test/fuzz/fuzz_seeds.cpp)
 target_compile_definitions(fuzz_seeds PRIVATE APE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(fuzz_seeds PRIVATE ${APE_FUZZ_MSG_INCLUDE})
-target_link_libraries(fuzz_seeds ape_config ${roscpp_LIBRARIES})
-add_dependencies(fuzz_seeds ${PROJECT_NAME}_generate_messages_cpp)
+target_link_libraries(fuzz_seeds ape_fuzz_messages)
 
 # What scripts/test_sanitizers.sh builds, as one make goal each (one goal per target would
 # check the build system once per target).
