@@ -42,7 +42,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ape_core ape_search ape_pose ape_config ape_perception ape_sim ape_nodes
+  LIBRARIES ape_core ape_search ape_pose ape_config ape_hierarchy ape_perception ape_sim ape_nodes
     ape_estimator_nodes
   # Every package whose headers the installed headers include, and the message runtime.
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs diagnostic_msgs
@@ -65,6 +65,7 @@ add_library(ape_core
   src/core/grid_moves.cpp
   src/core/observation.cpp
   src/core/view_raster.cpp
+  src/core/shared_options.cpp
   src/core/yaml_util.cpp
   src/core/rng.cpp)
 target_include_directories(ape_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
@@ -106,6 +107,17 @@ target_link_libraries(ape_config PUBLIC ape_pose ape_perception)
 list(APPEND APE_INSTALL_TARGETS ape_config)
 list(APPEND APE_BENCH_LIBRARIES ape_config)
 
+# ---------------------------------------------------------------- hierarchy (ROS-free)
+# The chain search -> hand-off -> pose -> refinement, the final estimate and the one
+# definition of success, for the tools and the nodes alike.
+add_library(ape_hierarchy
+  src/hierarchy/estimate.cpp
+  src/hierarchy/success.cpp
+  src/hierarchy/hierarchy.cpp)
+target_include_directories(ape_hierarchy PUBLIC include)
+target_link_libraries(ape_hierarchy PUBLIC ape_config)
+list(APPEND APE_INSTALL_TARGETS ape_hierarchy)
+
 # ---------------------------------------------------------------- nodes (ROS)
 # cmake/nodes.cmake defines the ROS layer: message conversions and the *_node executables.
 option(APE_BUILD_NODES "build the ROS nodes layer (off: the ROS-free libraries and tools)" ON)
@@ -118,7 +130,7 @@ endif()
 # not (src/tools/package_files.h).
 add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp
   src/tools/bullet_world.cpp src/tools/package_files.cpp)
-target_link_libraries(ape_experiment ape_config ape_sim CLI11::CLI11
+target_link_libraries(ape_experiment ape_hierarchy ape_sim CLI11::CLI11
   nlohmann_json::nlohmann_json)
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
 
@@ -150,9 +162,13 @@ if(CATKIN_ENABLE_TESTING)
   ape_add_gtest(test_search
     test/test_search_model.cpp
     test/test_planner.cpp)
-  target_link_libraries(test_search ape_config gtest_main)
+  target_link_libraries(test_search ape_hierarchy gtest_main)
   ape_add_gtest(test_pose test/test_pose_model.cpp)
-  target_link_libraries(test_pose ape_config gtest_main)
+  target_link_libraries(test_pose ape_hierarchy gtest_main)
+  # The hierarchy: the check against a truth, the success rule, the final estimate, the seed
+  # streams and the chain in the grid world.
+  ape_add_gtest(test_hierarchy test/test_hierarchy.cpp)
+  target_link_libraries(test_hierarchy ape_hierarchy gtest_main)
   # ape_experiment as a program (signals, write errors, refused options), run as a subprocess,
   # and the tools' package files.
   ape_add_gtest(test_experiment_tool test/test_experiment_tool.cpp

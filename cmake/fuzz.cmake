@@ -49,8 +49,8 @@ target_link_libraries(fuzz_seeds ape_fuzz_messages)
 # What scripts/test_sanitizers.sh builds, as one make goal each (one goal per target would
 # check the build system once per target).
 add_custom_target(ape_fuzz_all DEPENDS ${APE_FUZZ_TARGETS} fuzz_seeds)
-set(APE_SANITIZE_TESTS test_core test_pomcp test_search test_pose test_sim test_perception
-  test_camera_model)
+set(APE_SANITIZE_TESTS test_core test_pomcp test_search test_pose test_hierarchy test_sim
+  test_perception test_camera_model)
 add_custom_target(ape_sanitize_tests)
 foreach(t ${APE_SANITIZE_TESTS})
   if(TARGET ${t})

@@ -40,7 +40,7 @@ if(TARGET ape_perception)
     src/nodes/pose_estimation_node_class.cpp
     src/nodes/find_object_server.cpp
     src/nodes/estimate_check.cpp)
-  target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_config)
+  target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_hierarchy)
   add_dependencies(ape_estimator_nodes ${PROJECT_NAME}_generate_messages_cpp)
 
   add_executable(search_node src/nodes/search_node.cpp)

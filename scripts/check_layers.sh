@@ -6,6 +6,7 @@
 #   core < perception                      image / cloud -> observations, ICP (OpenCV, PCL)
 #   core < sim                             Bullet world, Panda, camera (Bullet, KDL, urdf)
 #   pose, perception < config              the one configuration
+#   config < hierarchy                     the chain of the phases, the estimate, success
 #   everything < nodes (ROS), tools (no ROS)
 set -u
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,10 +20,11 @@ declare -A allowed=(
   [perception]="core perception"
   [sim]="core sim"
   [config]="core pomcp search pose perception config"
-  [tools]="core pomcp search pose perception sim config tools"
-  [nodes]="core pomcp search pose perception sim config nodes"
+  [hierarchy]="core pomcp search pose perception config hierarchy"
+  [tools]="core pomcp search pose perception sim config hierarchy tools"
+  [nodes]="core pomcp search pose perception sim config hierarchy nodes"
 )
-order="core pomcp search pose perception sim config tools nodes"
+order="core pomcp search pose perception sim config hierarchy tools nodes"
 ros='#include[[:space:]]*[<"](ros/|sensor_msgs/|geometry_msgs/|std_msgs/|visualization_msgs/|diagnostic_msgs/|actionlib|tf2_ros/|pcl_ros/|pcl_conversions/|cv_bridge/|image_transport/|active_pose_estimation/[A-Z][A-Za-z]*\.h)'
 
 bad=0

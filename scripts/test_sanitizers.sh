@@ -56,7 +56,7 @@ declare -A filters=(
   [test_pose]="-PoseModel.EstimatesEveryShippedLetterFlatAndUpright:PoseModel.HandOffNeedsFewerStepsThanAUniformPrior"
   [test_perception]="-Perception.GridObservationMatchesTheTruthAtTheReferenceCamera:Perception.IcpRecoversAKnownOffsetOfTheModelCloud"
 )
-tests=(test_core test_pomcp test_search test_pose test_sim test_perception test_camera_model)
+tests=(test_core test_pomcp test_search test_pose test_hierarchy test_sim test_perception test_camera_model)
 targets=(fuzz_objects fuzz_scene fuzz_config fuzz_belief fuzz_image fuzz_cloud)
 [ ${#only[@]} -gt 0 ] && targets=("${only[@]}")
 

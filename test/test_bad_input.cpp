@@ -200,18 +200,17 @@ TEST(BadInput, ValidateRefusesInfinitiesWhereverTheyComeFrom) {
   };
   EXPECT_TRUE(contains(configuration([](Configuration* c) { c->search.rewards.frontier = kInf; }),
                        "search.rewards.frontier: "));
+  EXPECT_TRUE(contains(
+      configuration([](Configuration* c) { c->shared.grid.cell_size_m = kInf; }),
+      "grid.cell_size_m: "));
   EXPECT_TRUE(contains(configuration([](Configuration* c) {
-                         GridSpec g = c->grid();
-                         g.cell_size_m = kInf;
-                         c->setGrid(g);
-                       }),
-                       "grid.cell_size_m: "));
-  EXPECT_TRUE(contains(configuration([](Configuration* c) {
-                         GridSpec g = c->grid();
-                         g.width = g.height = 50000;  // 50000^2 * 5 voxels overflow an int
-                         c->setGrid(g);
+                         // 50000^2 * 5 voxels overflow an int
+                         c->shared.grid.width = c->shared.grid.height = 50000;
                        }),
                        "grid: width * height * levels"));
+  EXPECT_TRUE(contains(
+      configuration([](Configuration* c) { c->shared.visibility.min_border_px = kNaN; }),
+      "perception.voxels.min_border_px: "));
   EXPECT_TRUE(contains(
       configuration([](Configuration* c) { c->perception.icp.downsample_leaf_m = kInf; }),
       "perception.icp.downsample_leaf_m: "));

@@ -61,20 +61,20 @@ TEST(CameraModel, ApparentCellsOfTallLettersEqualWhatPerceptionReportsOnTheRende
       scene.target = PlacedObject{name, o, Cell2{8, 8}};
       scene.validate(lib);
       const PoseSpace poses(lib.get(name), PlacementSet::kUpright, scene.grid, {});
-      const SearchModel model(cfg.search, &poses, Cell2{0, 0});
+      const SearchModel model(cfg.shared, cfg.search, &poses, Cell2{0, 0});
       const int h = find(poses, scene.target, lib.get(name));
       ASSERT_GE(h, 0);
       sim::SimOptions so;
-      so.start_i = so.start_j = 8;
+      so.start = Cell2{8, 8};
       sim::Simulator sim(kSource + "/urdf/panda.urdf", so);
       sim.setWorld(sim::worldFromScene(scene, lib));
       for (int x = 6; x <= 11; ++x)
         for (int y = 6; y <= 11; ++y) {
-          ASSERT_TRUE(sim.moveToCell(x, y).success);
+          ASSERT_TRUE(sim.moveToCell(Cell2{x, y}).success);
           const sim::RgbdFrame f = sim.render();
           const SearchObservation seen =
               perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
-                                          scene.grid, cfg.perception, ObservationKind::kGrid);
+                                          cfg.shared, cfg.perception, ObservationKind::kGrid);
           const CellMask predicted = model.apparentCells(scene.grid.index(Cell2{x, y}), h);
           ++views;
           equal += predicted == objectCellsOf(seen);
@@ -96,14 +96,14 @@ TEST(CameraModel, AnOverhangIsSeenOnlyFromWhereItCoversTheCellUnderIt) {
   Scene scene;
   scene.target = PlacedObject{"T5", 4, Cell2{8, 8}};  // bar over x = 8..12 at y = 8
   const PoseSpace poses(lib.get("T5"), PlacementSet::kUpright, scene.grid, {});
-  const SearchModel model(cfg.search, &poses, Cell2{0, 0});
+  const SearchModel model(cfg.shared, cfg.search, &poses, Cell2{0, 0});
   const int h = find(poses, scene.target, lib.get("T5"));
   const int under_bar = scene.grid.index(Cell2{8, 8});
   EXPECT_TRUE(model.apparentCells(scene.grid.index(Cell2{8, 8}), h).test(under_bar));
   EXPECT_FALSE(model.apparentCells(scene.grid.index(Cell2{8, 6}), h).test(under_bar));
-  SearchOptions exact = cfg.search;
+  SharedOptions exact = cfg.shared;
   exact.error.cell_flip_probability = 0.0;
-  const GridWorld world(scene, lib, exact, 1);
+  const GridWorld world(scene, lib, exact, ObservationKind::kGrid, 1);
   EXPECT_TRUE(cellsOf(world.exact(Cell2{8, 6}), CellValue::kEmpty).test(under_bar));
   EXPECT_TRUE(objectCellsOf(world.exact(Cell2{8, 8})).test(under_bar));
 }
@@ -119,19 +119,18 @@ TEST(CameraModel, ATallObjectHidesTheCellsBehindItInBothWorlds) {
   scene.target = PlacedObject{"L", 0, Cell2{11, 9}};  // (11,9) (12,9) (11,10) (11,11)
   scene.obstacles = {Cell2{11, 8}, Cell2{12, 8}};     // 0.10 m columns just south of it
   scene.validate(lib);
-  SearchOptions exact = cfg.search;
+  SharedOptions exact = cfg.shared;
   exact.error.cell_flip_probability = 0.0;
-  const GridWorld world(scene, lib, exact, 1);
+  const GridWorld world(scene, lib, exact, ObservationKind::kGrid, 1);
   sim::SimOptions so;
-  so.start_i = 11;
-  so.start_j = 7;
+  so.start = Cell2{11, 7};
   sim::Simulator sim(kSource + "/urdf/panda.urdf", so);
   sim.setWorld(sim::worldFromScene(scene, lib));
   const Cell2 view{11, 7};  // south of the columns: they stand between the camera and the L
   const sim::RgbdFrame f = sim.render();
   const SearchObservation rendered =
       perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
-                                  scene.grid, cfg.perception, ObservationKind::kGrid);
+                                  cfg.shared, cfg.perception, ObservationKind::kGrid);
   const SearchObservation grid = world.exact(view);
   const int hidden = scene.grid.index(Cell2{11, 9});  // the L's corner behind the columns
   for (const SearchObservation* o : {&rendered, &grid}) {
@@ -144,7 +143,7 @@ TEST(CameraModel, ATallObjectHidesTheCellsBehindItInBothWorlds) {
   // Without the columns, the corner is the target's.
   Scene open = scene;
   open.obstacles.clear();
-  const GridWorld open_world(open, lib, exact, 1);
+  const GridWorld open_world(open, lib, exact, ObservationKind::kGrid, 1);
   EXPECT_TRUE(objectCellsOf(open_world.exact(view)).test(hidden));
 }
 

@@ -4,6 +4,8 @@
 
 #include <dirent.h>
 
+#include <cmath>
+
 #include <string>
 #include <vector>
 
@@ -11,6 +13,7 @@
 
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/core/yaml_util.h"
 
 namespace ape {
 namespace {
@@ -54,18 +57,19 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   // Every value, not a sample: a tool without --config must run what config/ape.yaml says.
   const Configuration f = loadConfigurationFile(kConfig + "/ape.yaml");
   const Configuration d;
-  EXPECT_EQ(f.grid().width, d.grid().width);
-  EXPECT_EQ(f.grid().height, d.grid().height);
-  EXPECT_EQ(f.grid().levels, d.grid().levels);
-  EXPECT_EQ(f.grid().cell_size_m, d.grid().cell_size_m);
-  const Intrinsics& kf = f.camera().intrinsics;
-  const Intrinsics& kd = d.camera().intrinsics;
+  EXPECT_EQ(f.shared.grid.width, d.shared.grid.width);
+  EXPECT_EQ(f.shared.grid.height, d.shared.grid.height);
+  EXPECT_EQ(f.shared.grid.levels, d.shared.grid.levels);
+  EXPECT_EQ(f.shared.grid.cell_size_m, d.shared.grid.cell_size_m);
+  const Intrinsics& kf = f.shared.camera.intrinsics;
+  const Intrinsics& kd = d.shared.camera.intrinsics;
   EXPECT_EQ(kf.width, kd.width);
   EXPECT_EQ(kf.height, kd.height);
   EXPECT_EQ(kf.fx, kd.fx);
   EXPECT_EQ(kf.cx, kd.cx);
-  EXPECT_EQ(f.camera().height_m, d.camera().height_m);
-  EXPECT_EQ(f.search.error.cell_flip_probability, d.search.error.cell_flip_probability);
+  EXPECT_EQ(f.shared.camera.height_m, d.shared.camera.height_m);
+  EXPECT_EQ(f.shared.error.cell_flip_probability, d.shared.error.cell_flip_probability);
+  EXPECT_EQ(f.shared.error.num_classes, d.shared.error.num_classes);
   EXPECT_EQ(f.search.observation, d.search.observation);
   EXPECT_EQ(f.search.placement, d.search.placement);
   EXPECT_EQ(f.search.rewards.action, d.search.rewards.action);
@@ -97,15 +101,15 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.colours.target_hue_tolerance_deg, pd.colours.target_hue_tolerance_deg);
   EXPECT_EQ(pf.colours.min_saturation, pd.colours.min_saturation);
   EXPECT_EQ(pf.colours.max_table_value_drop, pd.colours.max_table_value_drop);
-  EXPECT_EQ(pf.grid_rules.min_cell_share, pd.grid_rules.min_cell_share);
-  EXPECT_EQ(pf.grid_rules.min_pixels_per_cell, pd.grid_rules.min_pixels_per_cell);
-  EXPECT_EQ(pf.grid_rules.min_target_pixels, pd.grid_rules.min_target_pixels);
+  EXPECT_EQ(f.shared.grid_rules.min_cell_share, d.shared.grid_rules.min_cell_share);
+  EXPECT_EQ(f.shared.grid_rules.min_pixels_per_cell, d.shared.grid_rules.min_pixels_per_cell);
+  EXPECT_EQ(f.shared.grid_rules.min_target_pixels, d.shared.grid_rules.min_target_pixels);
   EXPECT_EQ(pf.min_points_per_quadrant, pd.min_points_per_quadrant);
   EXPECT_EQ(pf.min_points_per_voxel, pd.min_points_per_voxel);
   EXPECT_EQ(pf.edge_margin_m, pd.edge_margin_m);
-  EXPECT_EQ(pf.visibility.min_face_area_px, pd.visibility.min_face_area_px);
-  EXPECT_EQ(pf.visibility.min_border_px, pd.visibility.min_border_px);
-  EXPECT_EQ(pf.visibility.min_face_width_px, pd.visibility.min_face_width_px);
+  EXPECT_EQ(f.shared.visibility.min_face_area_px, d.shared.visibility.min_face_area_px);
+  EXPECT_EQ(f.shared.visibility.min_border_px, d.shared.visibility.min_border_px);
+  EXPECT_EQ(f.shared.visibility.min_face_width_px, d.shared.visibility.min_face_width_px);
   EXPECT_EQ(pf.icp.max_iterations, pd.icp.max_iterations);
   EXPECT_EQ(pf.icp.max_correspondence_m, pd.icp.max_correspondence_m);
   EXPECT_EQ(pf.icp.downsample_leaf_m, pd.icp.downsample_leaf_m);
@@ -113,29 +117,31 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.icp.max_correction_m, pd.icp.max_correction_m);
   EXPECT_EQ(pf.icp.max_correction_deg, pd.icp.max_correction_deg);
   // The camera is the reference one: a 5 x 5 cell footprint at 0.20 m.
-  EXPECT_NEAR(kf.fx, referenceCamera(f.grid()).intrinsics.fx, 1e-3);
+  EXPECT_NEAR(kf.fx, referenceCamera(f.shared.grid).intrinsics.fx, 1e-3);
 }
 
-TEST(ConfigFiles, ThePhasesShareGridCameraErrorAndVisibility) {
+TEST(ConfigFiles, TheSharedKeysFillTheOneSharedSection) {
   const Configuration c = loadConfigurationString(
       "grid: {width: 30, height: 25, cell_size_m: 0.03}\n"
       "camera: {width_px: 640, height_px: 480, fov_x_deg: 36}\n"
       "error: {cell_flip_probability: 0.05}\n"
-      "perception: {voxels: {min_face_area_px: 9}}\n");
-  EXPECT_EQ(c.pose.grid.width, 30);
-  EXPECT_EQ(c.pose.grid.height, 25);
-  EXPECT_EQ(c.pose.grid.cell_size_m, 0.03);
-  EXPECT_EQ(c.pose.camera.intrinsics.width, 640);
-  EXPECT_EQ(c.pose.camera.intrinsics.fx, c.search.camera.intrinsics.fx);
-  EXPECT_EQ(c.pose.error.cell_flip_probability, 0.05);
-  EXPECT_EQ(c.pose.visibility.min_face_area_px, 9.0);
+      "perception: {grid: {min_cell_share: 0.4}, binary: {min_target_pixels: 20},\n"
+      "             voxels: {min_face_area_px: 9, min_points_per_voxel: 5}}\n");
+  EXPECT_EQ(c.shared.grid.width, 30);
+  EXPECT_EQ(c.shared.grid.height, 25);
+  EXPECT_EQ(c.shared.grid.cell_size_m, 0.03);
+  EXPECT_EQ(c.shared.camera.intrinsics.width, 640);
+  EXPECT_NEAR(c.shared.camera.intrinsics.fx, 320.0 / std::tan(18.0 * M_PI / 180.0), 1e-9);
+  EXPECT_EQ(c.shared.error.cell_flip_probability, 0.05);
+  EXPECT_EQ(c.shared.grid_rules.min_cell_share, 0.4);
+  EXPECT_EQ(c.shared.grid_rules.min_target_pixels, 20);
+  EXPECT_EQ(c.shared.visibility.min_face_area_px, 9.0);
+  EXPECT_EQ(c.perception.min_points_per_voxel, 5);  // perception's own key beside them
   // A grid without a camera keeps the reference footprint of 5 cells for its cell size.
   const Configuration g = loadConfigurationString("grid: {cell_size_m: 0.03}\n");
-  EXPECT_NEAR(g.camera().intrinsics.fx, referenceCamera(g.grid()).intrinsics.fx, 1e-9);
-  // Phases that disagree are refused.
-  Configuration bad;
-  bad.pose.grid.width = 21;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_NEAR(g.shared.camera.intrinsics.fx, referenceCamera(g.shared.grid).intrinsics.fx, 1e-9);
+  // A camera that cannot serve the pose phase's voxels is refused when the file is read.
+  EXPECT_THROW(loadConfigurationString("camera: {height_m: 0.09}\n"), ConfigError);
 }
 
 TEST(ConfigFiles, ThePapersPlannerDiffersWhereItSays) {

@@ -37,6 +37,13 @@ CloudView cloudOf(const sim::RgbdFrame& f) {
   return {f.points.data(), f.point_rgb.data(), f.points.size()};
 }
 
+// The shared options (default rules and visibility) on a scene's grid.
+SharedOptions on(const GridSpec& grid) {
+  SharedOptions s;
+  s.grid = grid;
+  return s;
+}
+
 Scene sceneWith(const PlacedObject& target, const GridSpec& grid = GridSpec()) {
   Scene s;
   s.grid = grid;
@@ -284,8 +291,11 @@ TEST(Perception, ClassifiesTheSceneColoursUnderEveryShade) {
 
 TEST(Perception, BadOptionsAreRefused) {
   PerceptionOptions bad;
-  bad.grid_rules.min_pixels_per_cell = 0;
+  bad.min_points_per_voxel = 0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+  SharedOptions bad_rules;
+  bad_rules.grid_rules.min_pixels_per_cell = 0;
+  EXPECT_THROW(bad_rules.validate(), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------- grid and binary
@@ -322,10 +332,10 @@ ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed) {
         cell = Cell2{std::clamp(t.x + static_cast<int>(rng.uniformInt(5)) - 2, 0, 19),
                      std::clamp(t.y + static_cast<int>(rng.uniformInt(5)) - 2, 0, 19)};
       }
-      if (!sim.moveToCell(cell.x, cell.y).success) continue;
+      if (!sim.moveToCell(cell).success) continue;
       const sim::RgbdFrame f = sim.render();
       const SearchObservation o =
-          gridObservation(imageOf(f), f.camera_pose, f.K, scene.grid, opt, ObservationKind::kGrid);
+          gridObservation(imageOf(f), f.camera_pose, f.K, on(scene.grid), opt, ObservationKind::kGrid);
       // The cells reported are those the image shows (centre inside the footprint), every cell
       // the image shows whole among them (a reference independent of visibleCells()).
       const auto centres = footprintCells(scene.grid, f.camera_pose, f.K, false);
@@ -343,7 +353,7 @@ ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed) {
         ++st.cells;
         st.right += o.values[i] == want;
       }
-      const bool fired = gridObservation(imageOf(f), f.camera_pose, f.K, scene.grid, opt,
+      const bool fired = gridObservation(imageOf(f), f.camera_pose, f.K, on(scene.grid), opt,
                                          ObservationKind::kBinary)
                              .target_seen;
       if (fired && seen) ++st.tp;
@@ -395,12 +405,11 @@ TEST(Perception, GridObservationOfAKnownSceneIsExactOverIt) {
   // A flat L at (8, 8): from straight above its centre every footprint cell is right.
   const Scene scene = sceneWith(PlacedObject{"L", 0, Cell2{8, 8}});
   sim::SimOptions so;
-  so.start_i = 9;
-  so.start_j = 9;
+  so.start = Cell2{9, 9};
   sim::Simulator sim(kUrdf, so);
   sim.setWorld(sim::worldFromScene(scene, lib));
   const sim::RgbdFrame f = sim.render();
-  const SearchObservation o = gridObservation(imageOf(f), f.camera_pose, f.K, scene.grid,
+  const SearchObservation o = gridObservation(imageOf(f), f.camera_pose, f.K, on(scene.grid),
                                               PerceptionOptions(), ObservationKind::kGrid);
   const Grid2D truth = scene.groundTruth2D(lib);
   ASSERT_EQ(o.cells.size(), 25u);
@@ -417,13 +426,12 @@ struct VoxelCase {
 PoseObservation observeScene(const Scene& scene, const ObjectLibrary& lib, Cell2 camera,
                              uint64_t noise_seed, sim::RgbdFrame* frame_out = nullptr) {
   sim::SimOptions so;
-  so.start_i = camera.x;
-  so.start_j = camera.y;
+  so.start = camera;
   so.noise.seed = noise_seed;
   sim::Simulator sim(kUrdf, so);
   sim.setWorld(sim::worldFromScene(scene, lib));
   sim::RgbdFrame f = sim.render();
-  PoseObservation o = voxelObservation(cloudOf(f), f.camera_pose, f.K, scene.grid,
+  PoseObservation o = voxelObservation(cloudOf(f), f.camera_pose, f.K, on(scene.grid),
                                        PerceptionOptions());
   if (frame_out) *frame_out = std::move(f);
   return o;
@@ -620,14 +628,13 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
     const Scene scene = sceneWith(p);
     for (uint64_t noise_seed : {1, 2, 7, 8}) {  // 7, 8: the worst of the 10
       sim::SimOptions so;
-      so.start_i = 10;
-      so.start_j = 10;
+      so.start = Cell2{10, 10};
       so.noise.seed = noise_seed;
       sim::Simulator sim(kUrdf, so);
       sim.setWorld(sim::worldFromScene(scene, lib));
       std::vector<Eigen::Vector3d> observed;
       for (Cell2 cam : {Cell2{10, 10}, Cell2{12, 10}, Cell2{12, 12}, Cell2{10, 12}, Cell2{8, 10}}) {
-        ASSERT_TRUE(sim.moveToCell(cam.x, cam.y).success);
+        ASSERT_TRUE(sim.moveToCell(cam).success);
         const sim::RgbdFrame f = sim.render();
         const auto pts = targetPoints(cloudOf(f), f.camera_pose, ColourClasses());
         observed.insert(observed.end(), pts.begin(), pts.end());
@@ -729,25 +736,25 @@ TEST(Perception, BadImagesAreRefusedAndNanPointsSkipped) {
   const PerceptionOptions opt;
   // Wrong size, null data.
   RgbImageView small{32, 32, f.rgb.data()};
-  EXPECT_THROW(gridObservation(small, f.camera_pose, f.K, scene.grid, opt, ObservationKind::kGrid),
+  EXPECT_THROW(gridObservation(small, f.camera_pose, f.K, on(scene.grid), opt, ObservationKind::kGrid),
                std::invalid_argument);
-  EXPECT_THROW(gridObservation(RgbImageView{64, 64, nullptr}, f.camera_pose, f.K, scene.grid, opt,
+  EXPECT_THROW(gridObservation(RgbImageView{64, 64, nullptr}, f.camera_pose, f.K, on(scene.grid), opt,
                                ObservationKind::kBinary),
                std::invalid_argument);
-  EXPECT_THROW(voxelObservation(CloudView{nullptr, nullptr, 10}, f.camera_pose, f.K, scene.grid, opt),
+  EXPECT_THROW(voxelObservation(CloudView{nullptr, nullptr, 10}, f.camera_pose, f.K, on(scene.grid), opt),
                std::invalid_argument);
   Intrinsics bad_k = f.K;
   bad_k.fx = 0;
-  EXPECT_THROW(gridObservation(imageOf(f), f.camera_pose, bad_k, scene.grid, opt,
+  EXPECT_THROW(gridObservation(imageOf(f), f.camera_pose, bad_k, on(scene.grid), opt,
                                ObservationKind::kGrid),
                std::invalid_argument);
   // An empty cloud and an all-NaN cloud: nothing seen, nothing reported.
-  EXPECT_TRUE(voxelObservation(CloudView{}, f.camera_pose, f.K, scene.grid, opt).voxels.empty());
+  EXPECT_TRUE(voxelObservation(CloudView{}, f.camera_pose, f.K, on(scene.grid), opt).voxels.empty());
   std::vector<Eigen::Vector3f> nan(f.points.size(),
                                    Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   const PoseObservation none =
       voxelObservation(CloudView{nan.data(), f.point_rgb.data(), nan.size()}, f.camera_pose, f.K,
-                       scene.grid, opt);
+                       on(scene.grid), opt);
   EXPECT_TRUE(none.voxels.empty());
   EXPECT_TRUE(targetPoints(CloudView{nan.data(), f.point_rgb.data(), nan.size()}, f.camera_pose,
                            opt.colours)
@@ -758,7 +765,7 @@ TEST(Perception, BadImagesAreRefusedAndNanPointsSkipped) {
   for (size_t i = 0; i < holes.size(); i += 10) holes[i].x() = std::numeric_limits<float>::quiet_NaN();
   const PoseObservation holed =
       voxelObservation(CloudView{holes.data(), f.point_rgb.data(), holes.size()}, f.camera_pose,
-                       f.K, scene.grid, opt);
+                       f.K, on(scene.grid), opt);
   const auto clean_core = coreVoxels(clean);
   for (int v : coreVoxels(holed))
     EXPECT_TRUE(std::binary_search(clean_core.begin(), clean_core.end(), v));
@@ -782,7 +789,7 @@ TEST(Perception, FarFinitePointsAreSkipped) {
     const size_t n = organised ? far.size() : far.size() - 1;  // unorganised: one point less
     const PoseObservation o =
         voxelObservation(CloudView{far.data(), f.point_rgb.data(), n}, f.camera_pose, f.K,
-                         scene.grid, opt);
+                         on(scene.grid), opt);
     const auto clean_core = coreVoxels(clean);
     for (int v : coreVoxels(o))
       EXPECT_TRUE(std::binary_search(clean_core.begin(), clean_core.end(), v)) << v;

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "active_pose_estimation/config/configuration.h"
+#include "active_pose_estimation/hierarchy/success.h"
 #include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/search/search_episode.h"
 
@@ -16,6 +17,12 @@ namespace ape {
 namespace {
 
 const std::string kConfig = std::string(APE_SOURCE_DIR) + "/config";
+
+// The shipped configuration's shared section, read once (the models keep a reference).
+const SharedOptions& shared() {
+  static const SharedOptions s = loadConfigurationFile(kConfig + "/ape.yaml").shared;
+  return s;
+}
 
 struct Trace {
   std::vector<int> actions;
@@ -26,8 +33,9 @@ struct Trace {
 SearchResult run(const SearchOptions& o, const ObjectLibrary& lib, const Scene& scene,
                  uint64_t seed, Trace* trace = nullptr, SearchWorld* custom = nullptr) {
   std::optional<GridWorld> own;  // the episode's world unless the test brings its own
-  SearchWorld* world = custom ? custom : &own.emplace(scene, lib, o, seed + 100);
-  return runSearchEpisode(o, lib, scene, world, seed,
+  SearchWorld* world =
+      custom ? custom : &own.emplace(scene, lib, shared(), o.observation, seed + 100);
+  return runSearchEpisode(shared(), o, lib, scene, world, seed,
                           [&](const pomcp::StepRecord& r) {
     if (!trace) return;
     trace->actions.push_back(r.action);
@@ -46,7 +54,7 @@ TEST(Planner, FindsEveryShippedLetterInAFixedScene) {
     Trace t;
     const SearchResult r = run(o, lib, scene, 5, &t);
     EXPECT_TRUE(r.terminal) << name << " not found in " << r.steps << " steps";
-    EXPECT_TRUE(r.success) << name;
+    EXPECT_TRUE(searchSucceeded(r)) << name;
     EXPECT_EQ(r.estimate, r.truth) << name;
     // The belief concentrated: at the end one footprint (the true one) holds >= 90 %.
     ASSERT_FALSE(t.top_share.empty());
@@ -66,13 +74,13 @@ TEST(Planner, CoversTheGridWellEnoughToFindAnUprightIAnywhere) {
   SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   o.placement = PlacementSet::kUpright;
   RandomSceneSpec spec;
-  spec.grid = o.grid;
+  spec.grid = shared().grid;
   spec.object = "I";
   spec.placement = PlacementSet::kUpright;
   int found = 0, n = 200;
   for (int e = 0; e < n; ++e) {
     const Scene scene = randomScene(spec, lib, Rng::derive(7, e));
-    found += run(o, lib, scene, Rng::derive(8, e)).success;
+    found += searchSucceeded(run(o, lib, scene, Rng::derive(8, e)));
   }
   EXPECT_GE(found, 0.96 * n) << found << " of " << n;
 }
@@ -82,7 +90,7 @@ TEST(Planner, FindsTheTargetAmongDistractorsAndObstacles) {
   const SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   const Scene scene = loadSceneFile(kConfig + "/scenes/distractors.yaml", lib);
   const SearchResult r = run(o, lib, scene, 3);
-  EXPECT_TRUE(r.success) << "steps " << r.steps;
+  EXPECT_TRUE(searchSucceeded(r)) << "steps " << r.steps;
 }
 
 TEST(Planner, BinaryObservationsConcentrateTheBeliefAroundTheObject) {
@@ -93,13 +101,13 @@ TEST(Planner, BinaryObservationsConcentrateTheBeliefAroundTheObject) {
   o.observation = ObservationKind::kBinary;
   Scene scene;
   scene.target = PlacedObject{"L", 0, Cell2{9, 8}};
-  const PoseSpace poses(lib.get("L"), o.placement, o.grid, {});
-  SearchModel model(o, &poses, Cell2{0, 0});
+  const PoseSpace poses(lib.get("L"), o.placement, shared().grid, {});
+  SearchModel model(shared(), o, &poses, Cell2{0, 0});
   SearchPlanner planner(&model, o.planner);
   planner.initialiseBelief();
-  GridWorld world(scene, lib, o, 4);
+  GridWorld world(scene, lib, shared(), o.observation, 4);
   CellMask truth;
-  for (const Cell2& c : scene.target.footprint(lib)) truth.set(o.grid.index(c));
+  for (const Cell2& c : scene.target.footprint(lib)) truth.set(shared().grid.index(c));
   auto overlap = [&] {
     double w = 0;
     for (size_t i = 0; i < planner.belief().particles.size(); ++i)
@@ -191,19 +199,19 @@ TEST(Planner, FlippedCellsThatMakeAWrongFootprintLookCompleteDoNotEndTheSearch) 
     // Control: a decoy reported object every time, the truth hidden -- the decoy is, to the
     // camera, the target, and the search ends on it. This shows the stream is a real threat.
     {
-      GridWorld inner(scene, lib, o, seed + 50);
-      DecoyWorld world(&inner, o.grid, decoy_cells, truth_cells, false, true);
+      GridWorld inner(scene, lib, shared(), o.observation, seed + 50);
+      DecoyWorld world(&inner, shared().grid, decoy_cells, truth_cells, false, true);
       const SearchResult r = run(o, lib, scene, seed, nullptr, &world);
       on_decoy_control += endedOn(r, decoy_cells);
     }
     // The same decoy with every third report true: never confirmed, never the end.
-    GridWorld inner(scene, lib, o, seed + 50);
-    DecoyWorld world(&inner, o.grid, decoy_cells, truth_cells, true, false);
+    GridWorld inner(scene, lib, shared(), o.observation, seed + 50);
+    DecoyWorld world(&inner, shared().grid, decoy_cells, truth_cells, true, false);
     const SearchResult r = run(o, lib, scene, seed, nullptr, &world);
     EXPECT_FALSE(endedOn(r, decoy_cells))
         << "seed " << seed << ": ended on the decoy after " << r.steps << " steps";
     on_decoy += endedOn(r, decoy_cells);
-    on_truth += r.success;
+    on_truth += searchSucceeded(r);
   }
   std::printf("[ measured ] decoy: control ended on it %d of 3; with broken runs %d of 3 on it, "
               "%d of 3 found the target\n", on_decoy_control, on_decoy, on_truth);
@@ -218,13 +226,13 @@ TEST(Planner, TreeReuseAndTimeBudget) {
   SearchOptions o = loadConfigurationFile(kConfig + "/ape.yaml").search;
   Scene scene;
   scene.target = PlacedObject{"I", 0, Cell2{8, 8}};
-  const PoseSpace poses(lib.get("I"), o.placement, o.grid, {});
-  SearchModel model(o, &poses, Cell2{0, 0});
+  const PoseSpace poses(lib.get("I"), o.placement, shared().grid, {});
+  SearchModel model(shared(), o, &poses, Cell2{0, 0});
   o.planner.num_simulations = 1;
   o.planner.time_budget_ms = 2.0;
   SearchPlanner planner(&model, o.planner);
   planner.initialiseBelief();
-  GridWorld world(scene, lib, o, 1);
+  GridWorld world(scene, lib, shared(), o.observation, 1);
   planner.update(-1, world.observe());
   int reused = 0;
   for (int i = 0; i < 5; ++i) {
@@ -242,7 +250,7 @@ TEST(Planner, TreeReuseAndTimeBudget) {
   o.planner.num_simulations = 7;
   SearchPlanner counted(&model, o.planner);
   counted.initialiseBelief();
-  GridWorld world2(scene, lib, o, 1);
+  GridWorld world2(scene, lib, shared(), o.observation, 1);
   counted.update(-1, world2.observe());
   for (int i = 0; i < 3; ++i) {
     counted.plan();

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "active_pose_estimation/config/configuration.h"
+#include "active_pose_estimation/hierarchy/success.h"
 #include "active_pose_estimation/pose/pose_episode.h"
 
 namespace ape {
@@ -17,7 +18,9 @@ const std::string kConfig = std::string(APE_SOURCE_DIR) + "/config";
 
 struct Fixture {
   ObjectLibrary lib = ObjectLibrary::loadFile(kConfig + "/objects.yaml");
-  PoseOptions pose = loadConfigurationFile(kConfig + "/ape.yaml").pose;
+  Configuration config = loadConfigurationFile(kConfig + "/ape.yaml");
+  SharedOptions shared = config.shared;
+  PoseOptions pose = config.pose;
 };
 
 std::vector<Cell2> sorted(std::vector<Cell2> v) {
@@ -27,10 +30,10 @@ std::vector<Cell2> sorted(std::vector<Cell2> v) {
 
 TEST(HandOff, KeepsEveryConsistentPoseAndNoOther) {
   Fixture f;
-  const PoseSpace3D poses(f.lib.get("L"), PlacementSet::kAny, f.pose.grid, {});
+  const PoseSpace3D poses(f.lib.get("L"), PlacementSet::kAny, f.shared.grid, {});
   BeliefHandOff h;
   h.object = "L";
-  h.grid = f.pose.grid;
+  h.grid = f.shared.grid;
   h.map = Grid2D(20, 20);
   const PlacedObject flat{"L", 0, Cell2{4, 4}}, upright{"L", 4, Cell2{10, 2}};
   h.particles = {{0.5, flat}, {0.25, flat}, {0.25, upright}};
@@ -55,7 +58,7 @@ TEST(HandOff, KeepsEveryConsistentPoseAndNoOther) {
   EXPECT_NEAR(got[*expected_flat.begin()], 0.75, 1e-12);  // weights kept
   for (int i : expected_up) EXPECT_NEAR(got[i], 0.125, 1e-12);
   // A 2D particle of a pose the 3D space does not admit is dropped, not invented.
-  const PoseSpace3D flat_only(f.lib.get("L"), PlacementSet::kFlat, f.pose.grid, {});
+  const PoseSpace3D flat_only(f.lib.get("L"), PlacementSet::kFlat, f.shared.grid, {});
   BeliefHandOff only_up = h;
   only_up.particles = {{1.0, upright}};
   EXPECT_THROW(handOffBelief(only_up, flat_only, 0), std::runtime_error);
@@ -68,10 +71,11 @@ TEST(PoseModel, UprightTHiddenCellsNeedASideView) {
   Scene scene;
   scene.target = PlacedObject{"T", 4, Cell2{9, 10}};
   const Cell2 above{10, 10};
-  PoseGridWorld world(scene, f.lib, f.pose, above, 1);
-  f.pose.error.cell_flip_probability = 0.0;
-  PoseGridWorld exact(scene, f.lib, f.pose, above, 1);
-  const GridSpec& g = f.pose.grid;
+  PoseGridWorld world(scene, f.lib, f.shared, above, 1);
+  SharedOptions noiseless = f.shared;
+  noiseless.error.cell_flip_probability = 0.0;
+  PoseGridWorld exact(scene, f.lib, noiseless, above, 1);
+  const GridSpec& g = f.shared.grid;
   const int stem0 = g.index(Cell3{10, 10, 0}), stem1 = g.index(Cell3{10, 10, 1});
   auto sees = [&](const PoseObservation& o, int v) {
     return std::find(o.voxels.begin(), o.voxels.end(), v) != o.voxels.end();
@@ -94,22 +98,21 @@ TEST(PoseModel, UprightTHiddenCellsNeedASideView) {
   h.grid = g;
   h.map = Grid2D(20, 20);
   h.particles = {{1.0, scene.target}};
-  PoseOptions opt = loadConfigurationFile(kConfig + "/ape.yaml").pose;
   int side_views = 0;
   const PoseResult r =
-      runPoseEpisode(opt, f.lib, scene, &world, h, PosePrior::kHandOff, 3,
+      runPoseEpisode(f.shared, f.pose, f.lib, scene, &world, h, PosePrior::kHandOff, 3,
                      [&](const pomcp::StepRecord& s) { side_views += s.agent.y != 10; });
-  EXPECT_TRUE(r.success);
+  EXPECT_TRUE(poseSucceeded(r));
   EXPECT_GE(r.steps, 1);
   EXPECT_GE(side_views, 1);
 }
 
 TEST(PoseModel, SoftEqualityComparesCoreVoxelsOnly) {
   Fixture f;
-  const PoseSpace3D poses(f.lib.get("L"), PlacementSet::kAny, f.pose.grid, {});
-  PoseModel model(f.pose, &poses, Cell2{5, 5});
+  const PoseSpace3D poses(f.lib.get("L"), PlacementSet::kAny, f.shared.grid, {});
+  PoseModel model(f.shared, f.pose, &poses, Cell2{5, 5});
   PoseObservation a, b, c;
-  const GridSpec& g = f.pose.grid;
+  const GridSpec& g = f.shared.grid;
   a.voxels = {g.index(Cell3{5, 5, 0}), g.index(Cell3{6, 5, 0}), g.index(Cell3{5, 6, 0})};
   a.values = {CellValue::kObject, CellValue::kEmpty, CellValue::kEmpty};
   b = a;  // the same core voxel, other empty voxels seen (noise in the rest of the cloud)
@@ -136,13 +139,13 @@ TEST(PoseModel, EstimatesEveryShippedLetterFlatAndUpright) {
       // The search's belief as it would hand it over: every footprint-consistent pose.
       BeliefHandOff h;
       h.object = name;
-      h.grid = f.pose.grid;
+      h.grid = f.shared.grid;
       h.map = Grid2D(20, 20);
       h.particles = {{1.0, scene.target}};
-      PoseGridWorld world(scene, f.lib, f.pose, Cell2{9, 8}, 11);
+      PoseGridWorld world(scene, f.lib, f.shared, Cell2{9, 8}, 11);
       const PoseResult r =
-          runPoseEpisode(f.pose, f.lib, scene, &world, h, PosePrior::kHandOff, 7);
-      EXPECT_TRUE(r.success) << name << " orientation " << orientation << " steps " << r.steps;
+          runPoseEpisode(f.shared, f.pose, f.lib, scene, &world, h, PosePrior::kHandOff, 7);
+      EXPECT_TRUE(poseSucceeded(r)) << name << " orientation " << orientation << " steps " << r.steps;
       EXPECT_EQ(r.estimated_voxels, r.true_voxels) << name;
     }
   }
@@ -161,15 +164,17 @@ TEST(PoseModel, HandOffNeedsFewerStepsThanAUniformPrior) {
       scene.target = PlacedObject{name, 4, Cell2{6, 6}};  // upright: the foot's side is unknown
       BeliefHandOff h;
       h.object = name;
-      h.grid = f.pose.grid;
+      h.grid = f.shared.grid;
       h.map = Grid2D(20, 20);
       h.particles = {{1.0, scene.target}};
-      PoseGridWorld w1(scene, f.lib, f.pose, Cell2{12, 12}, seed + 3),
-          w2(scene, f.lib, f.pose, Cell2{12, 12}, seed + 3);
-      const auto a = runPoseEpisode(f.pose, f.lib, scene, &w1, h, PosePrior::kHandOff, seed);
-      const auto b = runPoseEpisode(f.pose, f.lib, scene, &w2, h, PosePrior::kUniform, seed);
-      successes += a.success;
-      const int ua = a.steps, ub = b.success ? b.steps : f.pose.max_steps;
+      PoseGridWorld w1(scene, f.lib, f.shared, Cell2{12, 12}, seed + 3),
+          w2(scene, f.lib, f.shared, Cell2{12, 12}, seed + 3);
+      const auto a =
+          runPoseEpisode(f.shared, f.pose, f.lib, scene, &w1, h, PosePrior::kHandOff, seed);
+      const auto b =
+          runPoseEpisode(f.shared, f.pose, f.lib, scene, &w2, h, PosePrior::kUniform, seed);
+      successes += poseSucceeded(a);
+      const int ua = a.steps, ub = poseSucceeded(b) ? b.steps : f.pose.max_steps;
       std::printf("[ measured ] %s seed %llu: hand-off %d steps, uniform %d\n", name,
                   static_cast<unsigned long long>(seed), ua, ub);
       handoff_steps += ua;
@@ -188,7 +193,7 @@ TEST(PoseSpace, PlacementsWithTheSameVoxelsAreOneHypothesis) {
   // per set of voxels, in the 2D and the 3D pose spaces, and a duplicate orientation handed
   // over by the search finds the one that stands for it.
   Fixture f;
-  const GridSpec& g = f.pose.grid;
+  const GridSpec& g = f.shared.grid;
   for (const auto& name : f.lib.names()) {
     const Shape& shape = f.lib.get(name);
     const PoseSpace3D poses(shape, PlacementSet::kAny, g, {});
@@ -226,7 +231,7 @@ TEST(PoseModel, VoxelsNoViewCanShowDoNotHoldThePhaseUp) {
   // voxel levels: only its top cube can be seen, from above. The terminal rule asks for the
   // observable voxels only, so the phase ends on it, by that rule, with the right pose.
   Fixture f;
-  const GridSpec& g = f.pose.grid;
+  const GridSpec& g = f.shared.grid;
   Scene scene;
   scene.target = PlacedObject{"I", 4, Cell2{10, 10}};
   scene.obstacles = {Cell2{9, 10}, Cell2{11, 10}, Cell2{10, 9}, Cell2{10, 11}};
@@ -239,7 +244,7 @@ TEST(PoseModel, VoxelsNoViewCanShowDoNotHoldThePhaseUp) {
   for (const Cell2& c : scene.obstacles) h.map.at(c) = CellValue::kBlocked;
   h.particles = {{1.0, scene.target}};
   const PoseSpace3D poses(f.lib.get("I"), f.pose.placement, g, scene.obstacles);
-  const PoseModel model(f.pose, &poses, Cell2{10, 12}, h.map);
+  const PoseModel model(f.shared, f.pose, &poses, Cell2{10, 12}, h.map);
   const int i = poses.find(scene.target);
   ASSERT_GE(i, 0);
   VoxelMask top;
@@ -247,13 +252,15 @@ TEST(PoseModel, VoxelsNoViewCanShowDoNotHoldThePhaseUp) {
   EXPECT_EQ(model.observable(i), top);
   // In the open the whole column is observable.
   const PoseSpace3D open(f.lib.get("I"), f.pose.placement, g, {});
-  const PoseModel open_model(f.pose, &open, Cell2{10, 12}, Grid2D(g.width, g.height));
+  const PoseModel open_model(f.shared, f.pose, &open, Cell2{10, 12},
+                             Grid2D(g.width, g.height));
   EXPECT_EQ(open_model.observable(open.find(scene.target)), open[open.find(scene.target)].voxels);
 
-  PoseGridWorld world(scene, f.lib, f.pose, Cell2{10, 12}, 3);
-  const PoseResult r = runPoseEpisode(f.pose, f.lib, scene, &world, h, PosePrior::kHandOff, 5);
+  PoseGridWorld world(scene, f.lib, f.shared, Cell2{10, 12}, 3);
+  const PoseResult r =
+      runPoseEpisode(f.shared, f.pose, f.lib, scene, &world, h, PosePrior::kHandOff, 5);
   EXPECT_EQ(r.stop, pomcp::StopReason::kTerminal) << "steps " << r.steps;
-  EXPECT_TRUE(r.success);
+  EXPECT_TRUE(poseSucceeded(r));
   EXPECT_LT(r.steps, f.pose.max_steps);
 }
 

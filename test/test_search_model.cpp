@@ -16,15 +16,16 @@ ObjectLibrary lib() {
 
 struct World2D {
   ObjectLibrary objects = lib();
+  SharedOptions shared;
   SearchOptions options;
   PoseSpace poses;
   std::unique_ptr<SearchModel> model;
   explicit World2D(double flip = 0.03, std::vector<Cell2> blocked = {}, std::string object = "L",
                    ObservationKind kind = ObservationKind::kGrid) {
-    options.error.cell_flip_probability = flip;
+    shared.error.cell_flip_probability = flip;
     options.observation = kind;
-    poses = PoseSpace(objects.get(object), PlacementSet::kFlat, options.grid, blocked);
-    model = std::make_unique<SearchModel>(options, &poses, Cell2{0, 0}, blocked);
+    poses = PoseSpace(objects.get(object), PlacementSet::kFlat, shared.grid, blocked);
+    model = std::make_unique<SearchModel>(shared, options, &poses, Cell2{0, 0}, blocked);
   }
   int find(Cell2 anchor, int orientation) const {
     for (int i = 0; i < poses.size(); ++i)
@@ -32,11 +33,11 @@ struct World2D {
     return -1;
   }
   SearchObservation truthObservation(const Scene& scene, int agent_index) const {
-    SearchOptions noiseless = options;
+    SharedOptions noiseless = shared;
     noiseless.error.cell_flip_probability = 0.0;
-    GridWorld w(scene, objects, noiseless, 1);
+    GridWorld w(scene, objects, noiseless, options.observation, 1);
     std::string err;
-    const Cell2 target = options.grid.cell2(agent_index);
+    const Cell2 target = shared.grid.cell2(agent_index);
     while (w.agentCell().x < target.x) w.move(kEast, &err);
     while (w.agentCell().y < target.y) w.move(kNorth, &err);
     return w.observe();
@@ -45,7 +46,7 @@ struct World2D {
 
 TEST(SearchModel, FootprintsAndLegalMoves) {
   World2D s;
-  const GridSpec& g = s.options.grid;
+  const GridSpec& g = s.shared.grid;
   EXPECT_EQ(s.model->footprint(g.index(Cell2{0, 0})).count(), 9);
   EXPECT_EQ(s.model->footprint(g.index(Cell2{10, 10})).count(), 25);
   EXPECT_EQ(s.model->footprint(g.index(Cell2{19, 10})).count(), 15);
@@ -65,8 +66,8 @@ TEST(SearchModel, FootprintsAndLegalMoves) {
 TEST(SearchModel, GenerativeStepRewardsAndTerminal) {
   World2D s;
   s.options.rewards = SearchRewards{-1.0, 1.0, 5.0, -2.0, 100.0};  // the values below assume these
-  s.model = std::make_unique<SearchModel>(s.options, &s.poses, Cell2{0, 0});
-  const GridSpec& g = s.options.grid;
+  s.model = std::make_unique<SearchModel>(s.shared, s.options, &s.poses, Cell2{0, 0});
+  const GridSpec& g = s.shared.grid;
   Rng rng(1);
   // After the first real view from (0, 0) (cells x, y in 0..2, nothing there) ...
   Scene empty_scene;
@@ -101,9 +102,10 @@ TEST(SearchModel, CoverageShapingChargesForLeavingAStripBehind) {
   // frontier loses 5 edges between x = 18 and 19 and gains 2 above and below) while WEST
   // pushes a 1-cell-wide bay into the unobserved side (5 edges move, 2 are added).
   ObjectLibrary objects = lib();
+  const SharedOptions shared;
   SearchOptions o;
   o.rewards = SearchRewards{-1.0, 1.0, 5.0, -2.0, 100.0};
-  const GridSpec& g = o.grid;
+  const GridSpec& g = shared.grid;
   SearchObservation swath;
   for (int y = 0; y < g.height; ++y)
     for (int x = 14; x <= 18; ++x) {
@@ -114,7 +116,7 @@ TEST(SearchModel, CoverageShapingChargesForLeavingAStripBehind) {
   for (const auto& c : poses[0].cells) ASSERT_LT(g.cell2(c).x, 13);  // never in these views
   auto reward = [&](double frontier, int action) {
     o.rewards.frontier = frontier;
-    SearchModel m(o, &poses, Cell2{16, 10});
+    SearchModel m(shared, o, &poses, Cell2{16, 10});
     m.commit(-1, swath);
     SearchState st = m.rebase(SearchState{0, 0, {}});
     SearchState next;
@@ -127,7 +129,7 @@ TEST(SearchModel, CoverageShapingChargesForLeavingAStripBehind) {
   EXPECT_DOUBLE_EQ(reward(4.0, kWest), -1.0 + 5 * 1.0 - 4.0 * 2);  // frontier 2 longer
   // Standing still (NORTH then SOUTH back, nothing new) changes nothing.
   o.rewards.frontier = 4.0;
-  SearchModel m(o, &poses, Cell2{16, 10});
+  SearchModel m(shared, o, &poses, Cell2{16, 10});
   m.commit(-1, swath);
   SearchState a = m.rebase(SearchState{0, 0, {}}), b, c;
   Rng rng(1);
@@ -135,21 +137,21 @@ TEST(SearchModel, CoverageShapingChargesForLeavingAStripBehind) {
   EXPECT_DOUBLE_EQ(m.step(b, kSouth, &c, rng).reward, -1.0 - 2.0);
   // The binary search has no shaping: a binary view resolves nothing where it sees the target.
   o.observation = ObservationKind::kBinary;
-  SearchModel mb(o, &poses, Cell2{16, 10});
+  SearchModel mb(shared, o, &poses, Cell2{16, 10});
   SearchObservation none;
   none.kind = ObservationKind::kBinary;
   mb.commit(-1, none);
   SearchState sb = mb.rebase(SearchState{0, 0, {}}), nb;
   const double rb = mb.step(sb, kWest, &nb, rng).reward;
   o.rewards.frontier = 0.0;
-  SearchModel mb0(o, &poses, Cell2{16, 10});
+  SearchModel mb0(shared, o, &poses, Cell2{16, 10});
   mb0.commit(-1, none);
   EXPECT_DOUBLE_EQ(rb, mb0.step(mb0.rebase(SearchState{0, 0, {}}), kWest, &nb, rng).reward);
 }
 
 TEST(SearchModel, BeliefUpdateKeepsExactlyTheConsistentStates) {
   World2D s(0.0);  // an exact error model: a mismatch is impossible
-  const GridSpec& g = s.options.grid;
+  const GridSpec& g = s.shared.grid;
   // Truth: an L that the first view sees partly: anchor (1, 2) orientation 0 -> (1,2),(2,2),(1,3),(1,4).
   Scene scene;
   scene.target = PlacedObject{"L", 0, Cell2{1, 2}};
@@ -183,7 +185,7 @@ TEST(SearchModel, NoisyObservationKeepsTheTrueStateOnAFlippedCell) {
   // With 3 % flips, an exact match over 25 cells would reject the truth on about half the
   // steps; the likelihood weighting keeps it, just less weighted than a perfect match.
   World2D s(0.03);
-  const GridSpec& g = s.options.grid;
+  const GridSpec& g = s.shared.grid;
   Scene scene;
   scene.target = PlacedObject{"L", 0, Cell2{1, 2}};
   SearchObservation o = s.truthObservation(scene, g.index(Cell2{0, 0}));
@@ -203,7 +205,7 @@ TEST(SearchModel, NoisyObservationKeepsTheTrueStateOnAFlippedCell) {
 
 TEST(SearchModel, ReinvigoratesWhenEveryParticleDies) {
   World2D s(0.0);
-  const GridSpec& g = s.options.grid;
+  const GridSpec& g = s.shared.grid;
   Scene scene;
   scene.target = PlacedObject{"L", 0, Cell2{1, 0}};
   const SearchObservation o = s.truthObservation(scene, g.index(Cell2{0, 0}));
@@ -232,7 +234,7 @@ TEST(SearchModel, ReinvigoratesWhenEveryParticleDies) {
 
 TEST(SearchModel, BinaryObservationLikelihood) {
   World2D s(0.03, {}, "L", ObservationKind::kBinary);
-  const GridSpec& g = s.options.grid;
+  const GridSpec& g = s.shared.grid;
   SearchObservation seen;
   seen.kind = ObservationKind::kBinary;
   seen.target_seen = true;

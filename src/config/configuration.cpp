@@ -11,60 +11,19 @@ namespace ape {
 
 Configuration::Configuration() {
   // config/ape.yaml's camera: 64 x 64 px, 28.0725 deg, 0.20 m (referenceCamera() to 1e-5 px).
-  search.camera.intrinsics = Intrinsics::fromFieldOfView(64, 64, 28.0725 * M_PI / 180.0);
-  search.camera.height_m = 0.20;
-  pose.grid = search.grid;
-  pose.camera = search.camera;
-  pose.error = search.error;
-  pose.visibility = perception.visibility;
-  search.grid_rules = perception.grid_rules;
-}
-
-void Configuration::setGrid(const GridSpec& grid) {
-  search.grid = grid;
-  pose.grid = grid;
-}
-
-void Configuration::setCamera(const CameraSpec& camera) {
-  search.camera = camera;
-  pose.camera = camera;
+  shared.camera.intrinsics = Intrinsics::fromFieldOfView(64, 64, 28.0725 * M_PI / 180.0);
+  shared.camera.height_m = 0.20;
 }
 
 void Configuration::validate() const {
-  search.validate();
+  shared.validate();
+  search.validate(shared);
   pose.validate();
   try {
     perception.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("perception.") + e.what());
   }
-  auto fail = [](const std::string& what) {
-    throw std::invalid_argument(what + ": the search and the pose estimation must share it");
-  };
-  const GridSpec& a = search.grid;
-  const GridSpec& b = pose.grid;
-  if (a.width != b.width || a.height != b.height || a.levels != b.levels ||
-      a.cell_size_m != b.cell_size_m)
-    fail("grid");
-  const Intrinsics& ka = search.camera.intrinsics;
-  const Intrinsics& kb = pose.camera.intrinsics;
-  if (ka.width != kb.width || ka.height != kb.height || ka.fx != kb.fx || ka.fy != kb.fy ||
-      ka.cx != kb.cx || ka.cy != kb.cy || search.camera.height_m != pose.camera.height_m)
-    fail("camera");
-  if (search.error.cell_flip_probability != pose.error.cell_flip_probability ||
-      search.error.num_classes != pose.error.num_classes)
-    fail("error");
-  const GridDecisionRules& ra = search.grid_rules;
-  const GridDecisionRules& rb = perception.grid_rules;
-  if (ra.min_cell_share != rb.min_cell_share || ra.min_pixels_per_cell != rb.min_pixels_per_cell ||
-      ra.min_target_pixels != rb.min_target_pixels)
-    throw std::invalid_argument(
-        "perception.grid: the search model must predict with perception's cell decisions");
-  if (pose.visibility.min_face_area_px != perception.visibility.min_face_area_px ||
-      pose.visibility.min_border_px != perception.visibility.min_border_px ||
-      pose.visibility.min_face_width_px != perception.visibility.min_face_width_px)
-    throw std::invalid_argument(
-        "perception.voxels.min_face_area_px: the pose model must use the same visibility");
 }
 
 // ---------------------------------------------------------------------------- loading
@@ -185,8 +144,9 @@ void readPose(const YAML::Node& s, const std::string& origin, PoseOptions* o) {
   readPhase(s, "pose", origin, o);
 }
 
+// perception's keys: its own into *o, the cell decisions and the voxels' visibility into *shared.
 void readPerception(const YAML::Node& root, const std::string& origin,
-                    perception::PerceptionOptions* o) {
+                    perception::PerceptionOptions* o, SharedOptions* shared) {
   checkKeys(root, {"colours", "grid", "binary", "voxels", "icp"}, "perception", origin);
   if (const YAML::Node n = root["colours"]) {
     const std::string path = "perception.colours";
@@ -201,13 +161,13 @@ void readPerception(const YAML::Node& root, const std::string& origin,
   if (const YAML::Node n = root["grid"]) {
     const std::string path = "perception.grid";
     checkKeys(n, {"min_cell_share", "min_pixels_per_cell"}, path, origin);
-    readField(n, "min_cell_share", path, origin, &o->grid_rules.min_cell_share);
-    readField(n, "min_pixels_per_cell", path, origin, &o->grid_rules.min_pixels_per_cell);
+    readField(n, "min_cell_share", path, origin, &shared->grid_rules.min_cell_share);
+    readField(n, "min_pixels_per_cell", path, origin, &shared->grid_rules.min_pixels_per_cell);
   }
   if (const YAML::Node n = root["binary"]) {
     const std::string path = "perception.binary";
     checkKeys(n, {"min_target_pixels"}, path, origin);
-    readField(n, "min_target_pixels", path, origin, &o->grid_rules.min_target_pixels);
+    readField(n, "min_target_pixels", path, origin, &shared->grid_rules.min_target_pixels);
   }
   if (const YAML::Node n = root["voxels"]) {
     const std::string path = "perception.voxels";
@@ -218,9 +178,9 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "edge_margin_m", path, origin, &o->edge_margin_m);
     readField(n, "min_points_per_quadrant", path, origin, &o->min_points_per_quadrant);
     readField(n, "min_points_per_voxel", path, origin, &o->min_points_per_voxel);
-    readField(n, "min_face_area_px", path, origin, &o->visibility.min_face_area_px);
-    readField(n, "min_face_width_px", path, origin, &o->visibility.min_face_width_px);
-    readField(n, "min_border_px", path, origin, &o->visibility.min_border_px);
+    readField(n, "min_face_area_px", path, origin, &shared->visibility.min_face_area_px);
+    readField(n, "min_face_width_px", path, origin, &shared->visibility.min_face_width_px);
+    readField(n, "min_border_px", path, origin, &shared->visibility.min_border_px);
   }
   if (const YAML::Node n = root["icp"]) {
     const std::string path = "perception.icp";
@@ -250,23 +210,16 @@ ConfigError asConfigError(const std::string& origin, const std::string& what) {
 Configuration fromNode(const YAML::Node& root, const std::string& origin) {
   checkKeys(root, {"grid", "camera", "error", "search", "pose", "perception"}, "", origin);
   Configuration c;
-  GridSpec grid = c.grid();
-  CameraSpec camera = c.camera();
-  ErrorModel error = c.search.error;
   if (const YAML::Node g = root["grid"]) {
-    readGrid(g, origin, &grid);
-    camera = referenceCamera(grid);  // the reference footprint unless the camera is given
+    readGrid(g, origin, &c.shared.grid);
+    c.shared.camera = referenceCamera(c.shared.grid);  // the reference footprint unless given
   }
-  if (const YAML::Node n = root["camera"]) readCamera(n, origin, &camera);
-  if (const YAML::Node n = root["error"]) readError(n, origin, &error);
+  if (const YAML::Node n = root["camera"]) readCamera(n, origin, &c.shared.camera);
+  if (const YAML::Node n = root["error"]) readError(n, origin, &c.shared.error);
   if (const YAML::Node n = root["search"]) readSearch(n, origin, &c.search);
   if (const YAML::Node n = root["pose"]) readPose(n, origin, &c.pose);
-  if (const YAML::Node n = root["perception"]) readPerception(n, origin, &c.perception);
-  c.setGrid(grid);
-  c.setCamera(camera);
-  c.search.error = c.pose.error = error;
-  c.pose.visibility = c.perception.visibility;
-  c.search.grid_rules = c.perception.grid_rules;
+  if (const YAML::Node n = root["perception"])
+    readPerception(n, origin, &c.perception, &c.shared);
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

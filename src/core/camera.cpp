@@ -29,6 +29,16 @@ void Intrinsics::validate() const {
   if (!std::isfinite(cx) || !std::isfinite(cy)) fail("cx/cy", "must be finite");
 }
 
+void VisibilityOptions::validate() const {
+  auto check = [](const char* field, double v) {
+    if (!(v >= 0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("voxels.") + field + ": must be >= 0");
+  };
+  check("min_face_area_px", min_face_area_px);
+  check("min_face_width_px", min_face_width_px);
+  check("min_border_px", min_border_px);
+}
+
 CameraSpec referenceCamera(const GridSpec& grid) {
   CameraSpec c;
   c.height_m = 0.20;

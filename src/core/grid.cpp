@@ -44,6 +44,19 @@ void GridSpec::validate() const {
     throw std::invalid_argument("grid: width * height * levels must be below 2^31 voxels");
 }
 
+namespace {
+std::string describe(const GridSpec& g) {
+  return std::to_string(g.width) + " x " + std::to_string(g.height) + " x " +
+         std::to_string(g.levels) + " of " + std::to_string(g.cell_size_m) + " m";
+}
+}  // namespace
+
+void requireSameGrid(const GridSpec& scene, const GridSpec& configured, const std::string& who) {
+  if (scene != configured)
+    throw std::invalid_argument(who + ": the scene's grid (" + describe(scene) +
+                                ") is not the configuration's (" + describe(configured) + ")");
+}
+
 Grid2D::Grid2D(int width, int height, CellValue fill)
     : width_(width), height_(height), cells_(static_cast<size_t>(width) * height, fill) {}
 

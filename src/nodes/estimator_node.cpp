@@ -192,7 +192,7 @@ bool EstimatorNode::gate(const std_msgs::Header& header, uint64_t hash, View* vi
     return false;
   }
   if (!cameraViewAt(tf_buffer_, options_.table_frame, header, options_.tf_timeout_s,
-                    config_.grid(), who_.c_str(), &view->camera_pose, &view->cell)) {
+                    config_.shared.grid, who_.c_str(), &view->camera_pose, &view->cell)) {
     skip("no TF " + options_.table_frame + " -> " + header.frame_id +
          " at the view's stamp, or the camera is not over the grid");
     return false;
@@ -212,11 +212,12 @@ bool EstimatorNode::adoptCamera(const View& view, std::string* why) {
   camera.intrinsics = intrinsics_;
   camera.height_m = view.camera_pose.translation().z();
   ape::Configuration trial = config_;
-  trial.setCamera(camera);
+  trial.shared.camera = camera;
   try {
     trial.validate();
-    (void)ape::sharedViewRaster(camera, trial.grid().cell_size_m, trial.grid().levels,
-                                trial.search.grid_rules);  // refuses a view no cell fits in
+    const ape::SharedOptions& shared = trial.shared;
+    (void)ape::sharedViewRaster(camera, shared.grid.cell_size_m, shared.grid.levels,
+                                shared.grid_rules);  // refuses a view no cell fits in
   } catch (const std::exception& e) {
     *why = std::string("the camera cannot be used: ") + e.what();
     return false;

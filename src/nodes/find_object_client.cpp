@@ -97,8 +97,7 @@ int main(int argc, char** argv) {
         ape_nodes::resolveConfigPath("objects", objects_file, "config/objects.yaml"));
     cell_size_m = ape::loadConfigurationFile(ape_nodes::resolveConfigPath(
                                                  "config", config_file, "config/ape.yaml"))
-                      .grid()
-                      .cell_size_m;
+                      .shared.grid.cell_size_m;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "find_object_client: %s\n", e.what());
     return 2;
@@ -192,8 +191,8 @@ int main(int argc, char** argv) {
       try {
         const auto c =
             ape_nodes::checkEstimate(result->cells, result->pose, *t, library, cell_size_m);
-        const bool ok = c.cells_equal && c.translation_m <= translation_tolerance_m &&
-                        c.rotation_rad <= rotation_tolerance_rad;
+        const bool ok = ape_nodes::endToEndSucceeded(
+            *result, c, ape::SuccessRule{translation_tolerance_m, rotation_tolerance_rad});
         std::printf("  against sim/ground_truth: %s\n  %s\n", ok ? "EQUAL" : "WRONG",
                     c.text.c_str());
         if (!ok) code = 1;

@@ -66,7 +66,7 @@ void FindObjectServer::onGoal() {
   g.object = goal_.object;
   g.observation = goal_.observation;
   g.max_steps = goal_.max_search_steps;
-  g.seed = goal_.seed != 0 ? ape::Rng::derive(goal_.seed, 1) : 0;
+  g.seed = goal_.seed != 0 ? ape::Rng::derive(goal_.seed, ape::SeedStream::kSearchPlanner) : 0;
   stage_ = Stage::kSearch;
   ROS_INFO("find_object_node: goal '%s': search", goal_.object.c_str());
   search_.sendGoal(
@@ -111,7 +111,7 @@ void FindObjectServer::onSearchDone(const actionlib::SimpleClientGoalState& stat
   active_pose_estimation::EstimatePoseGoal g;
   g.belief = r->belief;
   g.max_steps = goal_.max_pose_steps;
-  g.seed = goal_.seed != 0 ? ape::Rng::derive(goal_.seed, 5) : 0;
+  g.seed = goal_.seed != 0 ? ape::Rng::derive(goal_.seed, ape::SeedStream::kPosePlanner) : 0;
   stage_ = Stage::kPose;
   ROS_INFO("find_object_node: goal '%s': found after %d steps; pose estimation",
            goal_.object.c_str(), r->steps);

@@ -10,6 +10,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "active_pose_estimation/GroundTruth.h"
+#include "active_pose_estimation/hierarchy/estimate.h"
 #include "active_pose_estimation/nodes/belief_conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/perception/perception.h"
@@ -44,7 +45,7 @@ bool PoseEstimationNode::start(const active_pose_estimation::BeliefArray& msg, u
   try {
     if (max_steps < 0) throw std::invalid_argument("max_steps: must be >= 0 (0: the configuration's)");
     ape::BeliefHandOff h = fromBeliefArray(msg);
-    ape::validateHandOff(h, library_, config_.grid());
+    ape::validateHandOff(h, library_, config_.shared.grid);
     handoff_ = std::move(h);
   } catch (const std::exception& e) {
     *why = std::string("belief rejected: ") + e.what();
@@ -93,8 +94,8 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
       pose_, cloud->header, viewHash(cloud->data),
       [&](const View& view) {
         auto episode = std::make_unique<ape::PoseEpisode>(
-            config_.pose, library_.get(handoff_.object), view.cell, std::vector<ape::Cell2>{},
-            episode_seed_, &handoff_, activeEpisode());
+            config_.shared, config_.pose, library_.get(handoff_.object), view.cell,
+            std::vector<ape::Cell2>{}, episode_seed_, &handoff_, activeEpisode());
         if (view.cell != handoff_.agent)
           ROS_WARN("pose_estimation_node: the camera is over (%d, %d), the search ended at "
                    "(%d, %d)",
@@ -109,8 +110,8 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
           const ape::perception::CloudView cv{arrays.points.data(), arrays.rgb.data(),
                                               arrays.points.size()};
           *obs = ape::perception::voxelObservation(cv, view.camera_pose,
-                                                   config_.camera().intrinsics, config_.grid(),
-                                                   config_.perception);
+                                                   config_.shared.camera.intrinsics,
+                                                   config_.shared, config_.perception);
           const auto points =
               ape::perception::targetPoints(cv, view.camera_pose, config_.perception.colours);
           target_points_.insert(target_points_.end(), points.begin(), points.end());
@@ -125,7 +126,7 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
 
 void PoseEstimationNode::publishMarkers(const std_msgs::Header& header) {
   if (!pose_) return;
-  const ape::GridSpec& g = config_.grid();
+  const ape::GridSpec& g = config_.shared.grid;
   const auto& belief = pose_->episode().planner().belief();
   std::vector<double> voxel_weight(g.numVoxels(), 0.0);
   for (size_t i = 0; i < belief.particles.size(); ++i)
@@ -141,8 +142,9 @@ void PoseEstimationNode::publishMarkers(const std_msgs::Header& header) {
   for (auto& m : voxelDensityMarkers(voxel_weight, g, header, 1)) markers.markers.push_back(m);
   markers.markers.push_back(
       voxelMarker(seen_object, g, header, "seen_object_voxels", 2, {0.95f, 0.1f, 0.1f, 0.35f}));
-  const auto fp = ape::visibleCells(g, ape::cameraPoseOverCell(g, c, config_.camera().height_m),
-                                    config_.camera().intrinsics);
+  const ape::CameraSpec& camera = config_.shared.camera;
+  const auto fp = ape::visibleCells(g, ape::cameraPoseOverCell(g, c, camera.height_m),
+                                    camera.intrinsics);
   markers.markers.push_back(footprintMarker(fp, g, header, 3));
   markers_pub_.publish(markers);
 }
@@ -154,83 +156,50 @@ void PoseEstimationNode::publishFeedback(const active_pose_estimation::EpisodePr
   server_.publishFeedback(f);
 }
 
-std::array<double, 36> PoseEstimationNode::covariance(const Eigen::Isometry3d& estimate,
-                                                      double fit_rms_m) const {
-  // The belief's second moment about the estimate: each particle's object frame against the
-  // estimate's, translation and rotation vector.
-  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
-  const auto& belief = pose_->episode().planner().belief();
-  const double cell = config_.grid().cell_size_m;
-  for (size_t i = 0; i < belief.particles.size(); ++i) {
-    const Eigen::Isometry3d p = ape::perception::objectPose(
-        pose_->poses()[belief.particles[i].hypothesis].pose, library_, cell);
-    Eigen::Matrix<double, 6, 1> d;
-    d.head<3>() = p.translation() - estimate.translation();
-    const Eigen::AngleAxisd r(estimate.linear().transpose() * p.linear());
-    d.tail<3>() = r.angle() * r.axis();
-    C += belief.weights[i] * d * d.transpose();
-  }
-  const double var_t = fit_rms_m * fit_rms_m;
-  for (int k = 0; k < 3; ++k) {
-    C(k, k) += var_t;
-    C(k + 3, k + 3) += var_t / (cell * cell);
-  }
-  std::array<double, 36> out{};
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c) out[6 * r + c] = C(r, c);
-  return out;
-}
-
 bool PoseEstimationNode::publishEstimate(active_pose_estimation::EstimatePoseResult* result) {
-  if (!pose_ || pose_->episode().summary().top_hypothesis < 0) return false;
-  const auto& e = pose_->episode();
-  const ape::GridSpec& g = config_.grid();
-  const ape::PlacedObject estimate = pose_->estimatedPose();
-  const std::vector<ape::Cell3> voxels = pose_->estimatedVoxels(library_);
-  ape::perception::RefinedPose refined;
-  refined.discrete = refined.pose = ape::perception::objectPose(estimate, library_, g.cell_size_m);
-  try {
-    refined = ape::perception::refineEstimate(estimate, library_, g.cell_size_m, target_points_,
-                                              config_.perception.icp);
-    if (!refined.corrected && !target_points_.empty())
-      ROS_DEBUG("pose_estimation_node: ICP correction discarded (converged %d, %.4f m, %.2f deg)",
-                refined.icp.converged ? 1 : 0, refined.shift_m, refined.rotation_rad * 180 / M_PI);
-  } catch (const std::exception& ex) {
-    ROS_WARN("pose_estimation_node: ICP failed, the discrete pose is kept: %s", ex.what());
-  }
+  if (!pose_) return false;
+  const ape::GridSpec& g = config_.shared.grid;
+  const std::optional<ape::PoseEstimate> e =
+      ape::finalEstimate(*pose_, library_, g.cell_size_m, target_points_, config_.perception.icp);
+  if (!e) return false;
+  if (!e->refinement_error.empty())
+    ROS_WARN("pose_estimation_node: ICP failed, the discrete pose is kept: %s",
+             e->refinement_error.c_str());
+  else if (!e->refined.corrected && !target_points_.empty())
+    ROS_DEBUG("pose_estimation_node: ICP correction discarded (converged %d, %.4f m, %.2f deg)",
+              e->refined.icp.converged ? 1 : 0, e->refined.shift_m,
+              e->refined.rotation_rad * 180 / M_PI);
   const std_msgs::Header header = tableHeader();
-  result->steps = e.steps();
+  result->steps = pose_->episode().steps();
   result->pose.header = header;
-  result->pose.pose = toPoseMsg(refined.pose);
+  result->pose.pose = toPoseMsg(e->refined.pose);
   result->pose_with_covariance.header = header;
   result->pose_with_covariance.pose.pose = result->pose.pose;
-  const auto cov = covariance(refined.pose, refined.fit.rms_m);
-  std::copy(cov.begin(), cov.end(), result->pose_with_covariance.pose.covariance.begin());
-  // 0..1 as the action promises: a belief share summed from normalised weights can exceed 1
-  // by a rounding error (test_pipeline saw 1 + 2e-16).
-  result->confidence = std::clamp(e.summary().top_share * refined.fit.inlier_fraction, 0.0, 1.0);
-  result->icp_rms_mm = 1e3 * refined.fit.rms_m;
+  std::copy(e->covariance.begin(), e->covariance.end(),
+            result->pose_with_covariance.pose.covariance.begin());
+  result->confidence = e->confidence;
+  result->icp_rms_mm = 1e3 * e->refined.fit.rms_m;
   result->target_points = static_cast<uint32_t>(target_points_.size());
-  result->cells = toObjectCells(estimate, voxels);
+  result->cells = toObjectCells(e->discrete, e->voxels);
 
   visualization_msgs::MarkerArray markers;
   markers.markers.push_back(
-      voxelWireMarker(voxels, g, header, "estimated_object", 4, {1.0f, 0.55f, 0.0f, 1.0f}));
+      voxelWireMarker(e->voxels, g, header, "estimated_object", 4, {1.0f, 0.55f, 0.0f, 1.0f}));
   char legend[160];
   std::snprintf(legend, sizeof legend,
                 "estimate (orange wire): %s at (%d, %d), orientation %d, confidence %.2f",
-                estimate.object.c_str(), estimate.anchor.x, estimate.anchor.y,
-                estimate.orientation, result->confidence);
+                e->discrete.object.c_str(), e->discrete.anchor.x, e->discrete.anchor.y,
+                e->discrete.orientation, result->confidence);
   markers.markers.push_back(legendMarker(g, header, "estimate_legend", 5, 2, legend));
   markers_pub_.publish(markers);
-  cells_pub_.publish(toEstimateCells(estimate, voxels, refined.pose, header));
+  cells_pub_.publish(toEstimateCells(e->discrete, e->voxels, e->refined.pose, header));
   covariance_pub_.publish(result->pose_with_covariance);
   estimate_pub_.publish(result->pose);
   ROS_INFO("pose_estimation_node: episode %u step %d: %s at (%d, %d) orientation %d, confidence "
            "%.3f (top share %.3f, ICP rms %.2f mm over %d points, %.0f %% inliers)",
-           episodeNumber(), e.steps(), estimate.object.c_str(), estimate.anchor.x,
-           estimate.anchor.y, estimate.orientation, result->confidence, e.summary().top_share,
-           result->icp_rms_mm, refined.fit.points, 100.0 * refined.fit.inlier_fraction);
+           episodeNumber(), result->steps, e->discrete.object.c_str(), e->discrete.anchor.x,
+           e->discrete.anchor.y, e->discrete.orientation, result->confidence, e->top_share,
+           result->icp_rms_mm, e->refined.fit.points, 100.0 * e->refined.fit.inlier_fraction);
   return true;
 }
 

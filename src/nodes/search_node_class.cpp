@@ -71,9 +71,10 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
   handleView(
       search_, image->header, viewHash(image->data),
       [&](const View& view) {
-        return std::make_unique<ape::SearchEpisode>(config_.search, library_.get(object_),
-                                                    view.cell, std::vector<ape::Cell2>{},
-                                                    episode_seed_, activeEpisode());
+        return std::make_unique<ape::SearchEpisode>(config_.shared, config_.search,
+                                                    library_.get(object_), view.cell,
+                                                    std::vector<ape::Cell2>{}, episode_seed_,
+                                                    activeEpisode());
       },
       [&](const View& view, ape::SearchObservation* obs) {
         try {
@@ -81,8 +82,8 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
           *obs = ape::perception::gridObservation(
               ape::perception::RgbImageView{static_cast<int>(image->width),
                                             static_cast<int>(image->height), rgb.data()},
-              view.camera_pose, config_.camera().intrinsics, config_.grid(), config_.perception,
-              config_.search.observation);
+              view.camera_pose, config_.shared.camera.intrinsics, config_.shared,
+              config_.perception, config_.search.observation);
           return true;
         } catch (const std::exception& e) {
           skip(std::string("images rejected: ") + e.what());
@@ -94,7 +95,7 @@ void SearchNode::onImage(const sensor_msgs::ImageConstPtr& image) {
 
 void SearchNode::publishMarkers(const std_msgs::Header& header) {
   if (!search_) return;
-  const ape::GridSpec& grid = config_.grid();
+  const ape::GridSpec& grid = config_.shared.grid;
   const ape::SearchModel& model = search_->model();
   std::vector<double> cell_weight(grid.numCells(), 0.0);
   const auto& belief = search_->episode().planner().belief();

@@ -143,7 +143,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     throw std::runtime_error(std::string("~scene: ") + e.what());
   }
   try {
-    sim_ = makeSimulator(scene_, options_.seed != 0 ? options_.seed : scene_.seed);
+    sim_ = ape::sim::makeSceneSimulator(options_.urdf_path, simOptions(), scene_, library_,
+                                        options_.seed != 0 ? options_.seed : scene_.seed);
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot build the simulator (~urdf '" + options_.urdf_path +
                              "', the scene's start cell): " + e.what());
@@ -167,34 +168,26 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / options_.publish_rate_hz),
                                  &SimNode::onTimer, this);
   ROS_INFO("sim_node: scene '%s' (target %s), camera over cell (%d, %d), %d x %d px",
-           scene_path_.c_str(), scene_.target.object.c_str(), sim_->cell().i, sim_->cell().j,
+           scene_path_.c_str(), scene_.target.object.c_str(), sim_->cell().x, sim_->cell().y,
            options_.image_width_px, options_.image_height_px);
 }
 
 SimNode::~SimNode() = default;
 
-std::unique_ptr<ape::sim::Simulator> SimNode::makeSimulator(const ape::Scene& scene,
-                                                            uint64_t noise_seed) const {
+ape::sim::SimOptions SimNode::simOptions() const {
   ape::sim::SimOptions so;
-  so.grid_width = scene.grid.width;
-  so.grid_height = scene.grid.height;
-  so.cell_size_m = scene.grid.cell_size_m;
   // The reference camera's footprint (5 cells wide at the camera height) at any resolution,
   // or the horizontal field of view given.
-  so.intrinsics =
+  so.camera.intrinsics =
       options_.fov_x_deg > 0.0
           ? ape::Intrinsics::fromFieldOfView(options_.image_width_px, options_.image_height_px,
                                              options_.fov_x_deg * M_PI / 180.0)
           : ape::sim::intrinsicsFromFootprint(options_.image_width_px, options_.image_height_px,
-                                              5.0 * so.cell_size_m, so.camera_height_m);
+                                              5.0 * scene_.grid.cell_size_m,
+                                              so.camera.height_m);
   so.noise.depth_sigma_m = options_.depth_noise_sigma_m;
   so.noise.colour_sigma = options_.colour_noise_sigma;
-  so.noise.seed = noise_seed;
-  so.start_i = scene.agent_start.x;
-  so.start_j = scene.agent_start.y;
-  auto sim = std::make_unique<ape::sim::Simulator>(options_.urdf_path, so);
-  sim->setWorld(ape::sim::worldFromScene(scene, library_));
-  return sim;
+  return so;
 }
 
 void SimNode::publishSceneTopics() {
@@ -254,25 +247,24 @@ void SimNode::publishView(const ros::Time& requested) {
 
 bool SimNode::onMove(active_pose_estimation::Move::Request& req,
                      active_pose_estimation::Move::Response& res) {
-  const ape::sim::GridCell from = sim_->cell();
+  const ape::Cell2 from = sim_->cell();
   if (req.direction >= ape::kNumMoves) {
     std::ostringstream msg;
     msg << "direction " << int(req.direction)
-        << " is not one of NORTH=0, EAST=1, SOUTH=2, WEST=3; staying at (" << from.i << ", "
-        << from.j << ")";
+        << " is not one of NORTH=0, EAST=1, SOUTH=2, WEST=3; staying at (" << from.x << ", "
+        << from.y << ")";
     res.success = false;
     res.message = msg.str();
-    res.cell_x = from.i;
-    res.cell_y = from.j;
+    res.cell_x = from.x;
+    res.cell_y = from.y;
     ROS_WARN("sim/move refused: %s", res.message.c_str());
     return true;
   }
-  const ape::Cell2 to = ape::moveCell(ape::Cell2{from.i, from.j}, req.direction);
-  const ape::sim::MoveResult result = sim_->moveToCell(to.x, to.y);
+  const ape::sim::MoveResult result = sim_->moveToCell(ape::moveCell(from, req.direction));
   res.success = result.success;
   res.message = result.message;
-  res.cell_x = sim_->cell().i;
-  res.cell_y = sim_->cell().j;
+  res.cell_x = sim_->cell().x;
+  res.cell_y = sim_->cell().y;
   if (!result.success) {
     ROS_WARN("sim/move refused: %s", result.message.c_str());
     return true;
@@ -301,17 +293,15 @@ bool SimNode::onReset(active_pose_estimation::Reset::Request& req,
                                                  : scene_.seed,
                               ++redraws_);
     ape::Scene scene = loadScene(path, library_, seed);
-    std::unique_ptr<ape::sim::Simulator> sim =
-        makeSimulator(scene, seed != 0 ? seed : scene.seed);
-    // Nothing below throws for a valid scene: commit.
+    // The simulator takes the scene or, on a throw, stays as it was.
+    ape::sim::startScene(sim_.get(), scene, library_, seed != 0 ? seed : scene.seed);
     scene_ = std::move(scene);
     scene_path_ = path;
-    sim_ = std::move(sim);
     publishSceneTopics();
     renderAndPublish(ros::Time::now());
     std::ostringstream msg;
     msg << "loaded '" << path << "' (target " << scene_.target.object << ", seed " << scene_.seed
-        << "), camera over cell (" << sim_->cell().i << ", " << sim_->cell().j << ")";
+        << "), camera over cell (" << sim_->cell().x << ", " << sim_->cell().y << ")";
     res.success = true;
     res.message = msg.str();
     ROS_INFO("sim/reset: %s", res.message.c_str());

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -64,17 +65,10 @@ void PerceptionOptions::validate() const {
     fail("colours.min_saturation", "must be in (0, 1]");
   if (!(colours.max_table_value_drop >= 0 && colours.max_table_value_drop <= 1))
     fail("colours.max_table_value_drop", "must be in [0, 1]");
-  grid_rules.validate();
   if (min_points_per_quadrant < 1) fail("voxels.min_points_per_quadrant", "must be >= 1");
   if (min_points_per_voxel < 1) fail("voxels.min_points_per_voxel", "must be >= 1");
   if (!(edge_margin_m >= 0) || !std::isfinite(edge_margin_m))
     fail("voxels.edge_margin_m", "must be a finite number >= 0");
-  if (!(visibility.min_face_area_px >= 0) || !std::isfinite(visibility.min_face_area_px))
-    fail("voxels.min_face_area_px", "must be >= 0");
-  if (!(visibility.min_face_width_px >= 0) || !std::isfinite(visibility.min_face_width_px))
-    fail("voxels.min_face_width_px", "must be >= 0");
-  if (!(visibility.min_border_px >= 0) || !std::isfinite(visibility.min_border_px))
-    fail("voxels.min_border_px", "must be >= 0");
   if (icp.max_iterations < 1) fail("icp.max_iterations", "must be >= 1");
   if (!(icp.max_correspondence_m > 0) || !std::isfinite(icp.max_correspondence_m))
     fail("icp.max_correspondence_m", "must be a finite number > 0");
@@ -93,8 +87,10 @@ void PerceptionOptions::validate() const {
 // ---------------------------------------------------------------- grid observation
 
 SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isometry3d& camera_pose,
-                                  const Intrinsics& K, const GridSpec& grid,
+                                  const Intrinsics& K, const SharedOptions& shared,
                                   const PerceptionOptions& options, ObservationKind kind) {
+  const GridSpec& grid = shared.grid;
+  const GridDecisionRules& rules = shared.grid_rules;
   K.validate();
   grid.validate();
   if (!image.data) throw std::invalid_argument("gridObservation: null image data");
@@ -117,7 +113,6 @@ SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isomet
   const std::vector<PixelClass> cls = classifyPixels(image.data, n, options.colours);
   const Eigen::Matrix3d R = camera_pose.linear();
   const Eigen::Vector3d o = camera_pose.translation();
-  const double c = grid.cell_size_m;
   int target_pixels = 0;
   for (int v = 0; v < K.height; ++v) {
     for (int u = 0; u < K.width; ++u) {
@@ -127,9 +122,9 @@ SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isomet
       if (!(d.z() < -1e-12) || !(o.z() > 0)) continue;
       const double t = -o.z() / d.z();
       const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
-      const Cell2 cell{static_cast<int>(std::floor(x / c)), static_cast<int>(std::floor(y / c))};
-      if (!grid.contains(cell)) continue;
-      const int s = slot[grid.index(cell)];
+      const std::optional<Cell2> cell = grid.cellAt(x, y);
+      if (!cell) continue;
+      const int s = slot[grid.index(*cell)];
       if (s < 0) continue;
       const PixelClass pc = cls[static_cast<size_t>(v) * K.width + u];
       ++counts[s][static_cast<int>(pc)];
@@ -137,19 +132,19 @@ SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isomet
     }
   }
   if (kind == ObservationKind::kBinary) {
-    obs.target_seen = target_pixels >= options.grid_rules.min_target_pixels;
+    obs.target_seen = target_pixels >= rules.min_target_pixels;
     return obs;
   }
   for (size_t i = 0; i < cells.size(); ++i) {
     const auto& k = counts[i];
     const int total = k[0] + k[1] + k[2];
-    if (total < options.grid_rules.min_pixels_per_cell) continue;
+    if (total < rules.min_pixels_per_cell) continue;
     const int target = k[static_cast<int>(PixelClass::kTarget)];
     const int other = k[static_cast<int>(PixelClass::kOther)];
     CellValue value = CellValue::kEmpty;
-    if (target >= other && target >= options.grid_rules.min_cell_share * total)
+    if (target >= other && target >= rules.min_cell_share * total)
       value = CellValue::kObject;
-    else if (other > target && other >= options.grid_rules.min_cell_share * total)
+    else if (other > target && other >= rules.min_cell_share * total)
       value = CellValue::kOtherObject;
     obs.cells.push_back(cells[i]);
     obs.values.push_back(value);
@@ -185,8 +180,9 @@ struct VoxelStats {
 }  // namespace
 
 PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d& camera_pose,
-                                 const Intrinsics& K, const GridSpec& grid,
+                                 const Intrinsics& K, const SharedOptions& shared,
                                  const PerceptionOptions& options) {
+  const GridSpec& grid = shared.grid;
   K.validate();
   grid.validate();
   checkCloud(cloud, "voxelObservation");
@@ -311,7 +307,7 @@ PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d
 
   const std::vector<int> candidates = voxelCandidates(grid, camera_pose, K);
   const std::vector<int> visible =
-      visibleVoxels(grid, camera_pose, K, candidates, pointed, options.visibility);
+      visibleVoxels(grid, camera_pose, K, candidates, pointed, shared.visibility);
   // An organised cloud also shows where the camera saw through: a voxel is seen empty only
   // when the ray of the pixel its centre lands in returned a point beyond that centre (no
   // return, or a return in front of it, is no evidence of empty space).

@@ -10,7 +10,7 @@ namespace ape {
 BeliefHandOff makeHandOff(const SearchModel& model, const pomcp::Belief<SearchState>& belief) {
   BeliefHandOff h;
   h.object = model.poses().size() ? model.poses()[0].pose.object : "";
-  h.grid = model.options().grid;
+  h.grid = model.grid();
   h.map = model.map();
   h.agent = model.agentCell();
   for (size_t i = 0; i < belief.particles.size(); ++i)

@@ -5,43 +5,44 @@
 namespace ape {
 
 PoseGridWorld::PoseGridWorld(const Scene& scene, const ObjectLibrary& lib,
-                             const PoseOptions& options, Cell2 agent, uint64_t noise_seed)
-    : options_(options), truth_(scene.groundTruth3D(lib)), agent_(agent), rng_(noise_seed) {
+                             const SharedOptions& shared, Cell2 agent, uint64_t noise_seed)
+    : shared_(shared), truth_(scene.groundTruth3D(lib)), agent_(agent), rng_(noise_seed) {
+  requireSameGrid(scene.grid, shared.grid, "PoseGridWorld");
   for (int i = 0; i < truth_.size(); ++i)
     if (truth_[i] != CellValue::kEmpty) occupied_.push_back(i);
 }
 
 bool PoseGridWorld::move(int action, std::string* error) {
-  return gridMove(options_.grid, agent_, action, &agent_, error);
+  return gridMove(shared_.grid, agent_, action, &agent_, error);
 }
 
 PoseObservation PoseGridWorld::observe() {
-  const GridSpec& g = options_.grid;
-  const auto pose = cameraPoseOverCell(g, agent_, options_.camera.height_m);
-  const std::vector<int> candidates = voxelCandidates(g, pose, options_.camera.intrinsics);
+  const GridSpec& g = shared_.grid;
+  const auto pose = cameraPoseOverCell(g, agent_, shared_.camera.height_m);
+  const std::vector<int> candidates = voxelCandidates(g, pose, shared_.camera.intrinsics);
   PoseObservation o;
-  o.voxels = visibleVoxels(g, pose, options_.camera.intrinsics, candidates, occupied_,
-                           options_.visibility);
+  o.voxels = visibleVoxels(g, pose, shared_.camera.intrinsics, candidates, occupied_,
+                           shared_.visibility);
   // An obstacle is grey to the camera: perception calls it another object, as here.
   for (int v : o.voxels)
-    o.values.push_back(options_.error.report(
+    o.values.push_back(shared_.error.report(
         truth_[v] == CellValue::kBlocked ? CellValue::kOtherObject : truth_[v], rng_));
   return o;
 }
 
-PoseEpisode::PoseEpisode(const PoseOptions& options, const Shape& target, Cell2 start,
-                         const std::vector<Cell2>& obstacles, uint64_t seed,
-                         const BeliefHandOff* handoff, bool plan_actions) {
+PoseEpisode::PoseEpisode(const SharedOptions& shared, const PoseOptions& options,
+                         const Shape& target, Cell2 start, const std::vector<Cell2>& obstacles,
+                         uint64_t seed, const BeliefHandOff* handoff, bool plan_actions) {
   pomcp::PlannerOptions planner = options.planner;
   planner.seed = seed;
-  poses_ = std::make_unique<PoseSpace3D>(target, options.placement, options.grid, obstacles);
-  model_ =
-      std::make_unique<PoseModel>(options, poses_.get(), start, handoff ? handoff->map : Grid2D{});
+  poses_ = std::make_unique<PoseSpace3D>(target, options.placement, shared.grid, obstacles);
+  model_ = std::make_unique<PoseModel>(shared, options, poses_.get(), start,
+                                       handoff ? handoff->map : Grid2D{});
   episode_ = std::make_unique<pomcp::Episode<PoseModel>>(model_.get(), planner, options.max_steps,
                                                          plan_actions);
   if (handoff) {
-    model_->setPrior(footprintLogPrior(*handoff, *poses_, options.error));
-    episode_->startFrom(handOffBelief(*handoff, *poses_, options.grid.index(start)));
+    model_->setPrior(footprintLogPrior(*handoff, *poses_, shared.error));
+    episode_->startFrom(handOffBelief(*handoff, *poses_, shared.grid.index(start)));
   } else {
     episode_->startFromPrior();
   }
@@ -59,15 +60,15 @@ std::vector<Cell3> PoseEpisode::estimatedVoxels(const ObjectLibrary& lib) const 
   return v;
 }
 
-PoseResult runPoseEpisode(const PoseOptions& options, const ObjectLibrary& lib, const Scene& scene,
-                          PoseWorld* world, const BeliefHandOff& handoff, PosePrior prior,
-                          uint64_t seed,
+PoseResult runPoseEpisode(const SharedOptions& shared, const PoseOptions& options,
+                          const ObjectLibrary& lib, const Scene& scene, PoseWorld* world,
+                          const BeliefHandOff& handoff, PosePrior prior, uint64_t seed,
                           const std::function<void(const pomcp::StepRecord&)>& on_step,
+                          const std::function<void(const PoseEpisode&)>& on_end,
                           const std::function<bool()>& cancelled) {
-  PoseOptions opt = options;
-  opt.grid = scene.grid;
-  PoseEpisode pose(opt, lib.get(scene.target.object), world->agentCell(), scene.obstacles, seed,
-                   prior == PosePrior::kHandOff ? &handoff : nullptr);
+  requireSameGrid(scene.grid, shared.grid, "runPoseEpisode");
+  PoseEpisode pose(shared, options, lib.get(scene.target.object), world->agentCell(),
+                   scene.obstacles, seed, prior == PosePrior::kHandOff ? &handoff : nullptr);
   if (on_step) pose.episode().setOnStep(on_step);
   pomcp::runEpisode(pose.episode(), *world, cancelled);
 
@@ -77,7 +78,7 @@ PoseResult runPoseEpisode(const PoseOptions& options, const ObjectLibrary& lib, 
   std::sort(result.true_voxels.begin(), result.true_voxels.end());
   result.estimate = pose.estimatedPose();
   result.estimated_voxels = pose.estimatedVoxels(lib);
-  result.success = result.terminal && result.estimated_voxels == result.true_voxels;
+  if (on_end) on_end(pose);
   return result;
 }
 

@@ -44,13 +44,9 @@ int PoseSpace3D::find(const PlacedObject& p) const {
 
 void PoseOptions::validate() const {
   validatePhase("pose");
-  if (!(camera.height_m > grid.levels * grid.cell_size_m))
-    throw std::invalid_argument("camera.height_m: must be above the top voxel level");
   if (rollout_policy != RolloutPolicy::kRandom &&
       rollout_policy != RolloutPolicy::kTowardsHypothesis)
     throw std::invalid_argument("pose.rollout_policy: must be random or towards_hypothesis");
-  if (!(visibility.min_face_area_px >= 0.0) || !std::isfinite(visibility.min_face_area_px))
-    throw std::invalid_argument("perception.voxels.min_face_area_px: must be >= 0");
   const std::pair<const char*, double> named[] = {{"action", rewards.action},
                                                   {"reobserve", rewards.reobserve},
                                                   {"terminal", rewards.terminal},
@@ -61,9 +57,10 @@ void PoseOptions::validate() const {
 }
 
 namespace {
-const PoseOptions& validated(const PoseOptions& o) {
+const GridSpec& validatedGrid(const SharedOptions& shared, const PoseOptions& o) {
+  shared.validate();
   o.validate();
-  return o;
+  return shared.grid;
 }
 PoseRollout makePoseRollout(RolloutPolicy p) {
   if (p == RolloutPolicy::kRandom) return RandomPoseRollout{};
@@ -71,24 +68,25 @@ PoseRollout makePoseRollout(RolloutPolicy p) {
 }
 }  // namespace
 
-PoseModel::PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2 agent_start,
-                     const Grid2D& map2d)
-    : GridHypothesisModel(validated(options).grid, agent_start),
+PoseModel::PoseModel(const SharedOptions& shared, const PoseOptions& options,
+                     const PoseSpace3D* poses, Cell2 agent_start, const Grid2D& map2d)
+    : GridHypothesisModel(validatedGrid(shared, options), agent_start),
+      shared_(shared),
       options_(options),
       poses_(poses),
-      num_cells_(options.grid.numCells()),
-      active_words_((options.grid.numVoxels() + 63) / 64),
-      log_ratios_(options.error),
+      num_cells_(shared.grid.numCells()),
+      active_words_((shared.grid.numVoxels() + 63) / 64),
+      log_ratios_(shared.error),
       rollout_(makePoseRollout(options.rollout_policy)) {
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("pose model: no pose space");
-  const GridSpec& g = options_.grid;
+  const GridSpec& g = shared_.grid;
   camera_pose_.resize(num_cells_);
   in_view_.resize(num_cells_);
   for (int i = 0; i < num_cells_; ++i) {
-    camera_pose_[i] = cameraPoseOverCell(g, g.cell2(i), options_.camera.height_m);
+    camera_pose_[i] = cameraPoseOverCell(g, g.cell2(i), shared_.camera.height_m);
     // Candidates: the columns of the table footprint and one cell around it (shared with the
     // grid world and perception).
-    in_view_[i] = voxelCandidates(g, camera_pose_[i], options_.camera.intrinsics);
+    in_view_[i] = voxelCandidates(g, camera_pose_[i], shared_.camera.intrinsics);
   }
   log_prior_.assign(poses_->size(), 0.0);
 
@@ -132,8 +130,8 @@ const PoseModel::View& PoseModel::view(int agent, int hypothesis) const {
     with_obstacles.insert(with_obstacles.end(), obstacle_list_.begin(), obstacle_list_.end());
     occluders = &with_obstacles;
   }
-  for (int i : visibleVoxels(options_.grid, camera_pose_[agent], options_.camera.intrinsics,
-                             in_view_[agent], *occluders, options_.visibility))
+  for (int i : visibleVoxels(grid(), camera_pose_[agent], shared_.camera.intrinsics,
+                             in_view_[agent], *occluders, shared_.visibility))
     v.visible.set(i);
   v.object = v.visible & h.voxels;
   return views_.emplace(key, v).first->second;
@@ -218,7 +216,7 @@ void observationMasks(const PoseObservation& o, int num_voxels, VoxelMask* seen,
 double PoseModel::observationLogLikelihood(const State& s, int action, const Observation& o) const {
   const int agent = after(s.agent, action);
   VoxelMask seen, object;
-  observationMasks(o, options_.grid.numVoxels(), &seen, &object);
+  observationMasks(o, shared_.grid.numVoxels(), &seen, &object);
   // Soft equality: only core (object) voxels are compared, on the voxels both views share.
   // An object voxel the hypothesis shows empty, or hides, is a false object voxel.
   const View& v = view(agent, s.hypothesis);
@@ -228,13 +226,13 @@ double PoseModel::observationLogLikelihood(const State& s, int action, const Obs
 
 uint64_t PoseModel::observationKey(const Observation& o) const {
   VoxelMask seen, object;
-  observationMasks(o, options_.grid.numVoxels(), &seen, &object);
+  observationMasks(o, shared_.grid.numVoxels(), &seen, &object);
   return VoxelMask::hashWords(object.words.data(), active_words_);
 }
 
 void PoseModel::commit(int action, const Observation& o) {
   VoxelMask seen, object;
-  observationMasks(o, options_.grid.numVoxels(), &seen, &object);  // validates
+  observationMasks(o, shared_.grid.numVoxels(), &seen, &object);  // validates
   agent_ = after(agent_, action);
   real_views_.push_back(RealView{agent_, seen});
   for (size_t i = 0; i < o.voxels.size(); ++i) {
@@ -290,8 +288,8 @@ const VoxelMask& PoseModel::observable(int hypothesis) const {
         candidates.push_back(v);
     if (candidates.empty()) continue;
     std::sort(candidates.begin(), candidates.end());
-    for (int v : visibleVoxels(grid(), camera_pose_[a], options_.camera.intrinsics, candidates,
-                               occluders, options_.visibility))
+    for (int v : visibleVoxels(grid(), camera_pose_[a], shared_.camera.intrinsics, candidates,
+                               occluders, shared_.visibility))
       seen.set(v);
   }
   return observable_.emplace(hypothesis, seen).first->second;

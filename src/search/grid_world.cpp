@@ -31,16 +31,15 @@ double rayEntry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen:
 
 }  // namespace
 
-GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SearchOptions& options,
-                     uint64_t noise_seed)
-    : grid_(scene.grid),
-      camera_(options.camera),
-      rules_(options.grid_rules),
-      error_(options.error),
-      kind_(options.observation),
+GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedOptions& shared,
+                     ObservationKind kind, uint64_t noise_seed)
+    : shared_(shared),
+      grid_(shared.grid),
+      kind_(kind),
       truth_(scene.groundTruth2D(lib)),
       agent_(scene.agent_start),
       rng_(noise_seed) {
+  requireSameGrid(scene.grid, shared.grid, "GridWorld");
   const double c = grid_.cell_size_m;
   auto cube = [&](const Cell3& v, CellValue value) {
     const Eigen::Vector3d lo(v.x * c, v.y * c, v.z * c);
@@ -61,8 +60,8 @@ bool GridWorld::move(int action, std::string* error) {
 }
 
 SearchObservation GridWorld::exact(Cell2 agent) const {
-  const Intrinsics& K = camera_.intrinsics;
-  const Eigen::Isometry3d pose = cameraPoseOverCell(grid_, agent, camera_.height_m);
+  const Intrinsics& K = shared_.camera.intrinsics;
+  const Eigen::Isometry3d pose = cameraPoseOverCell(grid_, agent, shared_.camera.height_m);
   const std::vector<int> cells = visibleCells(grid_, pose, K);
   std::vector<int> slot(grid_.numCells(), -1);
   for (size_t i = 0; i < cells.size(); ++i) slot[cells[i]] = static_cast<int>(i);
@@ -89,10 +88,9 @@ SearchObservation GridWorld::exact(Cell2 agent) const {
       if (!(d.z() < -1e-12)) continue;
       const double t_table = -o.z() / d.z();
       const Eigen::Vector3d q = o + t_table * d;
-      const Cell2 cell{static_cast<int>(std::floor(q.x() / c)),
-                       static_cast<int>(std::floor(q.y() / c))};
-      if (!grid_.contains(cell)) continue;
-      const int s = slot[grid_.index(cell)];
+      const std::optional<Cell2> cell = grid_.cellAt(q);
+      if (!cell) continue;
+      const int s = slot[grid_.index(*cell)];
       if (s < 0) continue;
       double best = std::numeric_limits<double>::infinity();
       CellValue hit = CellValue::kEmpty;
@@ -110,17 +108,17 @@ SearchObservation GridWorld::exact(Cell2 agent) const {
   if (kind_ == ObservationKind::kBinary) {
     int target = 0;
     for (const auto& k : counts) target += k[1];
-    obs.target_seen = target >= rules_.min_target_pixels;
+    obs.target_seen = target >= shared_.grid_rules.min_target_pixels;
     return obs;
   }
   for (size_t i = 0; i < cells.size(); ++i) {
     const int total = counts[i][0] + counts[i][1] + counts[i][2];
-    if (total < rules_.min_pixels_per_cell) continue;
+    if (total < shared_.grid_rules.min_pixels_per_cell) continue;
     const int target = counts[i][1], other = counts[i][2];
     CellValue value = CellValue::kEmpty;
-    if (target >= other && target >= rules_.min_cell_share * total)
+    if (target >= other && target >= shared_.grid_rules.min_cell_share * total)
       value = CellValue::kObject;
-    else if (other > target && other >= rules_.min_cell_share * total)
+    else if (other > target && other >= shared_.grid_rules.min_cell_share * total)
       value = CellValue::kOtherObject;
     obs.cells.push_back(cells[i]);
     obs.values.push_back(value);
@@ -131,10 +129,10 @@ SearchObservation GridWorld::exact(Cell2 agent) const {
 SearchObservation GridWorld::observe() {
   SearchObservation o = exact(agent_);
   if (o.kind == ObservationKind::kBinary) {
-    if (rng_.bernoulli(error_.cell_flip_probability)) o.target_seen = !o.target_seen;
+    if (rng_.bernoulli(shared_.error.cell_flip_probability)) o.target_seen = !o.target_seen;
     return o;
   }
-  for (CellValue& v : o.values) v = error_.report(v, rng_);
+  for (CellValue& v : o.values) v = shared_.error.report(v, rng_);
   return o;
 }
 

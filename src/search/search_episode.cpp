@@ -10,13 +10,14 @@ std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid) {
   return out;
 }
 
-SearchEpisode::SearchEpisode(const SearchOptions& options, const Shape& target, Cell2 start,
+SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& options,
+                             const Shape& target, Cell2 start,
                              const std::vector<Cell2>& obstacles, uint64_t seed,
                              bool plan_actions) {
   pomcp::PlannerOptions planner = options.planner;
   planner.seed = seed;
-  poses_ = std::make_unique<PoseSpace>(target, options.placement, options.grid, obstacles);
-  model_ = std::make_unique<SearchModel>(options, poses_.get(), start, obstacles);
+  poses_ = std::make_unique<PoseSpace>(target, options.placement, shared.grid, obstacles);
+  model_ = std::make_unique<SearchModel>(shared, options, poses_.get(), start, obstacles);
   episode_ = std::make_unique<pomcp::Episode<SearchModel>>(model_.get(), planner, options.max_steps,
                                                            plan_actions);
   episode_->startFromPrior();
@@ -33,15 +34,15 @@ PlacedObject SearchEpisode::estimatedPose() const {
   return top < 0 ? PlacedObject{} : (*poses_)[top].pose;
 }
 
-SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
-                              const Scene& scene, SearchWorld* world, uint64_t seed,
+SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& options,
+                              const ObjectLibrary& lib, const Scene& scene, SearchWorld* world,
+                              uint64_t seed,
                               const std::function<void(const pomcp::StepRecord&)>& on_step,
                               const std::function<void(const SearchEpisode&)>& on_end,
                               const std::function<bool()>& cancelled) {
-  SearchOptions opt = options;
-  opt.grid = scene.grid;
-  SearchEpisode search(opt, lib.get(scene.target.object), world->agentCell(), scene.obstacles,
-                       seed);
+  requireSameGrid(scene.grid, shared.grid, "runSearchEpisode");
+  SearchEpisode search(shared, options, lib.get(scene.target.object), world->agentCell(),
+                       scene.obstacles, seed);
   if (on_step) search.episode().setOnStep(on_step);
   pomcp::runEpisode(search.episode(), *world, cancelled);
 
@@ -53,7 +54,6 @@ SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary&
   for (const Cell2& c : result.truth)
     result.truth_cells_seen += search.model().map().at(c) == CellValue::kObject;
   result.final_top_share = search.episode().summary().top_share;
-  result.success = result.terminal && result.estimate == result.truth;
   if (on_end) on_end(search);
   return result;
 }

@@ -10,24 +10,27 @@
 
 namespace ape {
 namespace {
-const SearchOptions& validated(const SearchOptions& o) {
-  o.validate();
-  return o;
+const GridSpec& validatedGrid(const SharedOptions& shared, const SearchOptions& o) {
+  shared.validate();
+  o.validate(shared);
+  return shared.grid;
 }
 }  // namespace
 
-SearchModel::SearchModel(const SearchOptions& options, const PoseSpace* poses, Cell2 agent_start,
+SearchModel::SearchModel(const SharedOptions& shared, const SearchOptions& options,
+                         const PoseSpace* poses, Cell2 agent_start,
                          const std::vector<Cell2>& known_blocked)
-    : GridHypothesisModel(validated(options).grid, agent_start),
+    : GridHypothesisModel(validatedGrid(shared, options), agent_start),
+      shared_(shared),
       options_(options),
       poses_(poses),
-      num_cells_(options.grid.numCells()),
+      num_cells_(shared.grid.numCells()),
       active_words_((num_cells_ + 63) / 64),
-      log_ratios_(options.error),
+      log_ratios_(shared.error),
       rollout_(makeSearchRollout(options.rollout_policy, options.observation)) {
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("search model: no pose space");
-  const GridSpec& g = options_.grid;
-  raster_ = sharedViewRaster(options_.camera, g.cell_size_m, g.levels, options_.grid_rules);
+  const GridSpec& g = shared_.grid;
+  raster_ = sharedViewRaster(shared_.camera, g.cell_size_m, g.levels, shared_.grid_rules);
   const ViewRaster& raster = *raster_;
   const int rc = raster.numCells();
   footprint_.resize(num_cells_);
@@ -174,7 +177,7 @@ int SearchModel::unconfirmedObjectCell(const State& s) const {
 const SearchModel::Apparent& SearchModel::apparent(int agent_index, int hypothesis) const {
   static const Apparent kNothing{true, false, {}};
   const PoseHypothesis& h = (*poses_)[hypothesis];
-  const Cell2 a = options_.grid.cell2(agent_index);
+  const Cell2 a = grid().cell2(agent_index);
   const int dx = h.pose.anchor.x - a.x - offset_lo_, dy = h.pose.anchor.y - a.y - offset_lo_;
   if (dx < 0 || dy < 0 || dx >= offset_side_ || dy >= offset_side_) return kNothing;
   Apparent& ap =

@@ -26,16 +26,11 @@ RolloutPolicy rolloutPolicyFromString(const std::string& s) {
 }
 
 void PhaseOptions::validatePhase(const std::string& phase) const {
-  grid.validate();
-  camera.intrinsics.validate();
-  if (!(camera.height_m > 0) || !std::isfinite(camera.height_m))
-    throw std::invalid_argument("camera.height_m: must be > 0");
   try {
     planner.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(phase + "." + e.what());
   }
-  error.validate();
   auto fail = [&](const std::string& field, const std::string& why) {
     throw std::invalid_argument(phase + "." + field + ": " + why);
   };
@@ -47,14 +42,9 @@ void PhaseOptions::validatePhase(const std::string& phase) const {
   if (max_steps < 1) fail("max_steps", "must be >= 1");
 }
 
-void SearchOptions::validate() const {
+void SearchOptions::validate(const SharedOptions& shared) const {
   validatePhase("search");
-  try {
-    grid_rules.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("perception.") + e.what());
-  }
-  if (grid.numCells() > CellMask::kCapacity)
+  if (shared.grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("grid: width * height must be at most " +
                                 std::to_string(CellMask::kCapacity) + " cells");
   const std::pair<const char*, double> named[] = {

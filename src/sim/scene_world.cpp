@@ -19,22 +19,40 @@ WorldDescription worldFromScene(const ape::Scene& scene, const ape::ObjectLibrar
   world.table_rgb = colours.table;
 
   for (const ape::Cell3& v : scene.target.voxels(library))
-    world.boxes.push_back(cellCube(v.x, v.y, v.z, c, colours.target, kLabelTarget));
+    world.boxes.push_back(cellCube(scene.grid, v, colours.target, kLabelTarget));
   for (std::size_t d = 0; d < scene.distractors.size(); ++d) {
     const Eigen::Vector3f& rgb = colours.distractors[d % colours.distractors.size()];
     for (const ape::Cell3& v : scene.distractors[d].voxels(library))
-      world.boxes.push_back(cellCube(v.x, v.y, v.z, c, rgb, kLabelDistractor));
+      world.boxes.push_back(cellCube(scene.grid, v, rgb, kLabelDistractor));
   }
   const int levels = std::max(1, scene.grid.levels);
   for (const ape::Cell2& o : scene.obstacles) {
     Box box;
-    box.center_m = Eigen::Vector3d((o.x + 0.5) * c, (o.y + 0.5) * c, 0.5 * levels * c);
+    box.center_m = scene.grid.cellCentre(o) + Eigen::Vector3d(0.0, 0.0, 0.5 * levels * c);
     box.half_extents_m = Eigen::Vector3d(0.5 * c, 0.5 * c, 0.5 * levels * c);
     box.rgb = colours.obstacle;
     box.label = kLabelObstacle;
     world.boxes.push_back(box);
   }
   return world;
+}
+
+std::unique_ptr<Simulator> makeSceneSimulator(const std::string& urdf_path, SimOptions options,
+                                              const ape::Scene& scene,
+                                              const ape::ObjectLibrary& library,
+                                              uint64_t noise_seed, const SceneColours& colours) {
+  options.grid = scene.grid;
+  options.start = scene.agent_start;
+  options.noise.seed = noise_seed;
+  auto sim = std::make_unique<Simulator>(urdf_path, options);
+  startScene(sim.get(), scene, library, noise_seed, colours);
+  return sim;
+}
+
+void startScene(Simulator* sim, const ape::Scene& scene, const ape::ObjectLibrary& library,
+                uint64_t noise_seed, const SceneColours& colours) {
+  if (!sim) throw std::invalid_argument("startScene: no simulator");
+  sim->reset(scene.grid, worldFromScene(scene, library, colours), noise_seed, scene.agent_start);
 }
 
 }  // namespace ape::sim

@@ -7,24 +7,21 @@
 
 namespace ape::sim {
 
+namespace {
+std::string cellText(Cell2 c) {
+  return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+}
+}  // namespace
+
 void SimOptions::validate() const {
-  if (grid_width <= 0) throw std::invalid_argument("grid_width: must be > 0");
-  if (grid_height <= 0) throw std::invalid_argument("grid_height: must be > 0");
-  if (!(cell_size_m > 0.0) || !std::isfinite(cell_size_m))
-    throw std::invalid_argument("cell_size_m: must be > 0");
-  if (!(camera_height_m > 0.0) || !std::isfinite(camera_height_m))
-    throw std::invalid_argument("camera_height_m: must be > 0");
+  grid.validate();
+  camera.intrinsics.validate();  // "camera.<field>: ..."
+  if (!(camera.height_m > 0.0) || !std::isfinite(camera.height_m))
+    throw std::invalid_argument("camera.height_m: must be > 0");
   if (!base_position_m.allFinite()) throw std::invalid_argument("base_position_m: not finite");
   if (!std::isfinite(base_yaw_rad)) throw std::invalid_argument("base_yaw_rad: not finite");
-  if (start_i < 0 || start_i >= grid_width)
-    throw std::invalid_argument("start_i: must be in [0, grid_width)");
-  if (start_j < 0 || start_j >= grid_height)
-    throw std::invalid_argument("start_j: must be in [0, grid_height)");
-  try {
-    intrinsics.validate();  // ape::Intrinsics (core): "camera.<field>: ..."
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("intrinsics: ") + e.what());
-  }
+  if (!grid.contains(start))
+    throw std::invalid_argument("start: cell " + cellText(start) + " is off the grid");
   noise.validate();
   shading.validate();
 }
@@ -41,35 +38,54 @@ Simulator::Simulator(const std::string& urdf_path, const SimOptions& options)
       kinematics_(urdf_path,
                   PandaKinematics::basePose(options.base_position_m, options.base_yaw_rad),
                   options.ik),
-      camera_(options.intrinsics, options.noise, options.shading),
+      camera_(options.camera.intrinsics, options.noise, options.shading),
       world_(std::make_unique<World>()) {
-  const size_t cells = static_cast<size_t>(options_.grid_width) * options_.grid_height;
+  const size_t cells = static_cast<size_t>(options_.grid.numCells());
   cell_joints_.resize(cells);
   cell_solved_.assign(cells, false);
   joints_ = kinematics_.homeJoints();
-  const MoveResult start = moveToCell(options_.start_i, options_.start_j);
-  if (!start.success) throw std::runtime_error("start_i/start_j: " + start.message);
+  const MoveResult start = moveToCell(options_.start);
+  if (!start.success) throw std::runtime_error("start: " + start.message);
 }
 
-void Simulator::reset(const WorldDescription& description, uint64_t noise_seed, int start_i,
-                      int start_j) {
-  if (!onGrid(start_i, start_j))
-    throw std::invalid_argument("start_i/start_j: cell (" + std::to_string(start_i) + ", " +
-                                std::to_string(start_j) + ") is off the grid");
+void Simulator::reset(const GridSpec& grid, const WorldDescription& description,
+                      uint64_t noise_seed, Cell2 start) {
+  grid.validate();
+  if (!grid.contains(start))
+    throw std::invalid_argument("start: cell " + cellText(start) + " is off the grid");
   auto world = std::make_unique<World>(description);  // throws before anything changes
+  if (grid != options_.grid) {
+    // Other cells: their joints are solved afresh; the start's now, so that an unreachable
+    // start leaves everything as it was.
+    std::optional<Joints> q = solveCell(grid, start);
+    if (!q)
+      throw std::runtime_error("start: cell " + cellText(start) +
+                               " is out of the arm's reach (no IK solution within the joint "
+                               "limits)");
+    options_.grid = grid;
+    cell_joints_.assign(static_cast<size_t>(grid.numCells()), std::nullopt);
+    cell_solved_.assign(static_cast<size_t>(grid.numCells()), false);
+    cell_joints_[grid.index(start)] = std::move(q);
+    cell_solved_[grid.index(start)] = true;
+  }
   // As the constructor's start; a refused move changes nothing.
-  const MoveResult start = moveToCell(start_i, start_j);
-  if (!start.success) throw std::runtime_error("start_i/start_j: " + start.message);
+  const MoveResult moved = moveToCell(start);
+  if (!moved.success) throw std::runtime_error("start: " + moved.message);
+  options_.start = start;
   world_ = std::move(world);
   camera_.reseed(noise_seed);
 }
 
-const std::optional<Joints>& Simulator::cellJoints(int i, int j) {
-  const size_t k = static_cast<size_t>(j) * options_.grid_width + i;
+std::optional<Joints> Simulator::solveCell(const GridSpec& grid, Cell2 cell) const {
+  const Eigen::Vector3d c = grid.cellCentre(cell);
+  return kinematics_.solveCameraOver(c.x(), c.y(), options_.camera.height_m,
+                                     kinematics_.homeJoints());
+}
+
+const std::optional<Joints>& Simulator::cellJoints(Cell2 cell) {
+  const size_t k = static_cast<size_t>(options_.grid.index(cell));
   if (!cell_solved_[k]) {
-    const Eigen::Vector2d c = cellCenter(i, j);
-    cell_joints_[k] = kinematics_.solveCameraOver(c.x(), c.y(), options_.camera_height_m,
-                                                  kinematics_.homeJoints());
+    cell_joints_[k] = solveCell(options_.grid, cell);
     cell_solved_[k] = true;
   }
   return cell_joints_[k];
@@ -81,32 +97,25 @@ void Simulator::setWorld(const WorldDescription& description) {
   world_ = std::make_unique<World>(description);
 }
 
-Eigen::Vector2d Simulator::cellCenter(int i, int j) const {
-  return Eigen::Vector2d((i + 0.5) * options_.cell_size_m, (j + 0.5) * options_.cell_size_m);
-}
-
-bool Simulator::onGrid(int i, int j) const {
-  return i >= 0 && i < options_.grid_width && j >= 0 && j < options_.grid_height;
-}
-
-MoveResult Simulator::moveToCell(int i, int j) {
+MoveResult Simulator::moveToCell(Cell2 to) {
   std::ostringstream msg;
-  if (!onGrid(i, j)) {
-    msg << "cell (" << i << ", " << j << ") is off the " << options_.grid_width << " x "
-        << options_.grid_height << " grid; staying at (" << cell_.i << ", " << cell_.j << ")";
+  const GridSpec& g = options_.grid;
+  if (!g.contains(to)) {
+    msg << "cell " << cellText(to) << " is off the " << g.width << " x " << g.height
+        << " grid; staying at " << cellText(cell_);
     return {false, msg.str()};
   }
-  const std::optional<Joints>& q = cellJoints(i, j);
+  const std::optional<Joints>& q = cellJoints(to);
   if (!q) {
-    msg << "cell (" << i << ", " << j << ") is out of the arm's reach at camera height "
-        << options_.camera_height_m << " m (no IK solution within the joint limits); staying at ("
-        << cell_.i << ", " << cell_.j << ")";
+    msg << "cell " << cellText(to) << " is out of the arm's reach at camera height "
+        << options_.camera.height_m
+        << " m (no IK solution within the joint limits); staying at " << cellText(cell_);
     return {false, msg.str()};
   }
   joints_ = *q;
-  cell_ = {i, j};
+  cell_ = to;
   camera_pose_ = kinematics_.forwardKinematics(joints_);
-  msg << "moved to cell (" << i << ", " << j << "), joint-limit margin "
+  msg << "moved to cell " << cellText(to) << ", joint-limit margin "
       << kinematics_.limitMargin(joints_) << " rad";
   return {true, msg.str()};
 }

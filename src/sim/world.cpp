@@ -16,11 +16,10 @@
 
 namespace ape::sim {
 
-Box cellCube(int i, int j, int k, double cell_size_m, const Eigen::Vector3f& rgb, int label) {
+Box cellCube(const GridSpec& grid, Cell3 voxel, const Eigen::Vector3f& rgb, int label) {
   Box b;
-  b.center_m = Eigen::Vector3d((i + 0.5) * cell_size_m, (j + 0.5) * cell_size_m,
-                               (k + 0.5) * cell_size_m);
-  b.half_extents_m = Eigen::Vector3d::Constant(0.5 * cell_size_m);
+  b.center_m = grid.voxelCentre(voxel);
+  b.half_extents_m = Eigen::Vector3d::Constant(0.5 * grid.cell_size_m);
   b.rgb = rgb;
   b.label = label;
   return b;

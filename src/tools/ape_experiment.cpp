@@ -254,36 +254,40 @@ int main(int argc, char** argv) {
         ape::writeCsvRow(row, cfg, r);
         csv->writeRow(row.str());
       }
+      const ape::HierarchyResult& h = r.result;
       std::fprintf(
           stderr, "episode %d %s: search %s in %d steps (%s)%s\n", r.index, r.object.c_str(),
-          r.search.success ? "found it" : (r.search.terminal ? "WRONG" : "not found"),
-          r.search.steps, r.search.terminal ? "terminal rule" : ape::pomcp::toString(r.search.stop),
-          r.search.error.empty() ? "" : (" (" + r.search.error + ")").c_str());
+          h.success.search ? "found it" : (h.search.terminal ? "WRONG" : "not found"),
+          h.search.steps, h.search.terminal ? "terminal rule" : ape::pomcp::toString(h.search.stop),
+          h.search.error.empty() ? "" : (" (" + h.search.error + ")").c_str());
       if (cfg.verbose) {
         std::fprintf(stderr, "  believed cells: %s\n  true cells:     %s\n",
-                     cellsToString(r.search.estimate).c_str(),
-                     cellsToString(r.search.truth).c_str());
+                     cellsToString(h.search.estimate).c_str(),
+                     cellsToString(h.search.truth).c_str());
       }
-      if (r.pose_ran) {
-        const auto& e = r.pose.estimate;
+      if (h.pose_ran) {
+        const auto& e = h.pose.estimate;
         const auto& t = r.scene.target;
         std::fprintf(stderr,
                      "episode %d %s: pose %s in %d steps (%s): %s, yaw %d deg, anchor (%d,%d); "
                      "truth %s, yaw %d deg, anchor (%d,%d)\n",
                      r.index, r.object.c_str(),
-                     r.pose.success                                  ? "estimated"
-                     : r.pose.estimated_voxels == r.pose.true_voxels ? "right, but not by the rule"
+                     h.success.pose                                  ? "estimated"
+                     : h.pose.estimated_voxels == h.pose.true_voxels ? "right, but not by the rule"
                                                                      : "WRONG",
-                     r.pose.steps,
-                     r.pose.terminal ? "terminal rule" : ape::pomcp::toString(r.pose.stop),
+                     h.pose.steps,
+                     h.pose.terminal ? "terminal rule" : ape::pomcp::toString(h.pose.stop),
                      e.orientation < 4 ? "flat" : "upright", 90 * (e.orientation % 4),
-
                      e.anchor.x, e.anchor.y, t.orientation < 4 ? "flat" : "upright",
                      90 * (t.orientation % 4), t.anchor.x, t.anchor.y);
       }
-      if (r.pose_refined)
-        std::fprintf(stderr, "episode %d %s: ICP-refined pose error %.2f mm, %.2f deg\n",
-                     r.index, r.object.c_str(), r.pose_error_mm, r.pose_error_deg);
+      if (h.refined)
+        std::fprintf(stderr,
+                     "episode %d %s: ICP-refined pose error %.2f mm, %.2f deg; confidence %.3f, "
+                     "position spread %.2f mm; end to end: %s\n",
+                     r.index, r.object.c_str(), 1e3 * h.check->translation_m,
+                     h.check->rotation_rad * 180.0 / M_PI, h.estimate->confidence,
+                     1e3 * h.estimate->positionSpreadM(), h.success.end_to_end ? "right" : "WRONG");
     };
     const auto records = ape::runExperiment(cfg, lib, on_episode, on_step, on_pose_step,
                                             [] { return g_signal != 0; });

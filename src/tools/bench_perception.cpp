@@ -19,9 +19,9 @@
 
 namespace {
 
-// A frame over an upright T with a flat O beside it; the scene's grid.
+// A frame over an upright T with a flat O beside it; the shared options of the scene's grid.
 struct BenchFrame {
-  ape::GridSpec grid;
+  ape::SharedOptions shared;
   ape::sim::RgbdFrame frame;
 };
 
@@ -31,11 +31,13 @@ BenchFrame renderBenchFrame() {
   scene.target = ape::PlacedObject{"T", 4, ape::Cell2{9, 9}};
   scene.distractors.push_back(ape::PlacedObject{"O", 0, ape::Cell2{11, 11}});
   ape::sim::SimOptions options;
-  options.start_i = 10;
-  options.start_j = 10;
+  options.start = ape::Cell2{10, 10};
   ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
   sim.setWorld(ape::sim::worldFromScene(scene, lib));
-  return {scene.grid, sim.render()};
+  BenchFrame b;
+  b.shared.grid = scene.grid;
+  b.frame = sim.render();
+  return b;
 }
 
 void BM_PerceptionGrid(benchmark::State& state) {
@@ -43,7 +45,7 @@ void BM_PerceptionGrid(benchmark::State& state) {
   const ape::perception::PerceptionOptions options;
   const ape::perception::RgbImageView image{b.frame.K.width, b.frame.K.height, b.frame.rgb.data()};
   for (auto _ : state) {
-    auto o = ape::perception::gridObservation(image, b.frame.camera_pose, b.frame.K, b.grid,
+    auto o = ape::perception::gridObservation(image, b.frame.camera_pose, b.frame.K, b.shared,
                                               options, ape::ObservationKind::kGrid);
     benchmark::DoNotOptimize(o.values.data());
   }
@@ -56,7 +58,7 @@ void BM_PerceptionVoxels(benchmark::State& state) {
   const ape::perception::CloudView cloud{b.frame.points.data(), b.frame.point_rgb.data(),
                                          b.frame.points.size()};
   for (auto _ : state) {
-    auto o = ape::perception::voxelObservation(cloud, b.frame.camera_pose, b.frame.K, b.grid,
+    auto o = ape::perception::voxelObservation(cloud, b.frame.camera_pose, b.frame.K, b.shared,
                                                options);
     benchmark::DoNotOptimize(o.values.data());
   }
@@ -68,14 +70,13 @@ void BM_PerceptionIcpRefinement(benchmark::State& state) {
   ape::Scene scene;
   scene.target = ape::PlacedObject{"T", 4, ape::Cell2{9, 9}};
   ape::sim::SimOptions sim_options;
-  sim_options.start_i = 9;
-  sim_options.start_j = 9;
+  sim_options.start = ape::Cell2{9, 9};
   ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), sim_options);
   sim.setWorld(ape::sim::worldFromScene(scene, lib));
   const ape::perception::PerceptionOptions options;
   std::vector<Eigen::Vector3d> points;
-  for (const auto& cell : {std::pair{9, 9}, std::pair{11, 9}, std::pair{9, 11}}) {
-    sim.moveToCell(cell.first, cell.second);
+  for (const ape::Cell2 cell : {ape::Cell2{9, 9}, ape::Cell2{11, 9}, ape::Cell2{9, 11}}) {
+    sim.moveToCell(cell);
     const ape::sim::RgbdFrame f = sim.render();
     const ape::perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
     const auto p = ape::perception::targetPoints(cloud, f.camera_pose, options.colours);

@@ -13,7 +13,9 @@ namespace {
 struct PoseFixture {
   ObjectLibrary lib = ObjectLibrary::loadString(
       "objects:\n  - {name: L, glyph: ['#.', '#.', '##']}\n");
-  PoseOptions options = Configuration{}.pose;  // the shipped configuration
+  const Configuration config;  // the shipped configuration
+  const SharedOptions& shared = config.shared;
+  PoseOptions options = config.pose;
   Scene scene;
   std::unique_ptr<PoseSpace3D> poses;
   std::unique_ptr<PoseModel> model;
@@ -22,23 +24,23 @@ struct PoseFixture {
 
   explicit PoseFixture(PosePrior prior) {
     scene.target = PlacedObject{"L", 5, Cell2{9, 8}};  // upright: which way the foot points?
-    poses = std::make_unique<PoseSpace3D>(lib.get("L"), options.placement, options.grid,
+    poses = std::make_unique<PoseSpace3D>(lib.get("L"), options.placement, shared.grid,
                                           scene.obstacles);
     const Cell2 start{11, 9};
     BeliefHandOff h;
     h.object = "L";
-    h.grid = options.grid;
-    h.map = Grid2D(options.grid.width, options.grid.height);
+    h.grid = shared.grid;
+    h.map = Grid2D(shared.grid.width, shared.grid.height);
     h.particles = {{1.0, scene.target}};
-    model = std::make_unique<PoseModel>(options, poses.get(), start,
+    model = std::make_unique<PoseModel>(shared, options, poses.get(), start,
                                         prior == PosePrior::kHandOff ? h.map : Grid2D{});
     planner = std::make_unique<pomcp::Planner<PoseModel>>(model.get(), options.planner);
     if (prior == PosePrior::kHandOff) {
-      planner->setBelief(handOffBelief(h, *poses, options.grid.index(start)));
+      planner->setBelief(handOffBelief(h, *poses, shared.grid.index(start)));
     } else {
       planner->initialiseBelief();
     }
-    world = std::make_unique<PoseGridWorld>(scene, lib, options, start, 3);
+    world = std::make_unique<PoseGridWorld>(scene, lib, shared, start, 3);
     planner->update(-1, world->observe());
   }
 };
@@ -64,7 +66,7 @@ void posePlanningStepCold(benchmark::State& state, PosePrior prior) {
   PoseFixture f(prior);
   for (auto _ : state) {
     state.PauseTiming();
-    PoseModel model(f.options, f.poses.get(), f.model->agentCell(), Grid2D{});
+    PoseModel model(f.shared, f.options, f.poses.get(), f.model->agentCell(), Grid2D{});
     pomcp::Planner<PoseModel> planner(&model, f.options.planner);
     planner.setBelief(f.planner->belief());
     state.ResumeTiming();

@@ -19,7 +19,9 @@ ObjectLibrary letterL() {
 // A mid-episode situation: a few steps of a real episode have been taken.
 struct Fixture {
   ObjectLibrary lib = letterL();
-  SearchOptions options = Configuration{}.search;  // the shipped configuration
+  const Configuration config;  // the shipped configuration
+  const SharedOptions& shared = config.shared;
+  SearchOptions options = config.search;
   Scene scene;
   std::unique_ptr<PoseSpace> poses;
   std::unique_ptr<SearchModel> model;
@@ -31,11 +33,11 @@ struct Fixture {
     options.planner.num_simulations = n_sim;
     options.planner.num_particles = particles;
     scene.target = PlacedObject{"L", 1, Cell2{13, 12}};
-    poses = std::make_unique<PoseSpace>(lib.get("L"), options.placement, options.grid,
+    poses = std::make_unique<PoseSpace>(lib.get("L"), options.placement, shared.grid,
                                         scene.obstacles);
-    model = std::make_unique<SearchModel>(options, poses.get(), scene.agent_start);
+    model = std::make_unique<SearchModel>(shared, options, poses.get(), scene.agent_start);
     planner = std::make_unique<SearchPlanner>(model.get(), options.planner);
-    world = std::make_unique<GridWorld>(scene, lib, options, 7);
+    world = std::make_unique<GridWorld>(scene, lib, shared, options.observation, 7);
     planner->initialiseBelief();
     planner->update(-1, world->observe());
     for (int i = 0; i < 3; ++i) advance();

@@ -13,25 +13,25 @@ namespace {
 
 // A reference-like scene: an L of red cubes, two blue distractor cubes, a grey obstacle.
 ape::sim::WorldDescription benchWorld() {
+  using ape::Cell3;
   using ape::sim::cellCube;
   ape::sim::WorldDescription w;
-  const double c = 0.02;
+  const ape::GridSpec g;  // the reference grid
   const Eigen::Vector3f red(0.85f, 0.1f, 0.1f), blue(0.1f, 0.2f, 0.85f), grey(0.4f, 0.4f, 0.4f);
-  for (int j = 9; j <= 11; ++j) w.boxes.push_back(cellCube(9, j, 0, c, red, 1));
-  w.boxes.push_back(cellCube(10, 9, 0, c, red, 1));
-  w.boxes.push_back(cellCube(12, 12, 0, c, blue, 2));
-  w.boxes.push_back(cellCube(12, 12, 1, c, blue, 2));
-  w.boxes.push_back(cellCube(7, 11, 0, c, grey, 3));
+  for (int y = 9; y <= 11; ++y) w.boxes.push_back(cellCube(g, Cell3{9, y, 0}, red, 1));
+  w.boxes.push_back(cellCube(g, Cell3{10, 9, 0}, red, 1));
+  w.boxes.push_back(cellCube(g, Cell3{12, 12, 0}, blue, 2));
+  w.boxes.push_back(cellCube(g, Cell3{12, 12, 1}, blue, 2));
+  w.boxes.push_back(cellCube(g, Cell3{7, 11, 0}, grey, 3));
   return w;
 }
 
 void BM_SimRender64(benchmark::State& state) {
   ape::sim::SimOptions options;
-  options.start_i = 10;
-  options.start_j = 10;
+  options.start = ape::Cell2{10, 10};
   ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
   sim.setWorld(benchWorld());
-  const double rays = double(options.intrinsics.width) * options.intrinsics.height;
+  const double rays = double(options.camera.intrinsics.width) * options.camera.intrinsics.height;
   for (auto _ : state) {
     ape::sim::RgbdFrame frame = sim.render();
     benchmark::DoNotOptimize(frame.depth.data());
@@ -43,15 +43,14 @@ BENCHMARK(BM_SimRender64)->Unit(benchmark::kMicrosecond);
 
 void BM_SimMove(benchmark::State& state) {
   ape::sim::SimOptions options;
-  options.start_i = 8;
-  options.start_j = 8;
+  options.start = ape::Cell2{8, 8};
   ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
   sim.setWorld(benchWorld());
   // A closed square walk of single-cell moves, as the planner makes them.
-  const int path[][2] = {{9, 8}, {10, 8}, {10, 9}, {10, 10}, {9, 10}, {8, 10}, {8, 9}, {8, 8}};
+  const ape::Cell2 path[] = {{9, 8}, {10, 8}, {10, 9}, {10, 10}, {9, 10}, {8, 10}, {8, 9}, {8, 8}};
   std::size_t k = 0;
   for (auto _ : state) {
-    const auto result = sim.moveToCell(path[k][0], path[k][1]);
+    const auto result = sim.moveToCell(path[k]);
     if (!result.success) state.SkipWithError(result.message.c_str());
     ape::sim::RgbdFrame frame = sim.render();
     benchmark::DoNotOptimize(frame.depth.data());
@@ -64,10 +63,11 @@ BENCHMARK(BM_SimMove)->Unit(benchmark::kMillisecond);
 void BM_SimIkFirstVisit(benchmark::State& state) {
   ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"));
   const auto& kinematics = sim.kinematics();
+  const ape::GridSpec& g = sim.grid();
   int k = 0;
   for (auto _ : state) {
-    const int i = k % 20, j = (7 * k) % 20;
-    const auto q = kinematics.solveCameraOver((i + 0.5) * 0.02, (j + 0.5) * 0.02, 0.20,
+    const Eigen::Vector3d c = g.cellCentre(ape::Cell2{k % g.width, (7 * k) % g.height});
+    const auto q = kinematics.solveCameraOver(c.x(), c.y(), sim.options().camera.height_m,
                                               kinematics.homeJoints());
     if (!q) state.SkipWithError("unreachable cell");
     benchmark::DoNotOptimize(q);
@@ -81,7 +81,7 @@ void BM_SimEpisodeStartByReset(benchmark::State& state) {
   ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"));
   const ape::sim::WorldDescription world = benchWorld();
   uint64_t seed = 1;
-  for (auto _ : state) sim.reset(world, seed++, 8, 8);
+  for (auto _ : state) sim.reset(sim.grid(), world, seed++, ape::Cell2{8, 8});
 }
 BENCHMARK(BM_SimEpisodeStartByReset)->Unit(benchmark::kMicrosecond);
 
@@ -89,8 +89,7 @@ BENCHMARK(BM_SimEpisodeStartByReset)->Unit(benchmark::kMicrosecond);
 // tool did per episode before.
 void BM_SimEpisodeStartByNewSimulator(benchmark::State& state) {
   ape::sim::SimOptions options;
-  options.start_i = 8;
-  options.start_j = 8;
+  options.start = ape::Cell2{8, 8};
   const ape::sim::WorldDescription world = benchWorld();
   for (auto _ : state) {
     ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);

@@ -12,21 +12,20 @@
 
 #include <Eigen/Core>
 
+#include "active_pose_estimation/hierarchy/hierarchy.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/pose/pose_episode.h"
-#include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/sim/simulator.h"
 #include "experiment.h"
 
 namespace ape {
 
-// The simulator of a run, one episode at a time: begin() gives it the episode's scene (the
-// scene's boxes, worldFromScene), the arm over the scene's start cell and the camera noise
-// seeded by noise_seed. The first episode builds the Simulator (the URDF, the kinematics);
-// the next ones reset it (Simulator::reset), which leaves it in the state a new one would be
-// in, so an episode's outcome does not depend on the episodes before it. One run has one
-// grid and one camera. Throws std::runtime_error when the URDF does not load or the start
-// cell is out of reach, std::invalid_argument for a scene on another grid.
+// The simulator of a run, one episode at a time: begin() starts the episode's scene in it
+// (sim::startScene: the scene's boxes, the arm over its start cell, the camera noise seeded
+// by noise_seed). The first episode builds the Simulator (the URDF, the kinematics:
+// sim::makeSceneSimulator); the next ones reset it, which leaves it in the state a new one
+// would be in, so an episode's outcome does not depend on the episodes before it. Throws
+// std::runtime_error when the URDF does not load or the start cell is out of reach.
 class BulletEpisodeSim {
  public:
   BulletEpisodeSim(std::string urdf_path, CameraSpec camera);
@@ -36,25 +35,23 @@ class BulletEpisodeSim {
   sim::RgbdFrame render();
 
   sim::Simulator& sim() { return *sim_; }
-  const GridSpec& grid() const { return grid_; }
-  // The current episode's setup, moves, renders, perception (and its ICP, timed by the
-  // caller); begin() clears them and times itself as setup_s.
+  // The current episode's setup, moves, renders and perception; begin() clears them and
+  // times itself as setup_s.
   EpisodeTimes times;
 
  private:
   std::string urdf_path_;
   CameraSpec camera_;
-  GridSpec grid_;
   std::unique_ptr<sim::Simulator> sim_;
 };
 
 // Moves refused off the grid (as the grid world) or by the simulator (out of reach).
-bool bulletMove(sim::Simulator* sim, const GridSpec& grid, int action, std::string* error);
+bool bulletMove(sim::Simulator* sim, int action, std::string* error);
 
 class BulletSearchWorld : public SearchWorld {
  public:
-  // `episode` must outlive the world; observations of `kind`.
-  BulletSearchWorld(BulletEpisodeSim* episode,
+  // `episode` and the options must outlive the world; observations of `kind`.
+  BulletSearchWorld(BulletEpisodeSim* episode, const SharedOptions& shared,
                     const perception::PerceptionOptions& perception_options, ObservationKind kind);
   Cell2 agentCell() const override;
   bool move(int action, std::string* error) override;
@@ -63,26 +60,45 @@ class BulletSearchWorld : public SearchWorld {
 
  private:
   BulletEpisodeSim* episode_;
-  perception::PerceptionOptions perception_;
+  const SharedOptions& shared_;
+  const perception::PerceptionOptions& perception_;
   ObservationKind kind_;
 };
 
 class BulletPoseWorld : public PoseWorld {
  public:
-  // `episode` must outlive the world; it continues where the search left the arm.
-  BulletPoseWorld(BulletEpisodeSim* episode,
+  // `episode` and the options must outlive the world; it continues where the search left
+  // the arm.
+  BulletPoseWorld(BulletEpisodeSim* episode, const SharedOptions& shared,
                   const perception::PerceptionOptions& perception_options);
   Cell2 agentCell() const override;
   bool move(int action, std::string* error) override;
   // Renders from the current cell; the voxel observation of the cloud. Also keeps the target's
-  // points (table frame) for the final ICP.
+  // points (table frame) for the final estimate's refinement.
   PoseObservation observe() override;
   const std::vector<Eigen::Vector3d>& targetPoints() const { return target_points_; }
 
  private:
   BulletEpisodeSim* episode_;
-  perception::PerceptionOptions perception_;
+  const SharedOptions& shared_;
+  const perception::PerceptionOptions& perception_;
   std::vector<Eigen::Vector3d> target_points_;
+};
+
+// Both phases of one episode in the run's simulator, after begin() started its scene.
+class BulletHierarchyWorld : public HierarchyWorld {
+ public:
+  // `episode` and `config` must outlive the world.
+  BulletHierarchyWorld(BulletEpisodeSim* episode, const Configuration& config);
+  SearchWorld& search() override { return search_; }
+  PoseWorld& pose() override { return pose_; }
+  const std::vector<Eigen::Vector3d>* targetPoints() const override {
+    return &pose_.targetPoints();
+  }
+
+ private:
+  BulletSearchWorld search_;
+  BulletPoseWorld pose_;
 };
 
 }  // namespace ape

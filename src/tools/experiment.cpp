@@ -62,13 +62,14 @@ double sumSeconds(const std::vector<double>& ms) {
   return 1e-3 * s;
 }
 
-// r->times: the simulator's parts and ICP (nullptr: grid world), the planners' times, and the
-// rest of wall_s.
+// r->times: the simulator's parts (nullptr: grid world), the planners' times, the final
+// estimate's, and the rest of wall_s.
 void fillTimes(EpisodeRecord* r, const EpisodeTimes* bullet) {
   EpisodeTimes& t = r->times;
   t = bullet ? *bullet : EpisodeTimes();
-  t.search_planning_s = sumSeconds(r->search.planning_ms);
-  t.pose_planning_s = sumSeconds(r->pose.planning_ms);
+  t.search_planning_s = sumSeconds(r->search().planning_ms);
+  t.pose_planning_s = sumSeconds(r->pose().planning_ms);
+  t.icp_s = r->result.refinement_s;
   t.other_s = std::max(0.0, r->wall_s - t.measured());
 }
 
@@ -81,24 +82,30 @@ std::vector<EpisodeRecord> runExperiment(
     const std::function<void(const EpisodeRecord&, const pomcp::StepRecord&)>& on_pose_step,
     const std::function<bool()>& cancelled) {
   validate(cfg, lib);
-  const SearchOptions& search = cfg.config.search;
-  const PoseOptions& pose = cfg.config.pose;
-  const perception::PerceptionOptions& perception = cfg.config.perception;
+  Configuration config = cfg.config;
   std::vector<std::string> objects = cfg.objects.empty() ? lib.names() : cfg.objects;
   Scene fixed;
   if (!cfg.scene_file.empty()) {
     fixed = loadSceneFile(cfg.scene_file, lib);
     objects = {fixed.target.object};
-    checkTargetAdmitted(cfg, fixed, search.placement, "the search", "search.placement",
+    checkTargetAdmitted(cfg, fixed, config.search.placement, "the search", "search.placement",
                         "--placement");
     if (cfg.withPose())
-      checkTargetAdmitted(cfg, fixed, pose.placement, "the pose phase", "pose.placement",
+      checkTargetAdmitted(cfg, fixed, config.pose.placement, "the pose phase", "pose.placement",
                           "--pose-placement");
+    // The scene's table is the run's: the models, perception and the worlds share its grid.
+    config.shared.grid = fixed.grid;
+    config.validate();
   }
+  HierarchyOptions options;
+  options.with_pose = cfg.withPose();
+  options.pose_prior = cfg.pose_prior;
+  options.success = cfg.success;
+  options.cancelled = cancelled;
   // The bullet world's simulator, shared by the run's episodes (reset for each one).
   std::unique_ptr<BulletEpisodeSim> bullet;
   if (cfg.world == "bullet")
-    bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, search.camera);
+    bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, config.shared.camera);
   std::vector<EpisodeRecord> out;
   int index = 0;
   for (const std::string& object : objects) {
@@ -113,69 +120,29 @@ std::vector<EpisodeRecord> runExperiment(
         r.scene = fixed;
       } else {
         RandomSceneSpec spec;
-        spec.grid = search.grid;
+        spec.grid = config.shared.grid;
         spec.object = object;
-        spec.placement = search.placement;
+        spec.placement = config.search.placement;
         spec.num_occluders = cfg.occluders;
-
-        Rng pick(Rng::derive(r.seed, 3));
-        const auto names = lib.names();
-        for (int d = 0; d < cfg.distractors; ++d)
-          spec.distractor_objects.push_back(names[pick.uniformInt(names.size())]);
-        r.scene = randomScene(spec, lib, Rng::derive(r.seed, 0));
+        r.scene = drawEpisodeScene(spec, cfg.distractors, lib, r.seed);
       }
       const auto start = std::chrono::steady_clock::now();
-      // The world: the grid world's ground truth with flipped cells, or one simulator shared
+      // The worlds: the grid world's ground truth with flipped cells, or one simulator shared
       // by both phases (bullet).
-      std::unique_ptr<SearchWorld> world;
+      std::unique_ptr<HierarchyWorld> world;
       if (bullet) {
-        bullet->begin(r.scene, lib, Rng::derive(r.seed, 2));
-        world = std::make_unique<BulletSearchWorld>(bullet.get(), perception, search.observation);
+        bullet->begin(r.scene, lib, Rng::derive(r.seed, SeedStream::kWorldNoise));
+        world = std::make_unique<BulletHierarchyWorld>(bullet.get(), config);
       } else {
-        world = std::make_unique<GridWorld>(r.scene, lib, search, Rng::derive(r.seed, 2));
+        world = std::make_unique<GridHierarchyWorld>(r.scene, lib, config.shared,
+                                                     config.search.observation, r.seed);
       }
-      std::function<void(const pomcp::StepRecord&)> step_cb;
-      if (on_step) step_cb = [&](const pomcp::StepRecord& s) { on_step(r, s); };
-      BeliefHandOff handoff;
-      r.search = runSearchEpisode(
-          search, lib, r.scene, world.get(), Rng::derive(r.seed, 1), step_cb,
-          [&](const SearchEpisode& e) {
-            if (cfg.withPose() && e.episode().stopReason() == pomcp::StopReason::kTerminal)
-              handoff = makeHandOff(e);
-          },
-          cancelled);
+      if (on_step) options.on_search_step = [&](const pomcp::StepRecord& s) { on_step(r, s); };
+      if (on_pose_step)
+        options.on_pose_step = [&](const pomcp::StepRecord& s) { on_pose_step(r, s); };
+      r.result = runHierarchy(config, lib, r.scene, *world, r.seed, options);
       // A cancelled episode is dropped, not recorded: cut short, it is no result.
-      if (r.search.stop == pomcp::StopReason::kCancelled) return out;
-      if (cfg.withPose() && r.search.terminal) {
-        std::unique_ptr<PoseWorld> pose_world;
-        BulletPoseWorld* bullet_pose = nullptr;
-        if (bullet) {
-          auto w = std::make_unique<BulletPoseWorld>(bullet.get(), perception);
-          bullet_pose = w.get();
-          pose_world = std::move(w);
-        } else {
-          pose_world = std::make_unique<PoseGridWorld>(r.scene, lib, pose, world->agentCell(),
-                                                       Rng::derive(r.seed, 4));
-        }
-        std::function<void(const pomcp::StepRecord&)> pose_cb;
-        if (on_pose_step) pose_cb = [&](const pomcp::StepRecord& s) { on_pose_step(r, s); };
-        r.pose = runPoseEpisode(pose, lib, r.scene, pose_world.get(), handoff, cfg.pose_prior,
-                                Rng::derive(r.seed, 5), pose_cb, cancelled);
-        if (r.pose.stop == pomcp::StopReason::kCancelled) return out;
-        r.pose_ran = true;
-        if (bullet_pose && !r.pose.estimated_voxels.empty()) {
-          const auto icp_start = std::chrono::steady_clock::now();
-          const double cell = r.scene.grid.cell_size_m;
-          const perception::RefinedPose refined = perception::refineEstimate(
-              r.pose.estimate, lib, cell, bullet_pose->targetPoints(), perception.icp);
-          const perception::PoseError error =
-              perception::poseError(refined.pose, r.scene.target, lib, cell);
-          r.pose_refined = true;
-          r.pose_error_mm = 1e3 * error.translation_m;
-          r.pose_error_deg = error.rotation_rad * 180.0 / M_PI;
-          bullet->times.icp_s = secondsSince(icp_start);
-        }
-      }
+      if (r.result.cancelled()) return out;
       r.wall_s = secondsSince(start);
       fillTimes(&r, bullet ? &bullet->times : nullptr);
       if (on_episode) on_episode(r);
@@ -218,29 +185,33 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
   Figures f;
   f.episodes = static_cast<int>(records.size());
   if (records.empty()) return f;
-  std::vector<double> plan_ms, pose_ms, error_mm, error_deg;
-  int successes = 0, pose_successes = 0, pose_runs = 0;
+  std::vector<double> plan_ms, pose_ms, error_mm, error_deg, confidence;
+  int successes = 0, pose_successes = 0, end_to_end = 0, pose_runs = 0;
   double steps = 0, pose_steps = 0;
   for (const auto* r : records) {
-    successes += r->search.success;
-    steps += r->search.steps;
+    const HierarchyResult& h = r->result;
+    successes += h.success.search;
+    pose_successes += h.success.pose;
+    end_to_end += h.success.end_to_end;
+    steps += h.search.steps;
     f.wall_s += r->wall_s;
     f.times += r->times;
-    plan_ms.insert(plan_ms.end(), r->search.planning_ms.begin(), r->search.planning_ms.end());
-    if (r->pose_ran) {
+    plan_ms.insert(plan_ms.end(), h.search.planning_ms.begin(), h.search.planning_ms.end());
+    if (h.pose_ran) {
       ++pose_runs;
-      pose_successes += r->pose.success;
-      pose_steps += r->pose.steps;
-      pose_ms.insert(pose_ms.end(), r->pose.planning_ms.begin(), r->pose.planning_ms.end());
+      pose_steps += h.pose.steps;
+      pose_ms.insert(pose_ms.end(), h.pose.planning_ms.begin(), h.pose.planning_ms.end());
     }
-    if (r->pose_refined) {
-      error_mm.push_back(r->pose_error_mm);
-      error_deg.push_back(r->pose_error_deg);
+    if (h.refined) {
+      error_mm.push_back(1e3 * h.check->translation_m);
+      error_deg.push_back(h.check->rotation_rad * 180.0 / M_PI);
+      confidence.push_back(h.estimate->confidence);
     }
   }
   f.success_rate = static_cast<double>(successes) / records.size();
   f.mean_steps = steps / records.size();
   f.pose_success_rate = static_cast<double>(pose_successes) / records.size();
+  f.end_to_end_rate = static_cast<double>(end_to_end) / records.size();
   f.mean_pose_steps = pose_runs ? pose_steps / pose_runs : 0.0;
   f.mean_pose_planning_ms = mean(pose_ms);
   f.mean_planning_ms = mean(plan_ms);
@@ -248,6 +219,7 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
   f.pose_refined = static_cast<int>(error_mm.size());
   f.median_pose_error_mm = percentile(error_mm, 0.5);
   f.median_pose_error_deg = percentile(error_deg, 0.5);
+  f.median_confidence = percentile(confidence, 0.5);
   return f;
 }
 
@@ -257,31 +229,36 @@ void writeCsvHeader(std::ostream& out) {
          "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,pose_ran,pose_prior,"
          "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
          "pose_estimate_orientation,pose_mean_planning_ms,pose_error_mm,pose_error_deg,wall_s,"
-         "error,search_stop,pose_stop,occluders\n";
+         "error,search_stop,pose_stop,occluders,end_to_end,confidence,position_sd_mm\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
   std::vector<const EpisodeRecord*> one{&r};
   const Figures f = summarise(one);
+  const HierarchyResult& h = r.result;
   const auto& t = r.scene.target;
   const bool flat = t.orientation < 4;
   out << r.index << ',' << r.object << ',' << r.seed << ',' << (flat ? "flat" : "upright") << ','
       << t.orientation << ',' << t.anchor.x << ',' << t.anchor.y << ',' << cfg.world << ','
       << cfg.phase << ',' << toString(cfg.config.search.observation) << ','
       << cfg.config.search.planner.num_simulations << ',' << cfg.config.search.planner.num_particles
-      << ',' << r.search.steps << ',' << r.search.terminal << ',' << r.search.success << ','
-      << r.search.estimated_pose.anchor.x << ',' << r.search.estimated_pose.anchor.y << ','
-      << r.search.estimated_pose.orientation << ',' << r.search.truth_cells_seen << ','
-      << r.search.final_top_share << ',' << f.mean_planning_ms << ',' << f.p95_planning_ms << ','
-      << r.pose_ran << ',' << (cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform") << ','
-      << r.pose.steps << ',' << r.pose.terminal << ',' << r.pose.success << ','
-      << r.pose.estimate.anchor.x << ',' << r.pose.estimate.anchor.y << ','
-      << r.pose.estimate.orientation << ',' << f.mean_pose_planning_ms << ',';
-  if (r.pose_refined) out << r.pose_error_mm << ',' << r.pose_error_deg << ',';
+      << ',' << h.search.steps << ',' << h.search.terminal << ',' << h.success.search << ','
+      << h.search.estimated_pose.anchor.x << ',' << h.search.estimated_pose.anchor.y << ','
+      << h.search.estimated_pose.orientation << ',' << h.search.truth_cells_seen << ','
+      << h.search.final_top_share << ',' << f.mean_planning_ms << ',' << f.p95_planning_ms << ','
+      << h.pose_ran << ',' << (cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform") << ','
+      << h.pose.steps << ',' << h.pose.terminal << ',' << h.success.pose << ','
+      << h.pose.estimate.anchor.x << ',' << h.pose.estimate.anchor.y << ','
+      << h.pose.estimate.orientation << ',' << f.mean_pose_planning_ms << ',';
+  if (h.refined)
+    out << 1e3 * h.check->translation_m << ',' << h.check->rotation_rad * 180.0 / M_PI << ',';
   else out << ",,";  // empty: no refined pose (grid world, or no pose phase)
-  out << r.wall_s << ',' << '"' << r.search.error << r.pose.error << '"' << ','
-      << pomcp::toString(r.search.stop) << ',' << (r.pose_ran ? pomcp::toString(r.pose.stop) : "")
-      << ',' << cfg.occluders << '\n';
+  out << r.wall_s << ',' << '"' << h.search.error << h.pose.error << '"' << ','
+      << pomcp::toString(h.search.stop) << ',' << (h.pose_ran ? pomcp::toString(h.pose.stop) : "")
+      << ',' << cfg.occluders << ',' << h.success.end_to_end << ',';
+  if (h.refined) out << h.estimate->confidence << ',' << 1e3 * h.estimate->positionSpreadM();
+  else out << ',';  // empty: as the pose error
+  out << '\n';
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
@@ -294,6 +271,7 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
     j["mean_search_steps"] = f.mean_steps;
     if (cfg.withPose()) {
       j["pose_success_rate"] = f.pose_success_rate;
+      j["end_to_end_rate"] = f.end_to_end_rate;
       j["mean_pose_steps"] = f.mean_pose_steps;
       j["mean_pose_planning_ms"] = f.mean_pose_planning_ms;
       if (cfg.world == "bullet") {  // the ICP-refined pose against the truth
@@ -302,6 +280,8 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
             f.pose_refined ? nlohmann::json(f.median_pose_error_mm) : nlohmann::json(nullptr);
         j["median_pose_error_deg"] =
             f.pose_refined ? nlohmann::json(f.median_pose_error_deg) : nlohmann::json(nullptr);
+        j["median_confidence"] =
+            f.pose_refined ? nlohmann::json(f.median_confidence) : nlohmann::json(nullptr);
       }
     } else {
       j["pose_success_rate"] = nullptr;  // no pose phase in this run

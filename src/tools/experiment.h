@@ -10,8 +10,7 @@
 
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/core/object_library.h"
-#include "active_pose_estimation/pose/pose_episode.h"
-#include "active_pose_estimation/search/search_episode.h"
+#include "active_pose_estimation/hierarchy/hierarchy.h"
 
 namespace ape {
 
@@ -31,12 +30,14 @@ struct ExperimentConfig {
   bool verbose = false;           // print every step
   Configuration config;           // search, pose and perception (bullet world)
   PosePrior pose_prior = PosePrior::kHandOff;
+  SuccessRule success;            // the end-to-end rule's tolerances
   bool withPose() const { return phase == "search+pose"; }
 };
 
 // Where an episode's time went, seconds: the Bullet world's parts (BulletEpisodeSim::times),
-// the planners' searches, the final ICP; `other` is the rest of wall_s (belief updates, stop
-// rules, the hand-off, scene generation). The grid world has planning and other only.
+// the planners' searches, the final estimate (its ICP); `other` is the rest of wall_s (belief
+// updates, stop rules, the hand-off, scene generation). The grid world has no setup, move,
+// render or perception.
 struct EpisodeTimes {
   double setup_s = 0.0;
   double move_s = 0.0;
@@ -57,30 +58,31 @@ struct EpisodeTimes {
 struct EpisodeRecord {
   int index = 0;  // in the unsharded episode list
   std::string object;
-  uint64_t seed = 0;
+  uint64_t seed = 0;  // the episode seed (its streams: core/rng.h SeedStream)
   Scene scene;
-  SearchResult search;
-  bool pose_ran = false;
-  PoseResult pose;
-  // Bullet world, after the pose phase: the ICP-refined estimate's error against the truth
-  // (minimum over the object frames of the true voxels).
-  bool pose_refined = false;
-  double pose_error_mm = 0.0;
-  double pose_error_deg = 0.0;
+  // The search, the pose phase, the final estimate and its check against the truth
+  // (hierarchy/hierarchy.h); the pose error is reported where the estimate was refined on
+  // observed points (the Bullet world), the confidence with it.
+  HierarchyResult result;
   double wall_s = 0.0;
   EpisodeTimes times;
+
+  const SearchResult& search() const { return result.search; }
+  const PoseResult& pose() const { return result.pose; }
 };
 
 struct Figures {
   int episodes = 0;
-  double success_rate = 0.0;
+  double success_rate = 0.0;      // hierarchy/success.h: the search's
   double mean_steps = 0.0;        // search steps
-  double pose_success_rate = 0.0;
+  double pose_success_rate = 0.0;  // the pose phase's, over every episode
+  double end_to_end_rate = 0.0;
   double mean_pose_steps = 0.0;   // over the episodes whose pose phase ran
   double mean_pose_planning_ms = 0.0;
   int pose_refined = 0;             // episodes with a refined pose error (bullet world)
   double median_pose_error_mm = 0.0;
   double median_pose_error_deg = 0.0;
+  double median_confidence = 0.0;  // over the refined episodes
   double mean_planning_ms = 0.0;
   double p95_planning_ms = 0.0;
   double wall_s = 0.0;

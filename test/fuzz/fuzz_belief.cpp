@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ape::BeliefHandOff h;
   try {
     h = ape_nodes::fromBeliefArray(msg);
-    ape::validateHandOff(h, lib, config.grid());
+    ape::validateHandOff(h, lib, config.shared.grid);
   } catch (const std::invalid_argument&) {
     return 0;
   }
@@ -32,11 +32,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::unique_ptr<ape::PoseSpace3D>& poses = spaces[h.object];
   if (!poses)
     poses = std::make_unique<ape::PoseSpace3D>(lib.get(h.object), config.pose.placement,
-                                               config.grid(), std::vector<ape::Cell2>{});
-  const std::vector<double> prior = ape::footprintLogPrior(h, *poses, config.pose.error);
+                                               config.shared.grid, std::vector<ape::Cell2>{});
+  const std::vector<double> prior = ape::footprintLogPrior(h, *poses, config.shared.error);
   APE_FUZZ_CHECK(static_cast<int>(prior.size()) == poses->size());
   try {
-    const auto belief = ape::handOffBelief(h, *poses, config.grid().index(h.agent));
+    const auto belief = ape::handOffBelief(h, *poses, config.shared.grid.index(h.agent));
     APE_FUZZ_CHECK(!belief.particles.empty());
     APE_FUZZ_CHECK(belief.particles.size() == belief.weights.size());
     double sum = 0.0;

@@ -16,7 +16,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < ape_fuzz::kViewHeaderBytes) return 0;
   const ape::Configuration& config = ape_fuzz::configuration();
-  const ape::GridSpec& grid = config.grid();
+  const ape::GridSpec& grid = config.shared.grid;
   const ape_fuzz::FuzzView view = ape_fuzz::decodeView(data, grid, 24);
   sensor_msgs::PointCloud2 msg;
   if (!ape_fuzz::deserialize<sensor_msgs::PointCloud2_>(data + ape_fuzz::kViewHeaderBytes,
@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     APE_FUZZ_CHECK(arrays.points.size() == static_cast<size_t>(msg.width) * msg.height);
     const ape::perception::CloudView cloud{arrays.points.data(), arrays.rgb.data(),
                                            arrays.points.size()};
-    obs = ape::perception::voxelObservation(cloud, view.camera_pose, view.K, grid,
+    obs = ape::perception::voxelObservation(cloud, view.camera_pose, view.K, config.shared,
                                             config.perception);
     target = ape::perception::targetPoints(cloud, view.camera_pose, config.perception.colours);
   } catch (const std::invalid_argument&) {

@@ -17,7 +17,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < ape_fuzz::kViewHeaderBytes) return 0;
   const ape::Configuration& config = ape_fuzz::configuration();
-  const ape::GridSpec& grid = config.grid();
+  const ape::GridSpec& grid = config.shared.grid;
   const ape_fuzz::FuzzView view = ape_fuzz::decodeView(data, grid, 32);
   sensor_msgs::Image msg;
   if (!ape_fuzz::deserialize<sensor_msgs::Image_>(data + ape_fuzz::kViewHeaderBytes,
@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const ape::perception::RgbImageView image{static_cast<int>(msg.width),
                                               static_cast<int>(msg.height), rgb.data()};
     obs = ape::perception::gridObservation(
-        image, view.camera_pose, view.K, grid, config.perception,
+        image, view.camera_pose, view.K, config.shared, config.perception,
         view.binary ? ape::ObservationKind::kBinary : ape::ObservationKind::kGrid);
   } catch (const std::invalid_argument&) {
     return 0;

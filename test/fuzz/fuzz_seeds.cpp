@@ -41,7 +41,7 @@ void write(const std::string& target, const std::string& name, const M& msg,
 
 void beliefSeeds() {
   const ape::ObjectLibrary& lib = ape_fuzz::library();
-  const ape::GridSpec grid = ape_fuzz::configuration().grid();
+  const ape::GridSpec grid = ape_fuzz::configuration().shared.grid;
   for (const char* object : {"L", "T", "I"}) {
     ape::BeliefHandOff h;
     h.object = object;

@@ -218,9 +218,7 @@ TEST(Contract, EstimatorsMeetAStandInThatOffersOnlyTheContract) {
     const auto check =
         ape_nodes::checkEstimate(r->cells, r->pose, truth, library, scene.grid.cell_size_m);
     std::printf("  %s\n", check.text.c_str());
-    EXPECT_TRUE(check.cells_equal) << check.text;
-    EXPECT_LE(check.translation_m, 0.005) << check.text;
-    EXPECT_LE(check.rotation_rad, 0.05) << check.text;
+    EXPECT_TRUE(ape_nodes::endToEndSucceeded(*r, check, ape::SuccessRule{})) << check.text;
   }
 }
 

@@ -149,8 +149,8 @@ TEST(Conversions, JointStateAndTransform) {
 
 TEST(Conversions, WorldMarkers) {
   ape::sim::WorldDescription w;
-  w.boxes.push_back(ape::sim::cellCube(1, 2, 0, 0.02, Eigen::Vector3f(1, 0, 0), 1));
-  w.boxes.push_back(ape::sim::cellCube(5, 5, 0, 0.02, Eigen::Vector3f(0, 0, 1), 2));
+  w.boxes.push_back(ape::sim::cellCube(ape::GridSpec{}, ape::Cell3{1, 2, 0}, Eigen::Vector3f(1, 0, 0), 1));
+  w.boxes.push_back(ape::sim::cellCube(ape::GridSpec{}, ape::Cell3{5, 5, 0}, Eigen::Vector3f(0, 0, 1), 2));
   std_msgs::Header h;
   h.frame_id = "table";
   const auto array = worldMarkers(w, h);

@@ -85,8 +85,7 @@ struct Fixture {
       ape::ObjectLibrary::loadFile(ape_nodes::packageDirectory() + "/config/objects.yaml");
   double cell_size_m =
       ape::loadConfigurationFile(ape_nodes::packageDirectory() + "/config/ape.yaml")
-          .grid()
-          .cell_size_m;
+          .shared.grid.cell_size_m;
 };
 
 /// Redraws the current scene with `seed` and waits for its ground truth.
@@ -160,25 +159,27 @@ bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeou
               object.c_str(), static_cast<unsigned long long>(seed), state.toString().c_str(),
               (ros::WallTime::now() - start).toSec(), r->message.c_str(), r->search_steps,
               r->search_stop.c_str(), r->pose_steps, r->pose_stop.c_str(), r->confidence);
-  // A phase that spent its whole budget may still hand on a belief and an estimate, even the
-  // right one: that is not the pipeline working, and does not count as a success.
-  if (r->search_stop != "terminal" || r->pose_stop != "terminal") {
-    std::printf("  not a success: search stop '%s', pose stop '%s' (both must be 'terminal')\n",
-                r->search_stop.c_str(), r->pose_stop.c_str());
+  // The one success rule (hierarchy/success.h): both phases ended by their terminal rules
+  // (a phase that spent its whole budget may still hand on the right estimate: that is not the
+  // pipeline working), the voxels are the truth's, the pose within the tolerances.
+  const ape::SuccessRule rule{param("translation_tolerance_m", 0.005),
+                              param("rotation_tolerance_rad", 0.05)};
+  const auto check = ape_nodes::checkEstimate(r->cells, r->pose, *truth, f.library, f.cell_size_m);
+  std::printf("  %s\n", check.text.c_str());
+  if (!ape_nodes::endToEndSucceeded(*r, check, rule)) {
+    std::printf("  not a success: search stop '%s', pose stop '%s' (both must be 'terminal'), "
+                "%s\n",
+                r->search_stop.c_str(), r->pose_stop.c_str(),
+                check.within(rule) ? "the estimate is right" : "the estimate is wrong");
     return false;
   }
-  if (!r->success || r->cells.voxel_x.empty()) return false;
+  // A success by the rule is one that the action reports as such.
+  EXPECT_TRUE(r->success) << r->message;
   EXPECT_EQ(state, actionlib::SimpleClientGoalState::SUCCEEDED);
   EXPECT_EQ(r->pose.header.frame_id, "table");
   EXPECT_GT(r->confidence, 0.0);
   EXPECT_LE(r->confidence, 1.0);
-  const auto check = ape_nodes::checkEstimate(r->cells, r->pose, *truth, f.library, f.cell_size_m);
-  std::printf("  %s\n", check.text.c_str());
-  if (!check.cells_equal) return false;
-  const double tt = param("translation_tolerance_m", 0.005), rt = param("rotation_tolerance_rad", 0.05);
-  EXPECT_LE(check.translation_m, tt) << check.text;
-  EXPECT_LE(check.rotation_rad, rt) << check.text;
-  return check.translation_m <= tt && check.rotation_rad <= rt;
+  return r->success;
 }
 
 TEST(Pipeline, GoalsThroughTheActionMatchTheGroundTruth) {

@@ -12,11 +12,18 @@ namespace ape::sim {
 namespace {
 
 const std::string kUrdf = std::string(APE_SOURCE_DIR) + "/urdf/panda.urdf";
+const GridSpec kGrid;  // the reference grid: 20 x 20 cells of 0.02 m
 constexpr double kCell = 0.02;
 
-void expectPoseOverCell(const Simulator& sim, int i, int j) {
+// The unit cube of cell (x, y) at level z of the reference grid.
+Box cube(int x, int y, int z, const Eigen::Vector3f& rgb, int label) {
+  return cellCube(kGrid, Cell3{x, y, z}, rgb, label);
+}
+
+void expectPoseOverCell(const Simulator& sim, Cell2 cell) {
+  const Eigen::Vector3d c = sim.grid().cellCentre(cell);
   const Eigen::Isometry3d want =
-      PandaKinematics::cameraDownPose((i + 0.5) * kCell, (j + 0.5) * kCell, 0.20);
+      PandaKinematics::cameraDownPose(c.x(), c.y(), sim.options().camera.height_m);
   const Eigen::Isometry3d got = sim.cameraPose();
   EXPECT_LT((got.translation() - want.translation()).norm(), 1e-3);
   EXPECT_LT(Eigen::AngleAxisd(got.linear().transpose() * want.linear()).angle(),
@@ -27,25 +34,24 @@ void expectPoseOverCell(const Simulator& sim, int i, int j) {
 
 TEST(Simulator, StartsOverCellZeroAndTheStartIsSettable) {
   Simulator sim(kUrdf);
-  EXPECT_EQ(sim.cell(), (GridCell{0, 0}));
-  expectPoseOverCell(sim, 0, 0);
+  EXPECT_EQ(sim.cell(), (Cell2{0, 0}));
+  expectPoseOverCell(sim, Cell2{0, 0});
   SimOptions options;
-  options.start_i = 12;
-  options.start_j = 17;
+  options.start = Cell2{12, 17};
   Simulator sim2(kUrdf, options);
-  EXPECT_EQ(sim2.cell(), (GridCell{12, 17}));
-  expectPoseOverCell(sim2, 12, 17);
+  EXPECT_EQ(sim2.cell(), (Cell2{12, 17}));
+  expectPoseOverCell(sim2, Cell2{12, 17});
 }
 
 TEST(Simulator, WalksTheWholeGrid) {
   Simulator sim(kUrdf);
-  for (int j = 0; j < 20; ++j) {
+  for (int y = 0; y < 20; ++y) {
     for (int k = 0; k < 20; ++k) {
-      const int i = (j % 2 == 0) ? k : 19 - k;
-      const MoveResult r = sim.moveToCell(i, j);
+      const Cell2 c{(y % 2 == 0) ? k : 19 - k, y};
+      const MoveResult r = sim.moveToCell(c);
       ASSERT_TRUE(r.success) << r.message;
-      EXPECT_EQ(sim.cell(), (GridCell{i, j}));
-      expectPoseOverCell(sim, i, j);
+      EXPECT_EQ(sim.cell(), c);
+      expectPoseOverCell(sim, c);
       EXPECT_TRUE(sim.kinematics().withinLimits(sim.joints()));
     }
   }
@@ -53,16 +59,15 @@ TEST(Simulator, WalksTheWholeGrid) {
 
 TEST(Simulator, RefusesMovesOffTheGridAndChangesNothing) {
   SimOptions options;
-  options.start_i = 19;
-  options.start_j = 0;
+  options.start = Cell2{19, 0};
   Simulator sim(kUrdf, options);
   const Joints q = sim.joints();
   const Eigen::Isometry3d pose = sim.cameraPose();
-  for (const auto& ij : {std::pair{20, 0}, std::pair{19, -1}, std::pair{-1, 5}, std::pair{3, 20}}) {
-    const MoveResult r = sim.moveToCell(ij.first, ij.second);
+  for (const Cell2 c : {Cell2{20, 0}, Cell2{19, -1}, Cell2{-1, 5}, Cell2{3, 20}}) {
+    const MoveResult r = sim.moveToCell(c);
     EXPECT_FALSE(r.success);
     EXPECT_NE(r.message.find("off the 20 x 20 grid"), std::string::npos) << r.message;
-    EXPECT_EQ(sim.cell(), (GridCell{19, 0}));
+    EXPECT_EQ(sim.cell(), (Cell2{19, 0}));
     EXPECT_EQ(sim.joints(), q);
     EXPECT_TRUE(sim.cameraPose().isApprox(pose, 0.0));
   }
@@ -70,13 +75,13 @@ TEST(Simulator, RefusesMovesOffTheGridAndChangesNothing) {
 
 TEST(Simulator, RefusesUnreachableCellsAndChangesNothing) {
   SimOptions options;
-  options.grid_width = 60;  // cells out to 1.2 m: beyond the arm's reach
+  options.grid.width = 60;  // cells out to 1.2 m: beyond the arm's reach
   Simulator sim(kUrdf, options);
   const Joints q = sim.joints();
-  const MoveResult r = sim.moveToCell(59, 0);
+  const MoveResult r = sim.moveToCell(Cell2{59, 0});
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("out of the arm's reach"), std::string::npos) << r.message;
-  EXPECT_EQ(sim.cell(), (GridCell{0, 0}));
+  EXPECT_EQ(sim.cell(), (Cell2{0, 0}));
   EXPECT_EQ(sim.joints(), q);
 }
 
@@ -87,10 +92,10 @@ TEST(Simulator, TargetSeenFromAboveLandsInItsCell) {
   Simulator sim(kUrdf, options);
   WorldDescription w;
   const int ti = 14, tj = 3;
-  w.boxes.push_back(cellCube(ti, tj, 0, kCell, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
-  w.boxes.push_back(cellCube(2, 2, 0, kCell, Eigen::Vector3f(0.1f, 0.1f, 0.9f), kLabelDistractor));
+  w.boxes.push_back(cube(ti, tj, 0, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
+  w.boxes.push_back(cube(2, 2, 0, Eigen::Vector3f(0.1f, 0.1f, 0.9f), kLabelDistractor));
   sim.setWorld(w);
-  ASSERT_TRUE(sim.moveToCell(ti, tj).success);
+  ASSERT_TRUE(sim.moveToCell(Cell2{ti, tj}).success);
   const RgbdFrame f = sim.render();
   EXPECT_TRUE(f.camera_pose.isApprox(sim.cameraPose(), 1e-12));
   int n = 0;
@@ -117,7 +122,7 @@ TEST(Simulator, TargetSeenFromAboveLandsInItsCell) {
     EXPECT_LT(x.x(), (ti + 1) * kCell + 1e-4);
   }
   // The distractor is seen from its own cell.
-  ASSERT_TRUE(sim.moveToCell(2, 2).success);
+  ASSERT_TRUE(sim.moveToCell(Cell2{2, 2}).success);
   EXPECT_EQ(sim.render().label[32 * 64 + 32], kLabelDistractor);
 }
 
@@ -126,12 +131,12 @@ TEST(Simulator, SameSeedSameFrames) {
   options.noise.seed = 5;
   Simulator a(kUrdf, options), b(kUrdf, options);
   WorldDescription w;
-  w.boxes.push_back(cellCube(1, 1, 0, kCell, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
+  w.boxes.push_back(cube(1, 1, 0, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
   a.setWorld(w);
   b.setWorld(w);
   for (int k = 0; k < 3; ++k) {
-    ASSERT_TRUE(a.moveToCell(k, 1).success);
-    ASSERT_TRUE(b.moveToCell(k, 1).success);
+    ASSERT_TRUE(a.moveToCell(Cell2{k, 1}).success);
+    ASSERT_TRUE(b.moveToCell(Cell2{k, 1}).success);
     EXPECT_EQ(a.joints(), b.joints());
     const RgbdFrame fa = a.render(), fb = b.render();
     EXPECT_EQ(fa.rgb, fb.rgb);
@@ -144,25 +149,24 @@ TEST(Simulator, SameSeedSameFrames) {
 // repeat exactly).
 TEST(Simulator, TheJointsOverACellDoNotDependOnThePath) {
   Simulator a(kUrdf), b(kUrdf);
-  for (int i = 0; i <= 13; ++i) ASSERT_TRUE(a.moveToCell(i, 0).success);
-  for (int j = 1; j <= 6; ++j) ASSERT_TRUE(a.moveToCell(13, j).success);
-  for (int j = 19; j >= 6; --j) ASSERT_TRUE(b.moveToCell(0, j).success);
-  for (int i = 1; i <= 13; ++i) ASSERT_TRUE(b.moveToCell(i, 6).success);
+  for (int x = 0; x <= 13; ++x) ASSERT_TRUE(a.moveToCell(Cell2{x, 0}).success);
+  for (int y = 1; y <= 6; ++y) ASSERT_TRUE(a.moveToCell(Cell2{13, y}).success);
+  for (int y = 19; y >= 6; --y) ASSERT_TRUE(b.moveToCell(Cell2{0, y}).success);
+  for (int x = 1; x <= 13; ++x) ASSERT_TRUE(b.moveToCell(Cell2{x, 6}).success);
   EXPECT_EQ(a.cell(), b.cell());
   EXPECT_EQ(a.joints(), b.joints());
   EXPECT_TRUE(a.cameraPose().isApprox(b.cameraPose(), 0.0));
-  expectPoseOverCell(a, 13, 6);
+  expectPoseOverCell(a, Cell2{13, 6});
 }
 
 // reset() leaves a used Simulator in the state of a new one: the same frames follow.
 TEST(Simulator, ResetGivesTheFramesOfANewSimulator) {
   WorldDescription w1, w2;
-  w1.boxes.push_back(cellCube(1, 1, 0, kCell, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
-  w2.boxes.push_back(cellCube(4, 3, 0, kCell, Eigen::Vector3f(0.1f, 0.1f, 0.9f), kLabelTarget));
+  w1.boxes.push_back(cube(1, 1, 0, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
+  w2.boxes.push_back(cube(4, 3, 0, Eigen::Vector3f(0.1f, 0.1f, 0.9f), kLabelTarget));
   SimOptions options;
   options.noise.seed = 9;
-  options.start_i = 3;
-  options.start_j = 2;
+  options.start = Cell2{3, 2};
   Simulator fresh(kUrdf, options);
   fresh.setWorld(w2);
 
@@ -171,27 +175,58 @@ TEST(Simulator, ResetGivesTheFramesOfANewSimulator) {
   Simulator used(kUrdf, other);
   used.setWorld(w1);
   for (int k = 0; k < 5; ++k) {
-    ASSERT_TRUE(used.moveToCell(k, 1).success);
+    ASSERT_TRUE(used.moveToCell(Cell2{k, 1}).success);
     used.render();
   }
-  used.reset(w2, 9, 3, 2);
-  EXPECT_EQ(used.cell(), (GridCell{3, 2}));
+  used.reset(kGrid, w2, 9, Cell2{3, 2});
+  EXPECT_EQ(used.cell(), (Cell2{3, 2}));
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(used.joints(), fresh.joints());
     const RgbdFrame fu = used.render(), ff = fresh.render();
     EXPECT_EQ(fu.rgb, ff.rgb);
     EXPECT_EQ(fu.depth, ff.depth);
-    ASSERT_TRUE(used.moveToCell(3 + k + 1, 2).success);
-    ASSERT_TRUE(fresh.moveToCell(3 + k + 1, 2).success);
+    ASSERT_TRUE(used.moveToCell(Cell2{3 + k + 1, 2}).success);
+    ASSERT_TRUE(fresh.moveToCell(Cell2{3 + k + 1, 2}).success);
   }
   // A start off the grid, or a bad scene, throws and changes nothing.
-  const GridCell before = used.cell();
-  EXPECT_THROW(used.reset(w1, 1, 20, 0), std::invalid_argument);
+  const Cell2 before = used.cell();
+  EXPECT_THROW(used.reset(kGrid, w1, 1, Cell2{20, 0}), std::invalid_argument);
   WorldDescription bad;
   bad.table_size_x_m = 0.0;
-  EXPECT_THROW(used.reset(bad, 1, 0, 0), std::invalid_argument);
+  EXPECT_THROW(used.reset(kGrid, bad, 1, Cell2{0, 0}), std::invalid_argument);
   EXPECT_EQ(used.cell(), before);
   EXPECT_EQ(used.world().boxes().size(), w2.boxes.size() + 1);  // still w2 (and the table)
+}
+
+// reset() onto another grid: the cells' joints are those of a new simulator for that grid,
+// and a start out of reach on it throws and leaves the old grid as it was.
+TEST(Simulator, ResetOntoAnotherGridGivesTheStateOfANewSimulatorForIt) {
+  GridSpec coarse;
+  coarse.width = coarse.height = 12;
+  coarse.cell_size_m = 0.03;
+  SimOptions options;
+  options.grid = coarse;
+  options.start = Cell2{5, 7};
+  Simulator fresh(kUrdf, options);
+  Simulator used(kUrdf);
+  ASSERT_TRUE(used.moveToCell(Cell2{9, 9}).success);
+  used.reset(coarse, WorldDescription(), 1, Cell2{5, 7});
+  EXPECT_EQ(used.grid(), coarse);
+  for (const Cell2 c : {Cell2{5, 7}, Cell2{6, 7}, Cell2{11, 11}}) {
+    ASSERT_TRUE(used.moveToCell(c).success);
+    ASSERT_TRUE(fresh.moveToCell(c).success);
+    EXPECT_EQ(used.joints(), fresh.joints());
+    expectPoseOverCell(used, c);
+  }
+  // Cells out to 1.2 m: the start (59, 0) is out of reach; nothing changes.
+  GridSpec wide;
+  wide.width = 60;
+  const Joints q = used.joints();
+  EXPECT_THROW(used.reset(wide, WorldDescription(), 1, Cell2{59, 0}), std::runtime_error);
+  EXPECT_EQ(used.grid(), coarse);
+  EXPECT_EQ(used.cell(), (Cell2{11, 11}));
+  EXPECT_EQ(used.joints(), q);
+  EXPECT_FALSE(used.moveToCell(Cell2{12, 0}).success) << "still the 12 x 12 grid";
 }
 
 TEST(Simulator, BadOptionsAndMissingUrdfThrowNamingTheField) {
@@ -204,17 +239,20 @@ TEST(Simulator, BadOptionsAndMissingUrdfThrowNamingTheField) {
     }
   };
   SimOptions o;
-  o.grid_width = 0;
-  expectThrowWith(o, "grid_width");
+  o.grid.width = 0;
+  expectThrowWith(o, "grid.width");
   o = SimOptions();
-  o.cell_size_m = -0.02;
-  expectThrowWith(o, "cell_size_m");
+  o.grid.cell_size_m = -0.02;
+  expectThrowWith(o, "grid.cell_size_m");
   o = SimOptions();
-  o.start_j = 20;
-  expectThrowWith(o, "start_j");
+  o.start = Cell2{0, 20};
+  expectThrowWith(o, "start");
   o = SimOptions();
-  o.intrinsics.width = 0;
-  expectThrowWith(o, "width_px");  // "intrinsics: camera.width_px: ..."
+  o.camera.intrinsics.width = 0;
+  expectThrowWith(o, "camera.width_px");
+  o = SimOptions();
+  o.camera.height_m = std::nan("");
+  expectThrowWith(o, "camera.height_m");
   o = SimOptions();
   o.noise.colour_sigma = -1;
   expectThrowWith(o, "noise.colour_sigma");
@@ -231,12 +269,12 @@ namespace {
 TEST(Simulator, OneSimulatorPerThreadRendersTheSameFrames) {
   WorldDescription w;
   for (int k = 0; k < 6; ++k)
-    w.boxes.push_back(cellCube(k, k + 1, 0, kCell, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
+    w.boxes.push_back(cube(k, k + 1, 0, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
   auto run = [&w](std::vector<std::vector<float>>* depths) {
     Simulator sim(kUrdf);
     sim.setWorld(w);
     for (int k = 0; k < 6; ++k) {
-      if (!sim.moveToCell(k, k).success) return;
+      if (!sim.moveToCell(Cell2{k, k}).success) return;
       depths->push_back(sim.render().depth);
     }
   };

@@ -15,6 +15,7 @@ namespace ape::sim {
 namespace {
 
 constexpr double kCell = 0.02;
+const GridSpec kGrid;  // the reference grid, cells of kCell
 const Eigen::Vector3f kRed(0.9f, 0.1f, 0.1f);
 const Eigen::Vector3f kBlue(0.1f, 0.2f, 0.9f);
 
@@ -49,12 +50,12 @@ double exactDepth(const std::vector<Box>& boxes, const Eigen::Vector3d& o,
 WorldDescription testScene() {
   WorldDescription w;
   // An "L" of target cubes, a two-high distractor, an obstacle, and a taller box.
-  w.boxes.push_back(cellCube(5, 5, 0, kCell, kRed, kLabelTarget));
-  w.boxes.push_back(cellCube(5, 6, 0, kCell, kRed, kLabelTarget));
-  w.boxes.push_back(cellCube(6, 5, 0, kCell, kRed, kLabelTarget));
-  w.boxes.push_back(cellCube(7, 7, 0, kCell, kBlue, kLabelDistractor));
-  w.boxes.push_back(cellCube(7, 7, 1, kCell, kBlue, kLabelDistractor));
-  w.boxes.push_back(cellCube(3, 6, 0, kCell, Eigen::Vector3f(0.4f, 0.4f, 0.4f), kLabelObstacle));
+  w.boxes.push_back(cellCube(kGrid, Cell3{5, 5, 0}, kRed, kLabelTarget));
+  w.boxes.push_back(cellCube(kGrid, Cell3{5, 6, 0}, kRed, kLabelTarget));
+  w.boxes.push_back(cellCube(kGrid, Cell3{6, 5, 0}, kRed, kLabelTarget));
+  w.boxes.push_back(cellCube(kGrid, Cell3{7, 7, 0}, kBlue, kLabelDistractor));
+  w.boxes.push_back(cellCube(kGrid, Cell3{7, 7, 1}, kBlue, kLabelDistractor));
+  w.boxes.push_back(cellCube(kGrid, Cell3{3, 6, 0}, Eigen::Vector3f(0.4f, 0.4f, 0.4f), kLabelObstacle));
   Box tall;
   tall.center_m = Eigen::Vector3d(0.09, 0.15, 0.04);
   tall.half_extents_m = Eigen::Vector3d(0.01, 0.03, 0.04);
@@ -169,7 +170,7 @@ TEST(RgbdCamera, DepthMatchesExactGeometryForEveryPixel) {
 TEST(RgbdCamera, TargetCubeFillsTheCentreSeenFromAbove) {
   WorldDescription w;
   const int ci = 8, cj = 13;
-  w.boxes.push_back(cellCube(ci, cj, 0, kCell, kRed, kLabelTarget));
+  w.boxes.push_back(cellCube(kGrid, Cell3{ci, cj, 0}, kRed, kLabelTarget));
   const World world(w);
   RgbdCamera camera(Intrinsics(), noNoise());
   const Eigen::Isometry3d pose =
@@ -207,12 +208,12 @@ TEST(RgbdCamera, TargetCubeFillsTheCentreSeenFromAbove) {
   EXPECT_NEAR(target_pixels, 14 * 14, 2 * 14 + 1);
   // Image orientation: optical x = table +x, so a cube east of the cell appears to the right.
   WorldDescription w2;
-  w2.boxes.push_back(cellCube(ci + 1, cj, 0, kCell, kRed, kLabelTarget));
+  w2.boxes.push_back(cellCube(kGrid, Cell3{ci + 1, cj, 0}, kRed, kLabelTarget));
   const RgbdFrame f2 = camera.render(World(w2), pose);
   EXPECT_EQ(f2.label[f2.index(32 + 20, 32)], kLabelTarget);
   // ... and optical y = table -y: a cube north of the cell appears at the top.
   WorldDescription w3;
-  w3.boxes.push_back(cellCube(ci, cj + 1, 0, kCell, kRed, kLabelTarget));
+  w3.boxes.push_back(cellCube(kGrid, Cell3{ci, cj + 1, 0}, kRed, kLabelTarget));
   const RgbdFrame f3 = camera.render(World(w3), pose);
   EXPECT_EQ(f3.label[f3.index(32, 32 - 20)], kLabelTarget);
   EXPECT_EQ(f3.label[f3.index(32, 32 + 20)], kLabelTable);

@@ -2,10 +2,12 @@
 // and perception, loaded from one YAML file (config/ape.yaml documents each key and is the
 // compiled-in default), checked in one place, and used alike by ape_experiment and the nodes.
 //
-//   grid, camera, error      shared by both phases (and the simulator in ape_experiment)
+//   grid, camera, error      shared by both phases, perception and the worlds (SharedOptions)
 //   search                   the 2D search: observation, placement, rewards, planner, stop rules
 //   pose                     the 3D pose estimation: placement, rewards, planner, stop rules
-//   perception               colour classes, cell and voxel decisions, ICP
+//   perception               colour classes, cell and voxel decisions, ICP; its cell decisions
+//                            (perception.grid, .binary) and the voxels' visibility keys are
+//                            shared too: the models predict with them
 //
 // A file may hold any subset of the keys: a missing key keeps its default, an unknown key or
 // a bad value throws ConfigError "<file>: <section.key>: <problem>". Overrides (the tool's
@@ -23,21 +25,17 @@
 namespace ape {
 
 struct Configuration {
-  SearchOptions search;  // holds the shared grid, camera and error sections
-  PoseOptions pose;      // the same grid, camera and error; visibility is perception's
+  // One copy of what the phases share; the models, perception and the worlds take it by
+  // reference (core/shared_options.h).
+  SharedOptions shared;
+  SearchOptions search;
+  PoseOptions pose;
   perception::PerceptionOptions perception;
 
   // The compiled-in defaults (equal to config/ape.yaml; a test checks it).
   Configuration();
 
-  // The shared sections, written into both phases.
-  const GridSpec& grid() const { return search.grid; }
-  const CameraSpec& camera() const { return search.camera; }
-  void setGrid(const GridSpec& grid);
-  void setCamera(const CameraSpec& camera);
-
-  // Each part, and that the phases agree on what they share. Throws std::invalid_argument
-  // naming the field.
+  // Each part. Throws std::invalid_argument naming the field.
   void validate() const;
 };
 

@@ -67,6 +67,8 @@ struct VisibilityOptions {
   // A quadrant's centre must land this far inside the image: one at the very border has
   // (almost) no pixel of its own, and perception would find no point in it.
   double min_border_px = 1.0;
+  // Throws std::invalid_argument naming the field ("voxels.min_face_area_px: ...").
+  void validate() const;
 };
 
 // The voxels of `candidates` that the camera sees: some face turned to the camera projects

@@ -6,6 +6,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "active_pose_estimation/core/cell_value.h"
@@ -57,13 +60,32 @@ struct GridSpec {
   Eigen::Vector3d cellCentre(Cell2 c) const {
     return {(c.x + 0.5) * cell_size_m, (c.y + 0.5) * cell_size_m, 0.0};
   }
+  // The cell of the grid that holds the table-frame point's (x, y) (z is ignored), or nullopt
+  // when it lies off the grid or is not finite. Cells are half-open: x = width * cell_size_m
+  // is off the grid.
+  std::optional<Cell2> cellAt(double x, double y) const {
+    const double fx = std::floor(x / cell_size_m), fy = std::floor(y / cell_size_m);
+    if (!(fx >= 0.0 && fx < width && fy >= 0.0 && fy < height)) return std::nullopt;  // NaN too
+    return Cell2{static_cast<int>(fx), static_cast<int>(fy)};
+  }
+  std::optional<Cell2> cellAt(const Eigen::Vector3d& p) const { return cellAt(p.x(), p.y()); }
   // Centre of a voxel, table frame, metres.
   Eigen::Vector3d voxelCentre(Cell3 c) const {
     return {(c.x + 0.5) * cell_size_m, (c.y + 0.5) * cell_size_m, (c.z + 0.5) * cell_size_m};
   }
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
+  friend bool operator==(const GridSpec& a, const GridSpec& b) {
+    return a.width == b.width && a.height == b.height && a.levels == b.levels &&
+           a.cell_size_m == b.cell_size_m;
+  }
+  friend bool operator!=(const GridSpec& a, const GridSpec& b) { return !(a == b); }
 };
+
+// Throws std::invalid_argument "<who>: the scene's grid (W x H x L of C m) is not the
+// configuration's (...)" unless the two are equal: a world of one grid cannot serve models of
+// another.
+void requireSameGrid(const GridSpec& scene, const GridSpec& configured, const std::string& who);
 
 // A 2D map of cell values, row-major (index = x + width * y).
 class Grid2D {

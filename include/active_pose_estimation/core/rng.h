@@ -10,6 +10,19 @@
 
 namespace ape {
 
+// The named streams of an episode's seed: each random part of one episode draws from its own
+// generator, seeded by Rng::derive(episode_seed, stream), so that changing one part (another
+// planner, another world) leaves the others' draws as they were. ape_experiment and the nodes
+// use the same streams, so a goal's seed reproduces the tool's episode of that seed.
+enum class SeedStream : uint64_t {
+  kScene = 0,           // a random scene's poses (randomScene)
+  kSearchPlanner = 1,   // the search's planner
+  kWorldNoise = 2,      // the world's observation noise: grid-world flips, the camera's noise
+  kDistractors = 3,     // which letters a random scene's distractors are
+  kPoseWorldNoise = 4,  // the grid world's flips in the pose phase
+  kPosePlanner = 5,     // the pose estimation's planner
+};
+
 class Rng {
  public:
   using result_type = uint64_t;
@@ -51,6 +64,10 @@ class Rng {
   static uint64_t derive(uint64_t seed, uint64_t stream) {
     uint64_t x = seed ^ (0xD1B54A32D192ED03ull * (stream + 1));
     return splitmix64(x);
+  }
+  // The seed of one named stream of an episode's seed.
+  static uint64_t derive(uint64_t seed, SeedStream stream) {
+    return derive(seed, static_cast<uint64_t>(stream));
   }
 
  private:

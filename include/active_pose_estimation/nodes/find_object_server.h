@@ -5,9 +5,9 @@
 // the same condition). It holds no model of its own.
 //
 // Action: find_object (relative name). The goal names the object; the observation kind and
-//   the budgets of both phases may be set; seed != 0 seeds both phases (the search with
-//   Rng::derive(seed, 1), the pose estimation with Rng::derive(seed, 5), as ape_experiment
-//   derives an episode's), 0 leaves them to the nodes. Feedback: each phase's EpisodeProgress.
+//   the budgets of both phases may be set; seed != 0 is the episode seed: the search's planner
+//   draws from its kSearchPlanner stream, the pose estimation's from its kPosePlanner stream
+//   (core/rng.h SeedStream), as in ape_experiment's episodes; 0 leaves them to the nodes. Feedback: each phase's EpisodeProgress.
 //   Result: succeeded when both phases ended by their terminal rules with an estimate; aborted
 //   otherwise (search_stop / pose_stop say why, message in words); preempted on a cancel or
 //   a new goal: the running phase's goal is cancelled, and the result follows its answer, or

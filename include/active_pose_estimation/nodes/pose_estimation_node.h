@@ -40,9 +40,11 @@
 //                           footprint, the estimate as an orange wireframe (the truth, drawn
 //                           solid by sim_node, shows inside it); cleared when an episode starts
 //   ~progress, /diagnostics (estimator_node.h)
-// The confidence (action result): the belief's share of the estimated voxels times the share
-// of the observed target points within perception.icp.inlier_distance_m of the model at the
-// final pose (0 when no target point was seen).
+// The estimate, its covariance and its confidence (the action result's) are the hierarchy's
+// final estimate (hierarchy/estimate.h), as ape_experiment reports them: the confidence is the
+// belief's share of the estimated voxels times the share of the observed target points within
+// perception.icp.inlier_distance_m of the model at the final pose (0 when no target point was
+// seen).
 //
 // Parameters: those of estimator_node.h, and
 //   ~start_on_belief (bool, false)  start an episode from each search/belief (see above)
@@ -85,8 +87,6 @@ class PoseEstimationNode : public EstimatorNode {
   /// fields; false when the belief has none.
   bool publishEstimate(active_pose_estimation::EstimatePoseResult* result);
   void publishFeedback(const active_pose_estimation::EpisodeProgress& progress) override;
-  /// The 6 x 6 covariance of pose/estimate_with_covariance (row-major; see above).
-  std::array<double, 36> covariance(const Eigen::Isometry3d& estimate, double fit_rms_m) const;
 
   bool start_on_belief_ = false;
   ape::BeliefHandOff handoff_;

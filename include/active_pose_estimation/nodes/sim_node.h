@@ -111,9 +111,9 @@ class SimNode {
                active_pose_estimation::Reset::Response& res);
   void onTimer(const ros::WallTimerEvent& event);
 
-  /// Builds a simulator for `scene` (camera over its start cell). Throws on failure.
-  std::unique_ptr<ape::sim::Simulator> makeSimulator(const ape::Scene& scene,
-                                                     uint64_t noise_seed) const;
+  /// The simulator's camera and noise from the parameters (scene_ gives the footprint's cell
+  /// size; sim::makeSceneSimulator and sim::startScene the rest).
+  ape::sim::SimOptions simOptions() const;
   /// Renders the current view and publishes joint_states then the frames, stamped `stamp`.
   void renderAndPublish(const ros::Time& stamp);
   /// Publishes the stored frame (and joint_states) again with `stamp`.

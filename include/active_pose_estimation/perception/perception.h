@@ -15,7 +15,7 @@
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/scene.h"
-#include "active_pose_estimation/core/view_raster.h"
+#include "active_pose_estimation/core/shared_options.h"
 
 namespace ape {
 namespace perception {
@@ -49,14 +49,15 @@ struct IcpOptions {
   double inlier_distance_m = 0.003;
 };
 
+// Perception's own options. How a cell and a voxel are decided (the cell rules, the
+// visibility) are the configuration's shared section (SharedOptions): the models predict with
+// the same values.
 struct PerceptionOptions {
   ColourClasses colours;
-  GridDecisionRules grid_rules;     // cell decisions (the search model predicts with the same)
   int min_points_per_quadrant = 1;  // a face quadrant counts as covered at this many points
   int min_points_per_voxel = 3;     // fewer: stray points (edges, noise), the voxel is unseen
   double edge_margin_m = 0.003;     // points this near (along the ray) to two face planes are
                                     // edge points, dropped (about 3 sigma of the depth noise)
-  VisibilityOptions visibility;     // must equal the pose model's (PoseOptions::visibility)
   IcpOptions icp;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -68,16 +69,16 @@ struct RgbImageView {
   const uint8_t* data = nullptr;  // width * height * 3 bytes
 };
 
-// The grid observation (or the binary bit) of an RGB image: each table cell of the camera's
-// footprint (exactly visibleCells()) is decided from the pixels whose rays meet the table
-// plane z = 0 inside it: object / other_object when that class has the most pixels and at
-// least grid_rules.min_cell_share of them, else empty; a cell with fewer than
+// The grid observation (or the binary bit) of an RGB image on shared.grid: each table cell of
+// the camera's footprint (exactly visibleCells()) is decided from the pixels whose rays meet
+// the table plane z = 0 inside it: object / other_object when that class has the most pixels
+// and at least shared.grid_rules.min_cell_share of them, else empty; a cell with fewer than
 // grid_rules.min_pixels_per_cell pixels is not reported (core/view_raster.h predicts the same
 // without an image). Binary kind: target_seen when at least min_target_pixels pixels that land
 // in the footprint are target-coloured. Throws std::invalid_argument when the image is null or
 // does not match the intrinsics.
 SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isometry3d& camera_pose,
-                                  const Intrinsics& K, const GridSpec& grid,
+                                  const Intrinsics& K, const SharedOptions& shared,
                                   const PerceptionOptions& options, ObservationKind kind);
 
 struct CloudView {
@@ -86,18 +87,18 @@ struct CloudView {
   size_t size = 0;
 };
 
-// The 3D observation of a cloud: a voxel is a core cell (object or other_object, by the
+// The 3D observation of a cloud on shared.grid: a voxel is a core cell (object or other_object, by the
 // colour of its points) when one face turned to the camera has points in all four quadrants;
 // the voxels the camera sees past the core cells are empty; voxels with points that are not
 // core are not reported (soft equality). Candidates and visibility are those of the pose model
-// (voxelCandidates(), visibleVoxels() with options.visibility); a core cell must also pass
+// (voxelCandidates(), visibleVoxels() with shared.visibility); a core cell must also pass
 // visibleVoxels() with the voxels that have points as occluders, so that perception and the
 // model agree on what "seen" means. An organised cloud (K.width * K.height points, row-major)
 // reports a voxel empty only when the pixel its centre projects to returned a point beyond
 // the centre (seen through); unorganised clouds skip that check. Non-finite points are
 // skipped. Throws std::invalid_argument when points or rgb is null while size > 0.
 PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d& camera_pose,
-                                 const Intrinsics& K, const GridSpec& grid,
+                                 const Intrinsics& K, const SharedOptions& shared,
                                  const PerceptionOptions& options);
 
 // The target's points of a cloud in the table frame (for ICP).

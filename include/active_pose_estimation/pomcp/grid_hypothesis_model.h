@@ -47,7 +47,8 @@ class GridHypothesisModel {
   const GridMoves& moves() const { return moves_; }
 
  protected:
-  // `grid` must be valid; throws std::invalid_argument when `start` is off it.
+  // `grid` must be valid and outlive the model (it is the configuration's shared grid);
+  // throws std::invalid_argument when `start` is off it.
   GridHypothesisModel(const GridSpec& grid, Cell2 start) : grid_(grid), moves_(grid) {
     if (!grid_.contains(start))
       throw std::invalid_argument("model: the start cell is off the grid");
@@ -78,7 +79,7 @@ class GridHypothesisModel {
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
 
-  GridSpec grid_;
+  const GridSpec& grid_;
   GridMoves moves_;
 };
 

@@ -22,14 +22,16 @@ using PoseWorld = pomcp::EpisodeWorld<PoseObservation>;
 // perception reports their grey.
 class PoseGridWorld : public PoseWorld {
  public:
-  PoseGridWorld(const Scene& scene, const ObjectLibrary& lib, const PoseOptions& options,
+  // `shared` must outlive the world and hold the scene's grid (else std::invalid_argument).
+  PoseGridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedOptions& shared,
                 Cell2 agent, uint64_t noise_seed);
+  PoseGridWorld(const Scene&, const ObjectLibrary&, SharedOptions&&, Cell2, uint64_t) = delete;
   Cell2 agentCell() const override { return agent_; }
   bool move(int action, std::string* error) override;
   PoseObservation observe() override;
 
  private:
-  PoseOptions options_;
+  const SharedOptions& shared_;
   Grid3D truth_;
   std::vector<int> occupied_;
   Cell2 agent_;
@@ -42,11 +44,13 @@ class PoseEpisode {
   // `start`, planner seeded by `seed`. With a hand-off the belief starts from the search's
   // (and its map is level 0 of the 3D map); without one (nullptr) from the poses consistent
   // with nothing but the grid, the comparison the paper argues against. Passive
-  // (plan_actions false): views are used as they come. Throws std::invalid_argument or
-  // std::runtime_error (a hand-off that no 3D pose explains).
-  PoseEpisode(const PoseOptions& options, const Shape& target, Cell2 start,
-              const std::vector<Cell2>& obstacles, uint64_t seed, const BeliefHandOff* handoff,
-              bool plan_actions = true);
+  // (plan_actions false): views are used as they come. `shared` must outlive the episode.
+  // Throws std::invalid_argument or std::runtime_error (a hand-off that no 3D pose explains).
+  PoseEpisode(const SharedOptions& shared, const PoseOptions& options, const Shape& target,
+              Cell2 start, const std::vector<Cell2>& obstacles, uint64_t seed,
+              const BeliefHandOff* handoff, bool plan_actions = true);
+  PoseEpisode(SharedOptions&&, const PoseOptions&, const Shape&, Cell2,
+              const std::vector<Cell2>&, uint64_t, const BeliefHandOff*, bool = true) = delete;
 
   pomcp::Decision observe(const PoseObservation& o, Cell2 agent) {
     return episode_->observe(o, agent);
@@ -68,7 +72,6 @@ class PoseEpisode {
 };
 
 struct PoseResult : pomcp::EpisodeOutcome {
-  bool success = false;  // terminal, and the estimated voxels equal the true voxels
   PlacedObject estimate;
   std::vector<Cell3> estimated_voxels, true_voxels;
 };
@@ -76,11 +79,14 @@ struct PoseResult : pomcp::EpisodeOutcome {
 enum class PosePrior { kHandOff, kUniform };
 
 // Runs the pose phase of the scene's target in `world`, from `handoff` (kHandOff) or the
-// uniform prior; `cancelled` can end it between steps (pomcp::runEpisode).
-PoseResult runPoseEpisode(const PoseOptions& options, const ObjectLibrary& lib, const Scene& scene,
-                          PoseWorld* world, const BeliefHandOff& handoff, PosePrior prior,
-                          uint64_t seed,
+// uniform prior (the scene lies on shared.grid, else std::invalid_argument); `on_end` sees the
+// finished episode (e.g. for the final estimate); `cancelled` can end it between steps
+// (pomcp::runEpisode). Whether it succeeded is the hierarchy's judgement (hierarchy/success.h).
+PoseResult runPoseEpisode(const SharedOptions& shared, const PoseOptions& options,
+                          const ObjectLibrary& lib, const Scene& scene, PoseWorld* world,
+                          const BeliefHandOff& handoff, PosePrior prior, uint64_t seed,
                           const std::function<void(const pomcp::StepRecord&)>& on_step = {},
+                          const std::function<void(const PoseEpisode&)>& on_end = {},
                           const std::function<bool()>& cancelled = {});
 
 }  // namespace ape

@@ -68,7 +68,6 @@ struct PoseOptions : PhaseOptions {
     planner.reinvigoration_log_ratio = -20.7;
   }
 
-  VisibilityOptions visibility;  // perception's (the configuration sets both)
   PlacementSet placement = PlacementSet::kAny;
   PoseRewards rewards;
   // rollout_policy: random, or towards_hypothesis (with rollout_greedy_probability): a move
@@ -95,10 +94,13 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
  public:
   using Observation = PoseObservation;
 
-  // `poses` must outlive the model. `map2d` is the search's map (level 0 of the 3D map);
-  // an empty Grid2D starts every level as candidate.
-  PoseModel(const PoseOptions& options, const PoseSpace3D* poses, Cell2 agent_start,
-            const Grid2D& map2d = {});
+  // `shared` and `poses` must outlive the model. `map2d` is the search's map (level 0 of the
+  // 3D map); an empty Grid2D starts every level as candidate. Throws std::invalid_argument on
+  // bad options.
+  PoseModel(const SharedOptions& shared, const PoseOptions& options, const PoseSpace3D* poses,
+            Cell2 agent_start, const Grid2D& map2d = {});
+  PoseModel(SharedOptions&&, const PoseOptions&, const PoseSpace3D*, Cell2,
+            const Grid2D& = {}) = delete;  // the model keeps a reference
 
   // ---- the Model interface of pomcp::Planner (isLegal, rebase and sampleConsistentStates:
   // the base)
@@ -119,6 +121,7 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
   const Grid3D& map() const { return map_; }
   const PoseSpace3D& poses() const { return *poses_; }
   const PoseOptions& options() const { return options_; }
+  const SharedOptions& shared() const { return shared_; }
   // The voxels hypothesis h shows the camera over agent cell a, and which are object.
   struct View {
     VoxelMask visible;
@@ -142,6 +145,7 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
   const VoxelMask& confirmed() const { return evidence_.confirmed(); }
 
  private:
+  const SharedOptions& shared_;
   PoseOptions options_;
   const PoseSpace3D* poses_;
   int num_cells_;

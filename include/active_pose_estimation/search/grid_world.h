@@ -16,16 +16,19 @@
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/core/shared_options.h"
 #include "active_pose_estimation/pomcp/episode.h"
-#include "active_pose_estimation/search/search_options.h"
 
 namespace ape {
 
 class GridWorld : public pomcp::EpisodeWorld<SearchObservation> {
  public:
-  // Observations of options.observation's kind, with options.camera and grid_rules.
-  GridWorld(const Scene& scene, const ObjectLibrary& lib, const SearchOptions& options,
-            uint64_t noise_seed);
+  // Observations of `kind` with shared's camera, cell decisions and error model; `shared`
+  // must outlive the world and hold the scene's grid (else std::invalid_argument).
+  GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedOptions& shared,
+            ObservationKind kind, uint64_t noise_seed);
+  GridWorld(const Scene&, const ObjectLibrary&, SharedOptions&&, ObservationKind,
+            uint64_t) = delete;  // the world keeps a reference
 
   Cell2 agentCell() const override { return agent_; }
   bool move(int action, std::string* error) override;
@@ -41,10 +44,8 @@ class GridWorld : public pomcp::EpisodeWorld<SearchObservation> {
     CellValue value;  // kObject (the target) or kOtherObject (a distractor or an obstacle)
   };
 
-  GridSpec grid_;
-  CameraSpec camera_;
-  GridDecisionRules rules_;
-  ErrorModel error_;
+  const SharedOptions& shared_;
+  const GridSpec& grid_;
   ObservationKind kind_;
   Grid2D truth_;
   std::vector<Box> boxes_;

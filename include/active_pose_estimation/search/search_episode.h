@@ -23,10 +23,14 @@ class SearchEpisode {
  public:
   // The search for `target` (options.placement's poses, none covering an obstacle) from
   // `start`, planner seeded by `seed`; the belief starts from the uniform prior. Passive
-  // (plan_actions false): views are used as they come, nothing is planned. Throws
-  // std::invalid_argument for bad options or a target that fits nowhere.
-  SearchEpisode(const SearchOptions& options, const Shape& target, Cell2 start,
-                const std::vector<Cell2>& obstacles, uint64_t seed, bool plan_actions = true);
+  // (plan_actions false): views are used as they come, nothing is planned. `shared` must
+  // outlive the episode. Throws std::invalid_argument for bad options or a target that fits
+  // nowhere.
+  SearchEpisode(const SharedOptions& shared, const SearchOptions& options, const Shape& target,
+                Cell2 start, const std::vector<Cell2>& obstacles, uint64_t seed,
+                bool plan_actions = true);
+  SearchEpisode(SharedOptions&&, const SearchOptions&, const Shape&, Cell2,
+                const std::vector<Cell2>&, uint64_t, bool = true) = delete;
 
   pomcp::Decision observe(const SearchObservation& o, Cell2 agent) {
     return episode_->observe(o, agent);
@@ -48,7 +52,6 @@ class SearchEpisode {
 };
 
 struct SearchResult : pomcp::EpisodeOutcome {
-  bool success = false;          // terminal, and the believed footprint equals the true one
   std::vector<Cell2> estimate;   // the believed footprint
   std::vector<Cell2> truth;      // the true footprint
   PlacedObject estimated_pose;   // the top hypothesis
@@ -56,11 +59,14 @@ struct SearchResult : pomcp::EpisodeOutcome {
   double final_top_share = 0.0;  // the belief share of the believed footprint at the end
 };
 
-// Runs an episode of the scene's target in `world` (which starts where the scene says).
-// `seed` seeds the planner. `on_step` sees every step; `on_end` the finished episode (e.g.
-// to hand the belief over); `cancelled` can end it between steps (pomcp::runEpisode).
-SearchResult runSearchEpisode(const SearchOptions& options, const ObjectLibrary& lib,
-                              const Scene& scene, SearchWorld* world, uint64_t seed,
+// Runs an episode of the scene's target in `world` (which starts where the scene says; the
+// scene lies on shared.grid, else std::invalid_argument). `seed` seeds the planner. `on_step`
+// sees every step; `on_end` the finished episode (e.g. to hand the belief over); `cancelled`
+// can end it between steps (pomcp::runEpisode). Whether it succeeded is the hierarchy's
+// judgement (hierarchy/success.h).
+SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& options,
+                              const ObjectLibrary& lib, const Scene& scene, SearchWorld* world,
+                              uint64_t seed,
                               const std::function<void(const pomcp::StepRecord&)>& on_step = {},
                               const std::function<void(const SearchEpisode&)>& on_end = {},
                               const std::function<bool()>& cancelled = {});

@@ -38,9 +38,11 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
  public:
   using Observation = SearchObservation;
 
-  // `poses` must outlive the model. Throws std::invalid_argument on bad options.
-  SearchModel(const SearchOptions& options, const PoseSpace* poses, Cell2 agent_start,
-              const std::vector<Cell2>& known_blocked = {});
+  // `shared` and `poses` must outlive the model. Throws std::invalid_argument on bad options.
+  SearchModel(const SharedOptions& shared, const SearchOptions& options, const PoseSpace* poses,
+              Cell2 agent_start, const std::vector<Cell2>& known_blocked = {});
+  SearchModel(SharedOptions&&, const SearchOptions&, const PoseSpace*, Cell2,
+              const std::vector<Cell2>& = {}) = delete;  // the model keeps a reference
 
   // ---- the Model interface of pomcp::Planner (isLegal, rebase and sampleConsistentStates:
   // the base)
@@ -65,6 +67,7 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   }
   const PoseSpace& poses() const { return *poses_; }
   const SearchOptions& options() const { return options_; }
+  const SharedOptions& shared() const { return shared_; }
   // The log-likelihood ratio of all real evidence for each hypothesis (0 = explains all):
   // every view so far, not only the latest.
   const std::vector<double>& hypothesisLogLikelihoods() const { return log_likelihood_; }
@@ -112,6 +115,7 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   // the coverage rollout policy only.
   void updateViewDistance();
 
+  const SharedOptions& shared_;
   SearchOptions options_;
   const PoseSpace* poses_;
   int num_cells_;

@@ -5,11 +5,9 @@
 #include <string>
 
 #include "active_pose_estimation/core/bit_mask.h"
-#include "active_pose_estimation/core/camera.h"
-#include "active_pose_estimation/core/grid.h"
 #include "active_pose_estimation/core/observation.h"
 #include "active_pose_estimation/core/shape.h"
-#include "active_pose_estimation/core/view_raster.h"
+#include "active_pose_estimation/core/shared_options.h"
 #include "active_pose_estimation/pomcp/planner.h"
 
 namespace ape {
@@ -39,8 +37,10 @@ struct SearchRewards {
   double frontier = 0.0;
 };
 
-// What the options of both phases hold: the shared sections (grid, camera, error), the
-// planner, the rollouts and the stop rules. Each phase's struct sets its own defaults.
+// What the options of both phases hold: the planner, the rollouts and the stop rules. Each
+// phase's struct sets its own defaults. What the phases share (grid, camera, error, the cell
+// and voxel decisions) is not here: it is the configuration's one SharedOptions, which the
+// models take beside their phase's options.
 struct PhaseOptions {
   PhaseOptions() {  // config/ape.yaml explains these choices
     planner.discount = 0.90;
@@ -48,9 +48,6 @@ struct PhaseOptions {
     planner.reinvigoration_fraction = 0.5;
   }
 
-  GridSpec grid;
-  CameraSpec camera;
-  ErrorModel error;
   pomcp::PlannerOptions planner;
   // The rollout policy (with probability rollout_greedy_probability, else uniformly random).
   RolloutPolicy rollout_policy = RolloutPolicy::kTowardsHypothesis;
@@ -78,7 +75,6 @@ struct SearchOptions : PhaseOptions {
   ObservationKind observation = ObservationKind::kGrid;
   PlacementSet placement = PlacementSet::kAny;  // the pose hypotheses the belief admits
   SearchRewards rewards;
-  GridDecisionRules grid_rules;  // perception's (the configuration sets both)
   // rollout_policy:
   //   random: uniformly random legal moves (the paper's rollouts);
   //   greedy_exploration: the move that observes the most unobserved cells (a preferred
@@ -89,8 +85,9 @@ struct SearchOptions : PhaseOptions {
   // The terminal rule: one footprint holds terminal_belief_share and (grid) all its cells
   // are confirmed object, or (binary) it lies in a view that saw the target.
 
-  // Throws std::invalid_argument naming the bad field.
-  void validate() const;
+  // Throws std::invalid_argument naming the bad field; also when the search model cannot
+  // hold `shared`'s grid.
+  void validate(const SharedOptions& shared) const;
 };
 
 }  // namespace ape

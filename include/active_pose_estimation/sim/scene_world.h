@@ -10,12 +10,15 @@
 // each side.
 #pragma once
 
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/sim/simulator.h"
 #include "active_pose_estimation/sim/world.h"
 
 namespace ape::sim {
@@ -36,5 +39,21 @@ struct SceneColours {
 /// std::invalid_argument for an unknown object name or an empty distractor colour list.
 WorldDescription worldFromScene(const ape::Scene& scene, const ape::ObjectLibrary& library,
                                 const SceneColours& colours = SceneColours());
+
+/// The one way a simulator comes to a scene, for ape_experiment and sim_node alike: a new
+/// simulator (`options` give the camera, its noise and the arm; the scene its grid and start
+/// cell), then startScene(). Throws as the Simulator's constructor and startScene().
+std::unique_ptr<Simulator> makeSceneSimulator(const std::string& urdf_path, SimOptions options,
+                                              const ape::Scene& scene,
+                                              const ape::ObjectLibrary& library,
+                                              uint64_t noise_seed,
+                                              const SceneColours& colours = SceneColours());
+/// Starts an episode of `scene` in `sim` (Simulator::reset): its grid, its boxes, its start
+/// cell, the camera's noise reseeded by `noise_seed`. The state equals a new simulator's for
+/// the scene, so an episode never depends on the ones before it. Throws std::invalid_argument
+/// for an unknown object or an invalid grid or start, std::runtime_error for a start out of
+/// reach; on a throw `sim` is unchanged.
+void startScene(Simulator* sim, const ape::Scene& scene, const ape::ObjectLibrary& library,
+                uint64_t noise_seed, const SceneColours& colours = SceneColours());
 
 }  // namespace ape::sim

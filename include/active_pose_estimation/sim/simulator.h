@@ -2,8 +2,8 @@
 // camera over a grid of cells on a table (doc/design.md section 1).
 //
 // Frames: `table` (origin at the outer corner of cell (0, 0), x and y along the grid, z up);
-// the camera's REP 103 optical frame. Cell (i, j) has its centre at
-// ((i + 0.5) cell_size_m, (j + 0.5) cell_size_m). Units: metres, radians.
+// the camera's REP 103 optical frame. Cells are the core's (GridSpec, Cell2): cell (x, y) has
+// its centre at GridSpec::cellCentre. Units: metres, radians.
 //
 // What the camera sees is what the arm does: cameraPose() and render() use the forward
 // kinematics of the joints actually reached by the IK, not the requested pose. The joints
@@ -20,6 +20,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "active_pose_estimation/core/camera.h"
+#include "active_pose_estimation/core/grid.h"
 #include "active_pose_estimation/sim/panda.h"
 #include "active_pose_estimation/sim/rgbd_camera.h"
 #include "active_pose_estimation/sim/world.h"
@@ -27,26 +29,17 @@
 namespace ape::sim {
 
 struct SimOptions {
-  int grid_width = 20;           ///< cells along table x
-  int grid_height = 20;          ///< cells along table y
-  double cell_size_m = 0.02;
-  double camera_height_m = 0.20;  ///< optical centre above the table top
-  Intrinsics intrinsics;          ///< default: 64 x 64, 0.10 m footprint at 0.20 m
+  GridSpec grid;      ///< the table's cells (the camera moves between their centres)
+  CameraSpec camera;  ///< intrinsics (default: 64 x 64, a 0.10 m footprint at 0.20 m) and
+                      ///< the optical centre's height above the table top
   CameraNoise noise;
   Shading shading;
   Eigen::Vector3d base_position_m{0.20, -0.35, 0.0};  ///< panda_link0 in the table frame
   double base_yaw_rad = M_PI / 2;                      ///< base x axis = table +y
-  int start_i = 0;  ///< start cell
-  int start_j = 0;
+  Cell2 start;                                         ///< the camera's first cell
   IkOptions ik;
-  /// Throws std::invalid_argument naming the field.
+  /// Throws std::invalid_argument naming the field ("grid.width", "camera.height_m", "start").
   void validate() const;
-};
-
-struct GridCell {
-  int i = 0;
-  int j = 0;
-  bool operator==(const GridCell& o) const { return i == o.i && j == o.j; }
 };
 
 struct MoveResult {
@@ -65,28 +58,27 @@ class Simulator {
   /// Replaces the scene. Throws std::invalid_argument for an invalid description.
   void setWorld(const WorldDescription& description);
 
-  /// Starts over in the state a new Simulator would be in: the scene `description`, the
-  /// camera's noise generator reseeded with `noise_seed`, the camera over the start cell
-  /// (start_i, start_j). Keeps the kinematics and the cells' joints (they depend on nothing
-  /// that changes), so it costs far less than a new Simulator. Throws std::invalid_argument
-  /// for an invalid description or a start cell off the grid, std::runtime_error for one out
-  /// of reach; on a throw nothing has changed.
-  void reset(const WorldDescription& description, uint64_t noise_seed, int start_i, int start_j);
+  /// Starts over in the state a new Simulator for `grid` would be in: the scene
+  /// `description`, the camera's noise generator reseeded with `noise_seed`, the camera over
+  /// `start`. Keeps the kinematics, and on the same grid the cells' joints (they depend on
+  /// nothing that changes), so it costs far less than a new Simulator; another grid starts
+  /// its cells' joints afresh. Throws std::invalid_argument for an invalid grid or
+  /// description or a start cell off the grid, std::runtime_error for one out of reach; on
+  /// a throw nothing has changed.
+  void reset(const GridSpec& grid, const WorldDescription& description, uint64_t noise_seed,
+             Cell2 start);
 
-  /// Moves the camera over cell (i, j). Refuses a cell off the grid or out of reach with a
+  /// Moves the camera over `cell`. Refuses a cell off the grid or out of reach with a
   /// message saying why, and then changes nothing. The joints over a cell are a function of
   /// the cell alone: the IK from the home posture (PandaKinematics::solve also tries its
   /// fixed extra seeds and walks the self-motion to the largest joint-limit margin), solved
   /// on the first visit and remembered. So where the camera is, and what it sees, never
   /// depends on the path that led there (episodes and shards repeat exactly), and a move to a
   /// cell visited before costs a look-up.
-  MoveResult moveToCell(int i, int j);
+  MoveResult moveToCell(Cell2 cell);
 
-  /// Cell centre in the table frame, metres (no range check).
-  Eigen::Vector2d cellCenter(int i, int j) const;
-  bool onGrid(int i, int j) const;
-
-  GridCell cell() const { return cell_; }
+  const GridSpec& grid() const { return options_.grid; }
+  Cell2 cell() const { return cell_; }
   const Joints& joints() const { return joints_; }
   /// Optical frame in the table frame: forward kinematics of joints().
   Eigen::Isometry3d cameraPose() const { return camera_pose_; }
@@ -103,13 +95,15 @@ class Simulator {
   PandaKinematics kinematics_;
   RgbdCamera camera_;
   std::unique_ptr<World> world_;
-  /// The joints over cell (i, j) (on the grid): solved on the first call, then remembered;
+  /// The joints over `cell` (on the grid): solved on the first call, then remembered;
   /// nullopt if out of reach.
-  const std::optional<Joints>& cellJoints(int i, int j);
+  const std::optional<Joints>& cellJoints(Cell2 cell);
+  /// The IK over `cell` of `grid` from the home posture; nullopt if out of reach.
+  std::optional<Joints> solveCell(const GridSpec& grid, Cell2 cell) const;
 
-  GridCell cell_;
+  Cell2 cell_;
   Joints joints_;
-  std::vector<std::optional<Joints>> cell_joints_;  ///< per cell, row-major in j
+  std::vector<std::optional<Joints>> cell_joints_;  ///< per cell (GridSpec::index)
   std::vector<bool> cell_solved_;
   Eigen::Isometry3d camera_pose_ = Eigen::Isometry3d::Identity();
 };

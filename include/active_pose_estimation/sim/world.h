@@ -21,6 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "active_pose_estimation/core/grid.h"
+
 namespace ape::sim {
 
 enum BoxLabel : int { kLabelNone = -1, kLabelTable = 0, kLabelTarget = 1, kLabelDistractor = 2,
@@ -34,8 +36,8 @@ struct Box {
   int label = kLabelObstacle;                     ///< 0 table, 1 target, 2 distractor, 3 obstacle
 };
 
-/// The unit cube of grid cell (i, j) at level k (k = 0 rests on the table).
-Box cellCube(int i, int j, int k, double cell_size_m, const Eigen::Vector3f& rgb, int label);
+/// The cube of `voxel` on `grid` (level z = 0 rests on the table).
+Box cellCube(const GridSpec& grid, Cell3 voxel, const Eigen::Vector3f& rgb, int label);
 
 struct WorldDescription {
   std::vector<Box> boxes;  ///< everything on the table (not the table itself)

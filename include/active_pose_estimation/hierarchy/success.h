@@ -1,0 +1,67 @@
+// The one definition of an episode's success, which ape_experiment's rows and summary, the
+// ROS tests and find_object_client all use, and the check of an estimate against a truth it
+// rests on.
+//
+//   search      the search ended by its terminal rule with the believed footprint equal to
+//               the true footprint (the paper's measure of the search);
+//   pose        the pose phase ended by its terminal rule with the estimated voxels equal to
+//               the true voxels (the paper's measure of the pose estimation);
+//   end to end  both phases ended by their terminal rules, and the final estimate is right:
+//               its voxels are the true voxels and its pose (refined, where points were seen)
+//               lies within the rule's tolerances of the truth. A phase that spent its budget
+//               may still hand on the right estimate; that is not the hierarchy working.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "active_pose_estimation/core/object_library.h"
+#include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/pose/pose_episode.h"
+#include "active_pose_estimation/search/search_episode.h"
+
+namespace ape {
+
+// How far a right estimate's pose may lie from the truth (perception::poseError: minimised
+// over the frames of the true voxels, so symmetric letters are judged fairly).
+struct SuccessRule {
+  double max_translation_m = 0.005;
+  double max_rotation_rad = 0.05;
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+// An estimate against the truth.
+struct EstimateCheck {
+  bool cells_equal = false;    // the estimated voxels equal the true voxels (as sets)
+  double translation_m = 0.0;  // the estimated pose's error (perception::poseError)
+  double rotation_rad = 0.0;
+  std::string text;            // "estimate: ... | truth: ... | cells ..., error ..." (a log line)
+  // The voxels are right and the pose within the rule's tolerances.
+  bool within(const SuccessRule& rule) const;
+};
+
+// The estimate (a discrete pose, its voxels in any order, the pose it ended at) against the
+// true placement. Throws std::invalid_argument for an object that is not in `lib`.
+EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> estimated_voxels,
+                            const Eigen::Isometry3d& estimated_pose, const PlacedObject& truth,
+                            const ObjectLibrary& lib, double cell_size_m);
+
+bool searchSucceeded(const SearchResult& search);
+bool poseSucceeded(const PoseResult& pose);
+// The end-to-end rule from what any caller knows: how each phase ended and the final
+// estimate's check.
+bool endToEndSucceeded(bool search_terminal, bool pose_terminal, const EstimateCheck& check,
+                       const SuccessRule& rule);
+
+struct EpisodeSuccess {
+  bool search = false;
+  bool pose = false;
+  bool end_to_end = false;
+};
+// `pose` and `check` are null when the pose phase did not run.
+EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
+                            const EstimateCheck* check, const SuccessRule& rule);
+
+}  // namespace ape

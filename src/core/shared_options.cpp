@@ -1,0 +1,26 @@
+#include "active_pose_estimation/core/shared_options.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ape {
+
+void SharedOptions::validate() const {
+  grid.validate();
+  camera.intrinsics.validate();
+  if (!(camera.height_m > 0) || !std::isfinite(camera.height_m))
+    throw std::invalid_argument("camera.height_m: must be > 0");
+  // Both phases' views need it: the grid observation's raster and the voxels' faces.
+  if (!(camera.height_m > grid.levels * grid.cell_size_m))
+    throw std::invalid_argument("camera.height_m: must be above the top voxel level");
+  error.validate();
+  try {
+    grid_rules.validate();
+    visibility.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("perception.") + e.what());
+  }
+}
+
+}  // namespace ape

@@ -1,0 +1,83 @@
+#include "active_pose_estimation/hierarchy/success.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "active_pose_estimation/perception/perception.h"
+
+namespace ape {
+
+void SuccessRule::validate() const {
+  if (!(max_translation_m >= 0.0) || !std::isfinite(max_translation_m))
+    throw std::invalid_argument("max_translation_m: must be a finite number >= 0");
+  if (!(max_rotation_rad >= 0.0) || !std::isfinite(max_rotation_rad))
+    throw std::invalid_argument("max_rotation_rad: must be a finite number >= 0");
+}
+
+bool EstimateCheck::within(const SuccessRule& rule) const {
+  return cells_equal && translation_m <= rule.max_translation_m &&
+         rotation_rad <= rule.max_rotation_rad;
+}
+
+namespace {
+
+std::string describe(const PlacedObject& p, const Eigen::Isometry3d& pose, size_t voxels) {
+  char buf[256];
+  const Eigen::Vector3d t = pose.translation();
+  std::snprintf(buf, sizeof(buf),
+                "%s anchor (%d, %d) orientation %d at (%.4f, %.4f, %.4f) m, %zu voxels",
+                p.object.c_str(), p.anchor.x, p.anchor.y, p.orientation, t.x(), t.y(), t.z(),
+                voxels);
+  return buf;
+}
+
+}  // namespace
+
+EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> estimated_voxels,
+                            const Eigen::Isometry3d& estimated_pose, const PlacedObject& truth,
+                            const ObjectLibrary& lib, double cell_size_m) {
+  lib.get(truth.object);  // throws for an unknown object
+  std::vector<Cell3> true_voxels = truth.voxels(lib);
+  std::sort(true_voxels.begin(), true_voxels.end());
+  std::sort(estimated_voxels.begin(), estimated_voxels.end());
+  EstimateCheck c;
+  c.cells_equal = estimated_voxels == true_voxels;
+  const perception::PoseError err = perception::poseError(estimated_pose, truth, lib, cell_size_m);
+  c.translation_m = err.translation_m;
+  c.rotation_rad = err.rotation_rad;
+  std::ostringstream s;
+  s << "estimate: " << describe(estimate, estimated_pose, estimated_voxels.size())
+    << " | truth: "
+    << describe(truth, perception::objectPose(truth, lib, cell_size_m), true_voxels.size())
+    << " | cells " << (c.cells_equal ? "equal" : "DIFFER") << ", error "
+    << c.translation_m * 1e3 << " mm, " << c.rotation_rad << " rad";
+  c.text = s.str();
+  return c;
+}
+
+bool searchSucceeded(const SearchResult& search) {
+  return search.terminal && search.estimate == search.truth;
+}
+
+bool poseSucceeded(const PoseResult& pose) {
+  return pose.terminal && pose.estimated_voxels == pose.true_voxels;
+}
+
+bool endToEndSucceeded(bool search_terminal, bool pose_terminal, const EstimateCheck& check,
+                       const SuccessRule& rule) {
+  return search_terminal && pose_terminal && check.within(rule);
+}
+
+EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
+                            const EstimateCheck* check, const SuccessRule& rule) {
+  EpisodeSuccess s;
+  s.search = searchSucceeded(search);
+  if (pose) s.pose = poseSucceeded(*pose);
+  if (pose && check) s.end_to_end = endToEndSucceeded(search.terminal, pose->terminal, *check, rule);
+  return s;
+}
+
+}  // namespace ape
