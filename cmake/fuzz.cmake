@@ -4,9 +4,10 @@
 # the fuzz targets add libFuzzer's main (-fsanitize=fuzzer). Included by the top-level
 # CMakeLists.txt after the libraries and tests; shares its scope.
 #
-# The targets of ROS messages (belief, image, cloud) link the message conversions of the nodes
-# layer (src/nodes/belief_conversions.cpp, compiled once as ape_fuzz_messages) against the
-# generated message headers and roscpp's serialisation only; the ROS nodes are not built.
+# The targets of ROS messages (belief, image, cloud) link the nodes layer's belief message and
+# sensor decoding (src/nodes/belief_message.cpp, sensor_decoding.cpp, compiled once as
+# ape_fuzz_messages) against the generated message headers and roscpp's serialisation only; the
+# ROS nodes are not built.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "APE_FUZZ=ON needs clang (libFuzzer): CC=clang CXX=clang++")
 endif()
@@ -14,9 +15,9 @@ endif()
 set(APE_FUZZ_MSG_INCLUDE ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 set(APE_FUZZ_TARGETS)
 
-# The nodes layer's message conversions against the generated headers and roscpp's
-# serialisation, compiled once for the message targets and fuzz_seeds.
-add_library(ape_fuzz_messages OBJECT src/nodes/belief_conversions.cpp)
+# The nodes layer's belief message and sensor decoding against the generated headers and
+# roscpp's serialisation, compiled once for the message targets and fuzz_seeds.
+add_library(ape_fuzz_messages OBJECT src/nodes/belief_message.cpp src/nodes/sensor_decoding.cpp)
 target_include_directories(ape_fuzz_messages PUBLIC ${APE_FUZZ_MSG_INCLUDE})
 target_link_libraries(ape_fuzz_messages PUBLIC ape_config ${roscpp_LIBRARIES})
 add_dependencies(ape_fuzz_messages ${PROJECT_NAME}_generate_messages_cpp)

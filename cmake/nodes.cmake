@@ -7,12 +7,18 @@
 
 find_package(roslib REQUIRED)
 
-# ape_nodes: conversions (RgbdFrame -> Image / PointCloud2 / CameraInfo, ground truth, markers),
-# the belief hand-off <-> BeliefArray, parameter helpers and the sim node class. main() of
-# each node lives in its own *_node.cpp.
+# ape_nodes, by role: the simulator's frames and scene as messages (conversions), the belief
+# hand-off <-> BeliefArray (belief_message), the sensor messages decoded for perception
+# (sensor_decoding: the fuzzing surface), the estimate's messages, the rviz markers, TF look-ups
+# (tf_helpers), parameter reading (node_params) and the sim node class. main() of each node
+# lives in its own *_node.cpp.
 add_library(ape_nodes
   src/nodes/conversions.cpp
-  src/nodes/belief_conversions.cpp
+  src/nodes/belief_message.cpp
+  src/nodes/sensor_decoding.cpp
+  src/nodes/estimate_messages.cpp
+  src/nodes/markers.cpp
+  src/nodes/tf_helpers.cpp
   src/nodes/node_params.cpp
   src/nodes/sim_node_class.cpp)
 target_include_directories(ape_nodes PUBLIC
@@ -35,6 +41,7 @@ if(TARGET ape_perception)
   # the evaluation of an estimate against the ground truth.
   add_library(ape_estimator_nodes
     src/nodes/move_caller.cpp
+    src/nodes/move_tracker.cpp
     src/nodes/estimator_node.cpp
     src/nodes/search_node_class.cpp
     src/nodes/pose_estimation_node_class.cpp

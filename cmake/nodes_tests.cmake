@@ -1,16 +1,17 @@
 # Tests of the ROS layer. Included by the top-level CMakeLists.txt inside
 # if(CATKIN_ENABLE_TESTING); APE_SOURCE_DIR is defined there.
 #
-# test_nodes: gtest without a roscore (conversions, belief hand-off <-> BeliefArray,
-# scene -> world).
+# test_nodes: gtest without a roscore (the sim's conversions, the belief message, the sensor
+# decoding, scene -> world, the estimators' move handling).
 # test_sim_node: rostest of sim_node + robot_state_publisher (test/ros/sim_node.test).
 # test_node_io, test_pipeline: the estimators alone and the whole pipeline (below).
 
 ape_add_gtest(test_nodes
   test/ros/test_conversions.cpp
-  test/ros/test_belief_conversions.cpp
-  test/ros/test_scene_world.cpp)
-target_link_libraries(test_nodes ape_nodes gtest_main)
+  test/ros/test_messages.cpp
+  test/ros/test_scene_world.cpp
+  test/ros/test_move_tracker.cpp)
+target_link_libraries(test_nodes ape_estimator_nodes gtest_main)
 
 find_package(rostest REQUIRED)
 ape_add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)

@@ -9,8 +9,9 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 
 #include "active_pose_estimation/core/rng.h"
-#include "active_pose_estimation/nodes/belief_conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
+#include "active_pose_estimation/nodes/sensor_decoding.h"
+#include "active_pose_estimation/nodes/tf_helpers.h"
 
 namespace ape_nodes {
 namespace {
@@ -101,6 +102,10 @@ EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh,
   progress_pub_ = private_nh_.advertise<active_pose_estimation::EpisodeProgress>("progress", 10);
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   mover_ = MoveCaller(nh_, options_.move_service, options_.move_timeout_s);
+  MoveTracker::Timeouts timeouts;
+  timeouts.resync_s = options_.resync_timeout_s;
+  timeouts.give_up_s = options_.move_give_up_s;
+  tracker_ = MoveTracker(timeouts);
   info_sub_ = nh_.subscribe("camera/rgb/camera_info", 1, &EstimatorNode::onCameraInfo, this);
   timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &EstimatorNode::onTimer, this);
 }
@@ -138,7 +143,7 @@ uint64_t EstimatorNode::beginEpisode(uint64_t seed, int max_steps) {
   min_stamp_ = ros::Time(0);
   last_used_stamp_ = ros::Time(0);
   last_used_hash_ = 0;
-  expecting_ = mismatching_ = move_failed_ = false;
+  tracker_.reset();
   last_progress_ = ros::WallTime::now();
   last_skip_.clear();
   stop_ = ape::pomcp::StopReason::kNone;
@@ -231,53 +236,38 @@ bool EstimatorNode::adoptCamera(const View& view, std::string* why) {
 
 bool EstimatorNode::reconcile(const View& view, ape::Cell2 model_cell, int pending,
                               ape::pomcp::StopReason* stop, std::string* stop_why) {
-  const ros::WallTime now = ros::WallTime::now();
-  if (move_failed_ && pending >= 0) {
-    if (view.cell == ape::moveCell(model_cell, pending)) {
-      move_failed_ = false;  // it went through after all: the view shows its cell
+  const MoveTracker::State before = tracker_.state();
+  const ape::Cell2 expected = tracker_.expected();
+  switch (tracker_.onView(view.cell, model_cell, pending, ros::WallTime::now().toSec())) {
+    case MoveTracker::Verdict::kUse:
       return true;
-    }
-    if (view.cell == model_cell) {
-      if ((now - failing_since_).toSec() > options_.move_give_up_s) {
-        *stop = ape::pomcp::StopReason::kMoveFailed;
-        *stop_why = "no move for " + seconds(options_.move_give_up_s) + ": " + last_move_error_;
-        return false;
-      }
-      if ((now - last_retry_).toSec() < 0.5) return false;  // at most twice a second
-      std::string why;
-      if (!move(pending, model_cell, &why)) {
-        *stop = ape::pomcp::StopReason::kMoveFailed;
-        *stop_why = why;
+    case MoveTracker::Verdict::kResync:
+      if (before == MoveTracker::State::kFailed)
+        ROS_WARN("%s: the camera is over (%d, %d), not (%d, %d) where the failed move started: "
+                 "continuing from there",
+                 who_.c_str(), view.cell.x, view.cell.y, model_cell.x, model_cell.y);
+      else
+        ROS_WARN("%s: the camera stays over (%d, %d), not (%d, %d) as the move answered: "
+                 "continuing from there",
+                 who_.c_str(), view.cell.x, view.cell.y, expected.x, expected.y);
+      ++resyncs_;
+      return true;
+    case MoveTracker::Verdict::kWait:
+      if (before != MoveTracker::State::kFailed) {
+        skip("views of another cell than the move answered");
+        ROS_WARN_THROTTLE(2.0, "%s: view of cell (%d, %d), waiting for (%d, %d)", who_.c_str(),
+                          view.cell.x, view.cell.y, expected.x, expected.y);
       }
       return false;
-    }
-    // The camera is somewhere else than the move starts from: continue from there.
-    ROS_WARN("%s: the camera is over (%d, %d), not (%d, %d) where the failed move started: "
-             "continuing from there",
-             who_.c_str(), view.cell.x, view.cell.y, model_cell.x, model_cell.y);
-    move_failed_ = false;
-    ++resyncs_;
-    return true;
-  }
-  if (expecting_ && view.cell != expected_cell_) {
-    if (!mismatching_) {
-      mismatching_ = true;
-      mismatch_since_ = now;
-    }
-    if ((now - mismatch_since_).toSec() < options_.resync_timeout_s) {
-      skip("views of another cell than the move answered");
-      ROS_WARN_THROTTLE(2.0, "%s: view of cell (%d, %d), waiting for (%d, %d)", who_.c_str(),
-                        view.cell.x, view.cell.y, expected_cell_.x, expected_cell_.y);
+    case MoveTracker::Verdict::kRetry:
+      if (!move(pending, model_cell, stop_why)) *stop = ape::pomcp::StopReason::kMoveFailed;
       return false;
-    }
-    ROS_WARN("%s: the camera stays over (%d, %d), not (%d, %d) as the move answered: "
-             "continuing from there",
-             who_.c_str(), view.cell.x, view.cell.y, expected_cell_.x, expected_cell_.y);
-    ++resyncs_;
+    case MoveTracker::Verdict::kGiveUp:
+      *stop = ape::pomcp::StopReason::kMoveFailed;
+      *stop_why = "no move for " + seconds(options_.move_give_up_s) + ": " + tracker_.lastError();
+      return false;
   }
-  mismatching_ = false;
-  expecting_ = false;
-  return true;
+  return false;
 }
 
 bool EstimatorNode::move(int action, ape::Cell2 model_cell, std::string* stop_why) {
@@ -286,15 +276,12 @@ bool EstimatorNode::move(int action, ape::Cell2 model_cell, std::string* stop_wh
     if (wait_s > 0.0) ros::WallDuration(wait_s).sleep();
   }
   min_stamp_ = ros::Time::now();
-  last_retry_ = ros::WallTime::now();
+  tracker_.requested(ros::WallTime::now().toSec());
   const MoveCaller::Answer a = mover_.call(action);
   switch (a.outcome) {
     case MoveCaller::Outcome::kMoved: {
       last_move_ = ros::WallTime::now();
-      move_failed_ = false;
-      expecting_ = true;
-      mismatching_ = false;
-      expected_cell_ = a.cell;
+      tracker_.moved(a.cell);
       const ape::Cell2 predicted = ape::moveCell(model_cell, action);
       if (predicted != a.cell)
         ROS_WARN("%s: moved %s to (%d, %d), the model expected (%d, %d)", who_.c_str(),
@@ -307,11 +294,8 @@ bool EstimatorNode::move(int action, ape::Cell2 model_cell, std::string* stop_wh
       return false;
     case MoveCaller::Outcome::kFailed:
       ++move_failures_;
-      if (!move_failed_) failing_since_ = ros::WallTime::now();
-      move_failed_ = true;
-      last_move_error_ = a.message;
       ROS_WARN_THROTTLE(2.0, "%s: %s; retrying on the next view", who_.c_str(), a.message.c_str());
-      if ((ros::WallTime::now() - failing_since_).toSec() > options_.move_give_up_s) {
+      if (!tracker_.failed(a.message, ros::WallTime::now().toSec())) {
         *stop_why = "no move for " + seconds(options_.move_give_up_s) + ": " + a.message;
         return false;
       }
@@ -398,6 +382,7 @@ void EstimatorNode::publishDiagnostics() {
   kv("views_skipped", std::to_string(skipped_));
   kv("resyncs", std::to_string(resyncs_));
   kv("move_failures", std::to_string(move_failures_));
+  kv("move_state", toString(tracker_.state()));
   kv("latency_median_ms", std::to_string(medianLatencyMs()));
   array.status.push_back(s);
   diagnostics_pub_.publish(array);

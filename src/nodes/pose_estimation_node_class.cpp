@@ -11,8 +11,12 @@
 
 #include "active_pose_estimation/GroundTruth.h"
 #include "active_pose_estimation/hierarchy/estimate.h"
-#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/belief_message.h"
+#include "active_pose_estimation/nodes/estimate_messages.h"
+#include "active_pose_estimation/nodes/markers.h"
 #include "active_pose_estimation/nodes/node_params.h"
+#include "active_pose_estimation/nodes/sensor_decoding.h"
+#include "active_pose_estimation/nodes/tf_helpers.h"
 #include "active_pose_estimation/perception/perception.h"
 
 namespace ape_nodes {

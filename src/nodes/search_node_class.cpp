@@ -6,8 +6,10 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "active_pose_estimation/BeliefArray.h"
-#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/belief_message.h"
+#include "active_pose_estimation/nodes/markers.h"
 #include "active_pose_estimation/nodes/node_params.h"
+#include "active_pose_estimation/nodes/sensor_decoding.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/pose/hand_off.h"
 

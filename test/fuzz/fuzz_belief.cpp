@@ -8,7 +8,7 @@
 #include "fuzz_common.h"
 
 #include "active_pose_estimation/BeliefArray.h"
-#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/belief_message.h"
 #include "active_pose_estimation/pose/hand_off.h"
 #include "active_pose_estimation/pose/pose_model.h"
 

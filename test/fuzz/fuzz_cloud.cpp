@@ -10,7 +10,7 @@
 
 #include <sensor_msgs/PointCloud2.h>
 
-#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/sensor_decoding.h"
 #include "active_pose_estimation/perception/perception.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -16,7 +16,7 @@
 
 #include "active_pose_estimation/BeliefArray.h"
 #include "active_pose_estimation/core/scene.h"
-#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/belief_message.h"
 #include "fuzz_common.h"
 #include "fuzz_view.h"
 

@@ -36,7 +36,7 @@
 #include "active_pose_estimation/Move.h"
 #include "active_pose_estimation/SearchObjectAction.h"
 #include "active_pose_estimation/core/grid_moves.h"
-#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/belief_message.h"
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/pose/hand_off.h"

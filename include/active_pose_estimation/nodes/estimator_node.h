@@ -68,6 +68,7 @@
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/nodes/move_caller.h"
+#include "active_pose_estimation/nodes/move_tracker.h"
 #include "active_pose_estimation/pomcp/episode.h"
 
 namespace ape_nodes {
@@ -229,14 +230,9 @@ class EstimatorNode {
   ros::Time min_stamp_;        ///< active: views stamped before the last move request are stale
   ros::Time last_used_stamp_;  ///< passive: the last view used
   uint64_t last_used_hash_ = 0;
-  bool expecting_ = false;     ///< a move answered: views should show expected_cell_
-  ape::Cell2 expected_cell_;
-  ros::WallTime mismatch_since_;
-  bool mismatching_ = false;
-  bool move_failed_ = false;   ///< the last move call did not go through
-  ros::WallTime failing_since_, last_retry_;
+  MoveTracker tracker_;        ///< the camera between a move request and its views
   ros::WallTime last_move_, last_progress_;
-  std::string last_skip_, last_move_error_;
+  std::string last_skip_;
   ape::pomcp::StopReason stop_ = ape::pomcp::StopReason::kNone;
   std::string stop_message_;
   std::vector<double> latencies_ms_;

@@ -1,6 +1,7 @@
 // Typed reading of private parameters for the nodes (sim_node, search_node,
 // pose_estimation_node): a parameter that is set with the wrong type is an error, never
-// silently replaced by the default or rounded. And what the estimator nodes share.
+// silently replaced by the default or rounded; the package's files; the median the estimators'
+// diagnostics report.
 #pragma once
 
 #include <optional>
@@ -8,12 +9,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <ros/node_handle.h>
-#include <std_msgs/Header.h>
-#include <tf2_ros/buffer.h>
-
-#include "active_pose_estimation/core/grid.h"
 
 namespace ape_nodes {
 
@@ -47,21 +43,6 @@ std::string packageDirectory();
 /// opened. Throws std::invalid_argument "~param: cannot open 'path'".
 std::string resolveConfigPath(const std::string& param, const std::string& path,
                               const std::string& relative_default);
-
-/// `source` in `target` at `stamp` (e.g. the camera pose in the table frame at an image's
-/// stamp), polling the buffer every 0.5 ms up to `timeout_s` (tf2's own wait polls coarser,
-/// which would add ~5 ms to every step). False, with the reason in *error, when it does not
-/// arrive in time.
-bool waitForPose(const tf2_ros::Buffer& buffer, const std::string& target,
-                 const std::string& source, const ros::Time& stamp, double timeout_s,
-                 Eigen::Isometry3d* pose, std::string* error);
-
-/// Where the camera was for a message from it: its pose in `table_frame` at the header's
-/// stamp and the grid cell under it. False, after a throttled warning naming `who`, when TF
-/// does not arrive within `timeout_s` or the camera is not over the grid.
-bool cameraViewAt(const tf2_ros::Buffer& buffer, const std::string& table_frame,
-                  const std_msgs::Header& header, double timeout_s, const ape::GridSpec& grid,
-                  const char* who, Eigen::Isometry3d* pose, ape::Cell2* cell);
 
 /// The median of `values` (0 when empty).
 double median(std::vector<double> values);

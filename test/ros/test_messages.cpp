@@ -8,9 +8,11 @@
 
 #include <gtest/gtest.h>
 
-#include "active_pose_estimation/nodes/belief_conversions.h"
+#include "active_pose_estimation/nodes/belief_message.h"
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
+#include "active_pose_estimation/nodes/sensor_decoding.h"
+#include "active_pose_estimation/nodes/tf_helpers.h"
 
 namespace {
 
