@@ -3,8 +3,10 @@ cmake_minimum_required(VERSION 3.16)
 project(active_pose_estimation C CXX)
 
 # Layers (doc/design.md section 4): core < pomcp < search < pose; core < perception, sim;
-# config; tools; nodes.
-# Nothing below the nodes layer includes a ROS header or links ${catkin_LIBRARIES}.
+# config; hierarchy; tools; nodes. Each library links only the layers below it, and nothing
+# below the nodes layer includes a ROS header or links ${catkin_LIBRARIES}: scripts/
+# check_layers.sh checks the includes of the sources and the links of ape_links.tsv (below).
+# Include folders and definitions are set per target; nothing is set directory-wide.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -40,20 +42,21 @@ add_action_files(FILES FindObject.action SearchObject.action EstimatePose.action
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 
 
+# What users of the package need at run time: the build dependencies, with the message
+# runtime in the place of the message generator.
+set(APE_RUNTIME_DEPS ${APE_ROS_DEPS})
+list(REMOVE_ITEM APE_RUNTIME_DEPS message_generation)
+list(APPEND APE_RUNTIME_DEPS message_runtime)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ape_core ape_search ape_pose ape_config ape_hierarchy ape_perception ape_sim ape_nodes
     ape_estimator_nodes
   # Every package whose headers the installed headers include, and the message runtime.
-  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs diagnostic_msgs
-    actionlib_msgs actionlib message_runtime tf2 tf2_ros tf2_eigen image_transport cv_bridge
-    pcl_ros pcl_conversions urdf kdl_parser
+  CATKIN_DEPENDS ${APE_RUNTIME_DEPS}
   DEPENDS EIGEN3 YAML_CPP)
 
-# catkin's include path is needed for the generated message headers of the nodes layer; the
-# layers below it include no ROS header (scripts/check_layers.sh checks that).
-include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+# The package's headers, for the targets that include them (each adds it itself).
+set(APE_INCLUDE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 
 # ---------------------------------------------------------------- core (ROS-free)
 add_library(ape_core
@@ -68,7 +71,8 @@ add_library(ape_core
   src/core/shared_options.cpp
   src/core/yaml_util.cpp
   src/core/rng.cpp)
-target_include_directories(ape_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_include_directories(ape_core PUBLIC ${APE_INCLUDE})
+target_include_directories(ape_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(ape_core PUBLIC yaml-cpp)
 
 add_library(ape_search
@@ -78,14 +82,14 @@ add_library(ape_search
   src/search/rollout_policies.cpp
   src/search/grid_world.cpp
   src/search/search_episode.cpp)
-target_include_directories(ape_search PUBLIC include)
+target_include_directories(ape_search PUBLIC ${APE_INCLUDE})
 target_link_libraries(ape_search PUBLIC ape_core)
 
 add_library(ape_pose
   src/pose/pose_model.cpp
   src/pose/hand_off.cpp
   src/pose/pose_episode.cpp)
-target_include_directories(ape_pose PUBLIC include)
+target_include_directories(ape_pose PUBLIC ${APE_INCLUDE})
 target_link_libraries(ape_pose PUBLIC ape_search)
 
 # ---------------------------------------------------------------- simulator (ROS-free)
@@ -102,7 +106,7 @@ include(cmake/perception.cmake)
 # ---------------------------------------------------------------- configuration (ROS-free)
 # The one loader of search, pose and perception options, for the tools and the nodes alike.
 add_library(ape_config src/config/configuration.cpp)
-target_include_directories(ape_config PUBLIC include)
+target_include_directories(ape_config PUBLIC ${APE_INCLUDE})
 target_link_libraries(ape_config PUBLIC ape_pose ape_perception)
 list(APPEND APE_INSTALL_TARGETS ape_config)
 list(APPEND APE_BENCH_LIBRARIES ape_config)
@@ -114,7 +118,7 @@ add_library(ape_hierarchy
   src/hierarchy/estimate.cpp
   src/hierarchy/success.cpp
   src/hierarchy/hierarchy.cpp)
-target_include_directories(ape_hierarchy PUBLIC include)
+target_include_directories(ape_hierarchy PUBLIC ${APE_INCLUDE})
 target_link_libraries(ape_hierarchy PUBLIC ape_config)
 list(APPEND APE_INSTALL_TARGETS ape_hierarchy)
 
@@ -130,12 +134,14 @@ endif()
 # not (src/tools/package_files.h).
 add_executable(ape_experiment src/tools/ape_experiment.cpp src/tools/experiment.cpp
   src/tools/bullet_world.cpp src/tools/package_files.cpp)
+target_include_directories(ape_experiment PRIVATE ${APE_INCLUDE})
 target_link_libraries(ape_experiment ape_hierarchy ape_sim CLI11::CLI11
   nlohmann_json::nlohmann_json)
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
 
 if(benchmark_FOUND)
   add_executable(ape_bench ${APE_BENCH_SOURCES})
+  target_include_directories(ape_bench PRIVATE ${APE_INCLUDE})
   target_link_libraries(ape_bench ${APE_BENCH_LIBRARIES} benchmark::benchmark)
   list(APPEND APE_INSTALL_TARGETS ape_bench)
 else()
@@ -144,9 +150,9 @@ endif()
 
 # ---------------------------------------------------------------- tests (gtest, no roscore)
 if(CATKIN_ENABLE_TESTING)
-  add_definitions(-DAPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # ape_add_gtest & co. (cmake/test_helpers.cmake) register a test and list it in the manifest
-  # that scripts/count_results.py checks the results against.
+  # ape_add_gtest & co. (cmake/test_helpers.cmake) register a test, give it APE_SOURCE_DIR
+  # (the package's files) and list it in the manifest that scripts/count_results.py checks
+  # the results against.
   include(cmake/test_helpers.cmake)
   ape_add_gtest(test_core
     test/test_shape.cpp
@@ -198,6 +204,20 @@ option(APE_FUZZ "build the libFuzzer targets (clang, with the sanitizer flags)" 
 if(APE_FUZZ)
   include(cmake/fuzz.cmake)
 endif()
+
+# ---------------------------------------------------------------- the layers' links
+# One line per library of a layer: its name and the libraries it links (direct, PUBLIC and
+# PRIVATE), for scripts/check_layers.sh.
+set(APE_LAYER_LIBRARIES ape_core ape_search ape_pose ape_perception ape_sim ape_config
+  ape_hierarchy)
+if(TARGET ape_nodes)
+  list(APPEND APE_LAYER_LIBRARIES ape_nodes ape_estimator_nodes)
+endif()
+set(APE_LINKS "")
+foreach(t ${APE_LAYER_LIBRARIES})
+  string(APPEND APE_LINKS "${t}\t$<JOIN:$<TARGET_PROPERTY:${t},LINK_LIBRARIES>,;>\n")
+endforeach()
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ape_links.tsv CONTENT "${APE_LINKS}")
 
 # ---------------------------------------------------------------- install
 install(TARGETS ${APE_INSTALL_TARGETS}

@@ -18,7 +18,9 @@ set(APE_FUZZ_TARGETS)
 # The nodes layer's belief message and sensor decoding against the generated headers and
 # roscpp's serialisation, compiled once for the message targets and fuzz_seeds.
 add_library(ape_fuzz_messages OBJECT src/nodes/belief_message.cpp src/nodes/sensor_decoding.cpp)
-target_include_directories(ape_fuzz_messages PUBLIC ${APE_FUZZ_MSG_INCLUDE})
+target_include_directories(ape_fuzz_messages PUBLIC ${APE_INCLUDE})
+target_include_directories(ape_fuzz_messages SYSTEM PUBLIC ${APE_FUZZ_MSG_INCLUDE}
+  ${roscpp_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS})
 target_link_libraries(ape_fuzz_messages PUBLIC ape_config ${roscpp_LIBRARIES})
 add_dependencies(ape_fuzz_messages ${PROJECT_NAME}_generate_messages_cpp)
 
@@ -26,6 +28,7 @@ add_dependencies(ape_fuzz_messages ${PROJECT_NAME}_generate_messages_cpp)
 function(ape_fuzz_target name)
   cmake_parse_arguments(F "MESSAGES" "" "" ${ARGN})
   add_executable(${name} test/fuzz/${name}.cpp ${F_UNPARSED_ARGUMENTS})
+  target_include_directories(${name} PRIVATE ${APE_INCLUDE})
   target_compile_definitions(${name} PRIVATE APE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} ape_config)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)

@@ -21,13 +21,14 @@ add_library(ape_nodes
   src/nodes/tf_helpers.cpp
   src/nodes/node_params.cpp
   src/nodes/sim_node_class.cpp)
+# The package's headers and the generated message headers; catkin's include folders only here,
+# in the one layer that includes ROS headers.
 target_include_directories(ape_nodes PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  ${APE_INCLUDE}
   $<BUILD_INTERFACE:${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}>)
-
 target_include_directories(ape_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${roslib_INCLUDE_DIRS})
-target_link_libraries(ape_nodes PUBLIC ape_sim ape_pose ape_perception ${catkin_LIBRARIES} ${roslib_LIBRARIES}
-  yaml-cpp)
+target_link_libraries(ape_nodes PUBLIC ape_sim ape_pose ape_perception ${catkin_LIBRARIES}
+  ${roslib_LIBRARIES} yaml-cpp)
 add_dependencies(ape_nodes ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(sim_node src/nodes/sim_node.cpp)
@@ -35,32 +36,27 @@ target_link_libraries(sim_node ape_nodes)
 
 list(APPEND APE_INSTALL_TARGETS ape_nodes sim_node)
 
-# The estimators need perception (cmake/perception.cmake defines ape_perception).
-if(TARGET ape_perception)
-  # ape_estimator_nodes: the SearchNode, PoseEstimationNode and FindObjectServer classes and
-  # the evaluation of an estimate against the ground truth.
-  add_library(ape_estimator_nodes
-    src/nodes/move_caller.cpp
-    src/nodes/move_tracker.cpp
-    src/nodes/estimator_node.cpp
-    src/nodes/search_node_class.cpp
-    src/nodes/pose_estimation_node_class.cpp
-    src/nodes/find_object_server.cpp
-    src/nodes/estimate_check.cpp)
-  target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_hierarchy)
-  add_dependencies(ape_estimator_nodes ${PROJECT_NAME}_generate_messages_cpp)
+# ape_estimator_nodes: the SearchNode, PoseEstimationNode and FindObjectServer classes, their
+# move handling and the evaluation of an estimate against the ground truth.
+add_library(ape_estimator_nodes
+  src/nodes/move_caller.cpp
+  src/nodes/move_tracker.cpp
+  src/nodes/estimator_node.cpp
+  src/nodes/search_node_class.cpp
+  src/nodes/pose_estimation_node_class.cpp
+  src/nodes/find_object_server.cpp
+  src/nodes/estimate_check.cpp)
+target_link_libraries(ape_estimator_nodes PUBLIC ape_nodes ape_hierarchy)
+add_dependencies(ape_estimator_nodes ${PROJECT_NAME}_generate_messages_cpp)
 
-  add_executable(search_node src/nodes/search_node.cpp)
-  target_link_libraries(search_node ape_estimator_nodes)
-  add_executable(pose_estimation_node src/nodes/pose_estimation_node.cpp)
-  target_link_libraries(pose_estimation_node ape_estimator_nodes)
-  add_executable(find_object_node src/nodes/find_object_node.cpp)
-  target_link_libraries(find_object_node ape_estimator_nodes)
-  # find_object_client: one goal, its feedback and result, the estimate against the truth.
-  add_executable(find_object_client src/nodes/find_object_client.cpp)
-  target_link_libraries(find_object_client ape_estimator_nodes CLI11::CLI11)
-  list(APPEND APE_INSTALL_TARGETS ape_estimator_nodes search_node pose_estimation_node
-    find_object_node find_object_client)
-else()
-  message(WARNING "ape_perception is not defined: search_node and pose_estimation_node are not built")
-endif()
+add_executable(search_node src/nodes/search_node.cpp)
+target_link_libraries(search_node ape_estimator_nodes)
+add_executable(pose_estimation_node src/nodes/pose_estimation_node.cpp)
+target_link_libraries(pose_estimation_node ape_estimator_nodes)
+add_executable(find_object_node src/nodes/find_object_node.cpp)
+target_link_libraries(find_object_node ape_estimator_nodes)
+# find_object_client: one goal, its feedback and result, the estimate against the truth.
+add_executable(find_object_client src/nodes/find_object_client.cpp)
+target_link_libraries(find_object_client ape_estimator_nodes CLI11::CLI11)
+list(APPEND APE_INSTALL_TARGETS ape_estimator_nodes search_node pose_estimation_node
+  find_object_node find_object_client)

@@ -1,5 +1,5 @@
 # Tests of the ROS layer. Included by the top-level CMakeLists.txt inside
-# if(CATKIN_ENABLE_TESTING); APE_SOURCE_DIR is defined there.
+# if(CATKIN_ENABLE_TESTING); each test gets APE_SOURCE_DIR from its helper (test_helpers.cmake).
 #
 # test_nodes: gtest without a roscore (the sim's conversions, the belief message, the sensor
 # decoding, scene -> world, the estimators' move handling).
@@ -15,21 +15,13 @@ target_link_libraries(test_nodes ape_estimator_nodes gtest_main)
 
 find_package(rostest REQUIRED)
 ape_add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)
-target_include_directories(test_sim_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(test_sim_node ape_nodes ${catkin_LIBRARIES} gtest_main)
+target_link_libraries(test_sim_node ape_nodes gtest_main)
 add_dependencies(test_sim_node ${PROJECT_NAME}_generate_messages_cpp sim_node)
-
-# The estimators. ape_perception is required (cmake/perception.cmake), so they always exist: no
-# guard that could drop these tests unseen.
-if(NOT TARGET search_node OR NOT TARGET pose_estimation_node)
-  message(FATAL_ERROR "search_node and pose_estimation_node are missing: their tests cannot run")
-endif()
 
 # test_node_io: each estimator alone against a fake move service and synthetic images /
 # clouds (test/ros/search_node_io.test, test/ros/pose_node_io.test).
 ape_add_rostest_gtest(test_node_io test/ros/search_node_io.test test/ros/test_node_io.cpp)
-target_include_directories(test_node_io SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(test_node_io ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+target_link_libraries(test_node_io ape_estimator_nodes gtest)
 add_dependencies(test_node_io ${PROJECT_NAME}_generate_messages_cpp search_node
   pose_estimation_node)
 ape_add_rostest(test/ros/pose_node_io.test DEPENDENCIES test_node_io)
@@ -38,8 +30,7 @@ ape_add_rostest(test/ros/pose_node_io.test DEPENDENCIES test_node_io)
 # results against the ground truth: one scene each, and 20 goals with resets and a cancel
 # (test/ros/pipeline_*.test).
 ape_add_rostest_gtest(test_pipeline test/ros/pipeline_flat_l.test test/ros/test_pipeline.cpp)
-target_include_directories(test_pipeline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(test_pipeline ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+target_link_libraries(test_pipeline ape_estimator_nodes gtest)
 add_dependencies(test_pipeline ${PROJECT_NAME}_generate_messages_cpp sim_node search_node
   pose_estimation_node find_object_node)
 ape_add_rostest(test/ros/pipeline_upright_t.test DEPENDENCIES test_pipeline)
@@ -50,8 +41,7 @@ ape_add_rostest(test/ros/pipeline_sim_restart.test DEPENDENCIES test_pipeline)
 # The integration contract: the estimators against a stand-in robot that offers only the
 # contract (README "Using it on a robot", test/ros/contract.test).
 ape_add_rostest_gtest(test_contract test/ros/contract.test test/ros/test_contract.cpp)
-target_include_directories(test_contract SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(test_contract ape_estimator_nodes ${catkin_LIBRARIES} gtest)
+target_link_libraries(test_contract ape_estimator_nodes gtest)
 add_dependencies(test_contract ${PROJECT_NAME}_generate_messages_cpp search_node
   pose_estimation_node find_object_node)
 # Passive mode from a bag the test records (test/ros/test_passive_bag.py).

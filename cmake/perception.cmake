@@ -18,7 +18,7 @@ target_include_directories(ape_perception PUBLIC
 target_include_directories(ape_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(ape_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(ape_perception
-  PUBLIC ape_pose
+  PUBLIC ape_core
   PRIVATE opencv_core opencv_imgproc ${PCL_LIBRARIES})
 set_target_properties(ape_perception PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,5 +1,5 @@
 # gtest for ape_sim (no roscore). Included by the top-level CMakeLists.txt inside
-# if(CATKIN_ENABLE_TESTING); APE_SOURCE_DIR is defined there for the URDF path.
+# if(CATKIN_ENABLE_TESTING); each test gets APE_SOURCE_DIR (the URDF path) from its helper.
 ape_add_gtest(test_sim
   test/sim/test_panda.cpp
   test/sim/test_world_camera.cpp

@@ -19,21 +19,33 @@ function(_ape_test_manifest target kind)
   endforeach()
 endfunction()
 
+# What every test binary is given: the package's headers and APE_SOURCE_DIR, the package's
+# folder (config/, urdf/, test/data/).
+function(_ape_test_target target)
+  target_include_directories(${target} PRIVATE ${APE_INCLUDE})
+  target_compile_definitions(${target} PRIVATE APE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
 # ape_add_gtest(target sources...): a gtest binary without a roscore.
 function(ape_add_gtest target)
   catkin_add_gtest(${target} ${ARGN})
   if(NOT TARGET ${target})
     message(FATAL_ERROR "catkin_add_gtest did not create the test ${target} (GTest not found?)")
   endif()
+  _ape_test_target(${target})
   _ape_test_manifest(${target} gtest ${ARGN})
 endfunction()
 
-# ape_add_rostest_gtest(target launch sources...): a gtest binary run by rostest from launch.
+# ape_add_rostest_gtest(target launch sources...): a gtest binary run by rostest from launch,
+# with catkin's include folders (it talks to ROS).
 function(ape_add_rostest_gtest target launch)
   add_rostest_gtest(${target} ${launch} ${ARGN})
   if(NOT TARGET ${target})
     message(FATAL_ERROR "add_rostest_gtest did not create the test ${target} (GTest not found?)")
   endif()
+  _ape_test_target(${target})
+  target_include_directories(${target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${target} ${catkin_LIBRARIES})
   _ape_test_manifest(${target} rostest_gtest ${ARGN})
   _ape_test_manifest(${target} rostest ${launch})
 endfunction()
