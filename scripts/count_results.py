@@ -9,15 +9,19 @@ results must be there:
   --manifest    the manifest of cmake/test_helpers.cmake (target, kind, file a line);
   --source-dir  the package: every test source in test/ must be in the manifest;
   --require-exit-status  every rostest test node must have left its exit status beside its
-                results (scripts/record_exit, the launch-prefix of each <test>).
+                results (scripts/record_exit, the launch-prefix of each <test>);
+  --sanitizer-manifest  the list scripts/test_sanitizers.sh writes before it runs anything: one
+                file a line (relative to the list's folder) that the step must leave, a JUnit
+                result (NAME.xml) or a unit test's exit status (NAME.exit).
 
 Counting: a test case passes when its result file says so and its binary exited 0. Failures,
 errors, skipped cases (GTEST_SKIP, or every case of a fixture whose SetUpTestSuite failed),
-missing result files, unregistered test sources, non-zero exit statuses and failed --check
-steps each count as a failure and are named on a line "FAILED: ...". Disabled cases (DISABLED_)
-are named and counted neither way. rostest's own result files (rostest-*.xml: one case per
-<test> node, "the process ran") count their failures but not their passes; nor do the checks
-(--check, --smoke), which are reported on their own line.
+missing result files, unregistered test sources, non-zero exit statuses, results the sanitizer
+step listed but did not leave, and failed --check steps each count as a failure and are named on
+a line "FAILED: ...". Disabled cases (DISABLED_) are named and counted neither way. rostest's
+own result files (rostest-*.xml: one case per <test> node, "the process ran") count their
+failures but not their passes; nor do the checks (--check, --smoke), which are reported on their
+own line.
 
 Prints each failure, then the line "N passed, N failed"; exits 1 on any failure or when no test
 case passed.
@@ -170,6 +174,35 @@ def count_file(path, count, failed_files):
             count.passed += 1
 
 
+def check_sanitizer_manifest(path, count, failed_real):
+    """Every file the sanitizer step's list names is there; a unit test's exit status (NAME.exit)
+    is 0 unless its results (NAME.xml, NAME.sanitizer.xml) show the failure."""
+    try:
+        with open(path) as fh:
+            expected = [line.strip() for line in fh if line.strip()]
+    except OSError as e:
+        count.fail(f"sanitizers: no list of the expected results ({e}); did the step start?")
+        return
+    if not expected:
+        count.fail(f"sanitizers: the list of expected results {path} is empty")
+    folder = os.path.dirname(path)
+    for rel in expected:
+        f = os.path.join(folder, rel)
+        if not os.path.exists(f):
+            what = "exit status" if rel.endswith(".exit") else "result file"
+            count.fail(f"sanitizers: no {what} {rel} (the run died before writing it?)")
+            continue
+        if not rel.endswith(".exit"):
+            continue
+        with open(f) as fh:
+            rc = fh.read().strip()
+        stem = f[:-len(".exit")]
+        shown = {os.path.realpath(stem + ".xml"), os.path.realpath(stem + ".sanitizer.xml")}
+        if rc != "0" and not shown & failed_real:
+            count.fail(f"sanitizers: {os.path.basename(stem)} exited with status {rc or '?'} "
+                       "although its results show no failure")
+
+
 def ctest_statuses(path, count):
     """{ctest name: passed?} from ctest --output-junit."""
     try:
@@ -189,6 +222,7 @@ def main(argv=None):
     ap.add_argument("--manifest")
     ap.add_argument("--source-dir")
     ap.add_argument("--require-exit-status", action="store_true")
+    ap.add_argument("--sanitizer-manifest")
     ap.add_argument("--allow-skipped", action="store_true",
                     help="report skipped cases without counting them as failures")
     ap.add_argument("--smoke")
@@ -251,6 +285,8 @@ def main(argv=None):
             check_manifest_registered(manifest, tests, count)
         if a.source_dir:
             check_sources(a.source_dir, manifest, count)
+    if a.sanitizer_manifest:
+        check_sanitizer_manifest(a.sanitizer_manifest, count, failed_real)
 
     if a.smoke:
         ok = a.smoke_rc == 0

@@ -8,8 +8,11 @@
 #   (b) runs each fuzz target for a fixed time and seed from its seed corpus, each as one
 #       JUnit test case in the same folder (pass: no crash, leak, timeout or out-of-memory;
 #       failure: the sanitizer's summary and the path of the reproducer).
-# scripts/count_results.py counts both with the other results. Exits 0 even when a test
-# fails (the counting says so); non-zero only when the build fails.
+# Before anything runs it writes the list of the files the run must leave in that folder
+# (expected.txt: each unit test's NAME.xml and its exit status NAME.exit, each fuzz target's
+# NAME.xml), so that a result never written (a run killed, a script that died) is a failure.
+# scripts/count_results.py counts both with the other results (--sanitizer-manifest). Exits 0
+# even when a test fails (the counting says so); non-zero only when the build fails.
 #
 #   scripts/test_sanitizers.sh                         everything, as scripts/test runs it
 #   scripts/test_sanitizers.sh --fuzz-only -t 180 fuzz_scene     one target for 3 minutes
@@ -92,6 +95,18 @@ ape_log "sanitizers: building ${make_targets[*]}"
 ape_log "sanitizers: built in $((SECONDS - start_s)) s"
 bin="$build/devel/lib/active_pose_estimation"
 
+# The files this run must leave, written before anything runs (scripts/count_results.py
+# --sanitizer-manifest): a missing one is a failure, not a result that silently disappears.
+expected="$results/expected.txt"
+{
+  if [ $run_tests -eq 1 ]; then
+    for t in "${tests[@]}"; do printf '%s.xml\n%s.exit\n' "$t" "$t"; done
+  fi
+  if [ $run_fuzz -eq 1 ]; then
+    for t in "${targets[@]}"; do printf '%s.xml\n' "$t"; done
+  fi
+} > "$expected"
+
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$APE_ROOT/test/fuzz/lsan.supp:print_suppressions=0"
@@ -126,17 +141,22 @@ if [ $run_tests -eq 1 ]; then
   for t in "${tests[@]}"; do
     xml="$results/$t.xml"
     log="$san/$t.log"
-    rm -f "$xml"
+    rm -f "$xml" "$results/$t.exit" "$results/$t.sanitizer.xml"
     t0=$SECONDS
     rc=0
     "$bin/$t" --gtest_filter="${filters[$t]:-*}" --gtest_output="xml:$xml" > "$log" 2>&1 || rc=$?
+    echo "$rc" > "$results/$t.exit"
     ape_log "sanitizers: $t exit $rc in $((SECONDS - t0)) s"
     if [ $rc -ne 0 ]; then
       summary=$(grep -m1 -E '^SUMMARY: |runtime error:|ERROR: (Address|Leak)Sanitizer' "$log" || true)
-      if [ -n "$summary" ] || [ ! -s "$xml" ]; then
-        # A sanitizer report ends the process: the cases until then may be in the XML or not,
-        # this case says why the binary failed.
-        junit "$results/$t.sanitizer.xml" "sanitizers.$t" "clean_exit" "$((SECONDS - t0))" \
+      # Any non-zero exit is a failure. A failing case in the XML explains it (gtest exits 1);
+      # else this case says why: a sanitizer report (which ends the process: the cases until
+      # then may be in the XML or not), or an exit after passing results. With no XML at all
+      # it stands in the XML's place.
+      if [ -n "$summary" ] || [ ! -s "$xml" ] || ! grep -q '<failure' "$xml"; then
+        case_xml="$results/$t.sanitizer.xml"
+        [ -s "$xml" ] || case_xml="$xml"
+        junit "$case_xml" "sanitizers.$t" "clean_exit" "$((SECONDS - t0))" \
           "${summary:-exit code $rc} (log: $log)" "$log"
         tail -n 30 "$log" >&2
       fi

@@ -65,8 +65,8 @@ class Tree:
             fh.write(text)
         return full
 
-    def gtest(self, target, source, cases, exit_ok=True, results=True):
-        self.write(source, "#include <gtest/gtest.h>\nTEST(S, A) {}\n")
+    def gtest(self, target, source, cases, exit_ok=True, results=True, text=None):
+        self.write(source, text or "#include <gtest/gtest.h>\nTEST(S, A) {}\n")
         self.manifest.append((target, "gtest", source))
         result = os.path.join(self.res, f"gtest-{target}.xml")
         name = f"_ctest_{PKG}_gtest_{target}"
@@ -96,6 +96,17 @@ class Tree:
             if exit_status is not None:
                 self.write(inner[:-4] + ".exit", exit_status + "\n")
         self.status[name] = True
+
+    def sanitizers(self, expected, files):
+        """The sanitizer step's folder: its list of expected files, and the files it left."""
+        folder = os.path.join(self.results, "sanitizers")
+        os.makedirs(folder, exist_ok=True)
+        manifest = os.path.join(folder, "expected.txt")
+        with open(manifest, "w") as fh:
+            fh.write("".join(f"{e}\n" for e in expected))
+        for name, text in files.items():
+            self.write(os.path.join(folder, name), text)
+        return manifest
 
     def run(self, *extra, ctest_report=True):
         with open(os.path.join(self.root, "manifest.tsv"), "w") as fh:
@@ -280,6 +291,69 @@ class CountResultsTest(unittest.TestCase):
         rc, out = self.t.run("--smoke", smoke)
         self.assertEqual(rc, 0, out)
         self.assertEqual(self.last_line(out), "3 passed, 0 failed")
+
+
+    # ---------------------------------------------------------- the sanitizer step's results
+
+    def test_a_good_sanitizer_run_passes_and_counts_its_cases(self):
+        self.good_tree()
+        manifest = self.t.sanitizers(
+            ["test_core.xml", "test_core.exit", "fuzz_scene.xml"],
+            {"test_core.xml": gtest_xml([("A", "pass"), ("B", "pass")]), "test_core.exit": "0\n",
+             "fuzz_scene.xml": gtest_xml([("fuzz_scene", "pass")])})
+        rc, out = self.t.run("--sanitizer-manifest", manifest)
+        self.assertEqual(rc, 0, out)
+        self.assertEqual(self.last_line(out), "6 passed, 0 failed")
+
+    def test_a_sanitizer_unit_test_exiting_non_zero_after_passing_results_fails(self):
+        # No sanitizer report, a passing XML, and exit status 3 (a crash in a destructor).
+        self.good_tree()
+        manifest = self.t.sanitizers(
+            ["test_core.xml", "test_core.exit"],
+            {"test_core.xml": gtest_xml([("A", "pass")]), "test_core.exit": "3\n"})
+        rc, out = self.t.run("--sanitizer-manifest", manifest)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("FAILED: sanitizers: test_core exited with status 3 although its results "
+                      "show no failure", out)
+
+    def test_a_sanitizer_unit_test_whose_results_show_the_failure_is_one_failure(self):
+        self.good_tree()
+        # A failing case (exit 1), and a sanitizer report after passing cases (exit 1).
+        manifest = self.t.sanitizers(
+            ["test_core.xml", "test_core.exit", "test_sim.xml", "test_sim.exit"],
+            {"test_core.xml": gtest_xml([("A", "pass"), ("B", "fail")]), "test_core.exit": "1\n",
+             "test_sim.xml": gtest_xml([("C", "pass")]), "test_sim.exit": "1\n",
+             "test_sim.sanitizer.xml": gtest_xml([("clean_exit", "fail")])})
+        rc, out = self.t.run("--sanitizer-manifest", manifest)
+        self.assertEqual(rc, 1, out)
+        self.assertNotIn("exited with status", out)
+        self.assertIn("FAILED: S.B", out)
+        self.assertIn("FAILED: S.clean_exit", out)
+        self.assertTrue(self.last_line(out).endswith(" 2 failed"), out)
+
+    def test_a_sanitizer_result_that_was_never_written_fails(self):
+        # A fuzz target killed before its JUnit file, a unit test whose exit was not recorded.
+        self.good_tree()
+        manifest = self.t.sanitizers(
+            ["test_core.xml", "test_core.exit", "fuzz_objects.xml", "fuzz_cloud.xml"],
+            {"test_core.xml": gtest_xml([("A", "pass")]),
+             "fuzz_objects.xml": gtest_xml([("fuzz_objects", "pass")])})
+        rc, out = self.t.run("--sanitizer-manifest", manifest)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("FAILED: sanitizers: no result file fuzz_cloud.xml", out)
+        self.assertIn("FAILED: sanitizers: no exit status test_core.exit", out)
+        self.assertNotIn("fuzz_objects.xml", out)
+
+    def test_no_list_of_the_sanitizer_results_fails(self):
+        self.good_tree()
+        missing = os.path.join(self.t.results, "sanitizers", "expected.txt")
+        rc, out = self.t.run("--sanitizer-manifest", missing)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("FAILED: sanitizers: no list of the expected results", out)
+        manifest = self.t.sanitizers([], {})
+        rc, out = self.t.run("--sanitizer-manifest", manifest)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("is empty", out)
 
 
 if __name__ == "__main__":
