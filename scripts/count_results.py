@@ -14,14 +14,19 @@ results must be there:
                 file a line (relative to the list's folder) that the step must leave, a JUnit
                 result (NAME.xml) or a unit test's exit status (NAME.exit).
 
+With --manifest and --source-dir, every test case (TEST, TEST_F, TEST_P, TYPED_TEST, ...) of
+every gtest source of a registered test must be in a result file of the normal run (not the
+sanitizer step's folder): a case that no gtest filter of a launch file selects runs nowhere.
+Disabled cases (DISABLED_) are exempt.
+
 Counting: a test case passes when its result file says so and its binary exited 0. Failures,
 errors, skipped cases (GTEST_SKIP, or every case of a fixture whose SetUpTestSuite failed),
-missing result files, unregistered test sources, non-zero exit statuses, results the sanitizer
-step listed but did not leave, and failed --check steps each count as a failure and are named on
-a line "FAILED: ...". Disabled cases (DISABLED_) are named and counted neither way. rostest's
-own result files (rostest-*.xml: one case per <test> node, "the process ran") count their
-failures but not their passes; nor do the checks (--check, --smoke), which are reported on their
-own line.
+missing result files, unregistered test sources, test cases of a registered source that ran
+nowhere, non-zero exit statuses, results the sanitizer step listed but did not leave, and failed
+--check steps each count as a failure and are named on a line "FAILED: ...". Disabled cases
+(DISABLED_) are named and counted neither way. rostest's own result files (rostest-*.xml: one
+case per <test> node, "the process ran") count their failures but not their passes; nor do the
+checks (--check, --smoke), which are reported on their own line.
 
 Prints each failure, then the line "N passed, N failed"; exits 1 on any failure or when no test
 case passed.
@@ -36,6 +41,11 @@ import sys
 import xml.etree.ElementTree as ET
 
 TEST_MACRO = re.compile(r"^\s*(TEST|TEST_F|TEST_P|TYPED_TEST)\s*\(", re.M)
+# A test case's definition: the macro, the suite (fixture) and the case name.
+TEST_CASE = re.compile(
+    r"^[ \t]*(TEST|TEST_F|TEST_P|TYPED_TEST|TYPED_TEST_P)\s*\(\s*(\w+)\s*,\s*(\w+)\s*\)", re.M)
+# The sanitizer step's results (scripts/test_sanitizers.sh), inside the results folder.
+SANITIZER_DIR = "sanitizers"
 
 
 class Count:
@@ -148,7 +158,8 @@ def check_manifest_registered(manifest, tests, count):
             count.fail(f"{f}: in the manifest but no registered rostest runs it")
 
 
-def count_file(path, count, failed_files):
+def count_file(path, count, failed_files, seen=None):
+    """Counts the cases of one result file; adds (classname, name) of each to `seen`."""
     try:
         root = ET.parse(path).getroot()
     except ET.ParseError as e:
@@ -163,6 +174,8 @@ def count_file(path, count, failed_files):
         return
     for c in cases:
         name = f"{c.get('classname')}.{c.get('name')}"
+        if seen is not None and not wrapper:
+            seen.add((c.get("classname") or "", c.get("name") or ""))
         if c.find("failure") is not None or c.find("error") is not None:
             count.fail(name)
             failed_files.add(path)
@@ -172,6 +185,58 @@ def count_file(path, count, failed_files):
             count.skipped.append(name)
         elif not wrapper:
             count.passed += 1
+
+
+def source_cases(path):
+    """[(macro, suite, name)] of the test cases defined in a C++ source."""
+    try:
+        with open(path, errors="replace") as fh:
+            text = fh.read()
+    except OSError:
+        return []
+    return TEST_CASE.findall(text)
+
+
+def case_ran(macro, suite, name, seen):
+    """Whether a case of `suite`/`name` defined by `macro` is among the (classname, name) seen.
+    TEST and TEST_F: exactly Suite.Name. TEST_P: Prefix/Suite.Name/k for its instantiations;
+    TYPED_TEST(_P): (Prefix/)Suite/k.Name for its types."""
+    if macro in ("TEST", "TEST_F"):
+        return (suite, name) in seen
+    for cls, n in seen:
+        if suite not in cls.split("/"):
+            continue
+        if macro == "TEST_P" and n.split("/")[0] == name and cls.split("/")[-1] == suite:
+            return True
+        if macro.startswith("TYPED_TEST") and n == name:
+            return True
+    return False
+
+
+def check_cases_ran(source_dir, manifest, seen, count):
+    """Every case of every gtest source of the manifest is in a result file of the run."""
+    sources = {}
+    for target, kind, f in manifest:
+        if kind in ("gtest", "rostest_gtest") and f.endswith((".cpp", ".cc", ".h")):
+            sources.setdefault(target, [])
+            if f not in sources[target]:
+                sources[target].append(f)
+    for target, files in sources.items():
+        missing, total = [], 0
+        for f in files:
+            for macro, suite, name in source_cases(os.path.join(source_dir, f)):
+                if suite.startswith("DISABLED_") or name.startswith("DISABLED_"):
+                    continue
+                total += 1
+                if not case_ran(macro, suite, name, seen):
+                    missing.append((f, suite, name))
+        if total and len(missing) == total:
+            # Its result files are missing (named above): one line, not one per case.
+            count.fail(f"{target}: none of its {total} test cases is in the results")
+            continue
+        for f, suite, name in missing:
+            count.fail(f"{suite}.{name} ({f}): in no result file of the run (does a launch "
+                       "file's --gtest_filter leave it out?)")
 
 
 def check_sanitizer_manifest(path, count, failed_real):
@@ -234,8 +299,12 @@ def main(argv=None):
 
     failed_files = set()
     files = sorted(glob.glob(os.path.join(a.results, "**", "*.xml"), recursive=True))
+    sanitizer_dir = os.path.realpath(os.path.dirname(a.sanitizer_manifest) if a.sanitizer_manifest
+                                     else os.path.join(a.results, SANITIZER_DIR))
+    seen = set()  # (classname, name) of every case of the normal run
     for f in files:
-        count_file(f, count, failed_files)
+        normal = not os.path.realpath(f).startswith(sanitizer_dir + os.sep)
+        count_file(f, count, failed_files, seen if normal else None)
     real_files = {os.path.realpath(f) for f in files}
     failed_real = {os.path.realpath(f) for f in failed_files}
 
@@ -285,6 +354,7 @@ def main(argv=None):
             check_manifest_registered(manifest, tests, count)
         if a.source_dir:
             check_sources(a.source_dir, manifest, count)
+            check_cases_ran(a.source_dir, manifest, seen, count)
     if a.sanitizer_manifest:
         check_sanitizer_manifest(a.sanitizer_manifest, count, failed_real)
 

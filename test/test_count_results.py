@@ -97,6 +97,11 @@ class Tree:
                 self.write(inner[:-4] + ".exit", exit_status + "\n")
         self.status[name] = True
 
+    def rostest_source(self, target, source, text):
+        """The gtest source of a rostest's test node (ape_add_rostest_gtest)."""
+        self.write(source, text)
+        self.manifest.append((target, "rostest_gtest", source))
+
     def sanitizers(self, expected, files):
         """The sanitizer step's folder: its list of expected files, and the files it left."""
         folder = os.path.join(self.results, "sanitizers")
@@ -354,6 +359,71 @@ class CountResultsTest(unittest.TestCase):
         rc, out = self.t.run("--sanitizer-manifest", manifest)
         self.assertEqual(rc, 1, out)
         self.assertIn("is empty", out)
+
+    # ---------------------------------------------------------- every case of a source ran
+
+    def test_a_case_that_no_launch_filter_selects_fails(self):
+        # One gtest source, two launch files with filters Search* and Pose*: a third case runs
+        # nowhere. Its disabled case does not count.
+        self.t.rostest_source("test_io", "test/ros/test_io.cpp",
+                              "TEST(SearchIo, A) {}\nTEST_F(PoseIo, B) {}\n"
+                              "TEST(OtherIo, C) {}\nTEST(SearchIo, DISABLED_D) {}\n"
+                              "TEST(DISABLED_Io, E) {}\n")
+        self.t.rostest("test/ros/search.test", "test_search_io", [("A", "pass")])
+        self.t.rostest("test/ros/pose.test", "test_pose_io", [("B", "pass")])
+        # gtest_xml names every suite "S": the cases as gtest writes them.
+        for name, cls, case in (("test_search_io", "SearchIo", "A"),
+                                ("test_pose_io", "PoseIo", "B")):
+            self.t.write(os.path.join(self.t.res, f"rosunit-{name}.xml"),
+                         f'<testsuites><testsuite name="{cls}"><testcase name="{case}" '
+                         f'status="run" result="completed" classname="{cls}"/></testsuite>'
+                         '</testsuites>')
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1, out)
+        self.assertIn("FAILED: OtherIo.C (test/ros/test_io.cpp): in no result file", out)
+        self.assertNotIn("SearchIo.A (", out)
+        self.assertNotIn("PoseIo.B (", out)
+        self.assertNotIn("DISABLED_", out)
+        self.assertEqual(self.last_line(out), "2 passed, 1 failed")
+
+    def test_a_case_that_ran_only_under_the_sanitizers_fails(self):
+        self.t.gtest("test_a", "test/test_a.cpp", [("A", "pass")],
+                     text="TEST(S, A) {}\nTEST(S, Z) {}\n")
+        manifest = self.t.sanitizers(["test_a.xml"],
+                                     {"test_a.xml": gtest_xml([("A", "pass"), ("Z", "pass")])})
+        rc, out = self.t.run("--sanitizer-manifest", manifest)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("FAILED: S.Z (test/test_a.cpp): in no result file", out)
+
+    def test_parameterised_and_typed_cases_match_their_instances(self):
+        text = ("TEST_P(Sweep, Holds) {}\nINSTANTIATE_TEST_SUITE_P(Cams, Sweep, x);\n"
+                "TYPED_TEST(Typed, Works) {}\nTEST(S,\n     Multi) {}\n")
+        self.t.gtest("test_a", "test/test_a.cpp", [], text=text)
+        result = os.path.join(self.t.res, "gtest-test_a.xml")
+        cases = [("Cams/Sweep", "Holds/0"), ("Cams/Sweep", "Holds/1"), ("Typed/0", "Works"),
+                 ("S", "Multi")]
+        self.t.write(result, "<testsuites><testsuite name='x'>" + "".join(
+            f'<testcase name="{n}" status="run" result="completed" classname="{c}"/>'
+            for c, n in cases) + "</testsuite></testsuites>")
+        rc, out = self.t.run()
+        self.assertEqual(rc, 0, out)
+        self.assertEqual(self.last_line(out), "4 passed, 0 failed")
+        # Without the parameterised instances: named.
+        self.t.write(result, "<testsuites><testsuite name='x'>" + "".join(
+            f'<testcase name="{n}" status="run" result="completed" classname="{c}"/>'
+            for c, n in cases[2:]) + "</testsuite></testsuites>")
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1, out)
+        self.assertIn("FAILED: Sweep.Holds (test/test_a.cpp): in no result file", out)
+
+    def test_a_target_without_results_is_one_line_not_one_per_case(self):
+        self.t.gtest("test_a", "test/test_a.cpp", [], results=False,
+                     text="TEST(T, A) {}\nTEST(T, B) {}\nTEST(T, C) {}\n")
+        self.t.gtest("test_b", "test/test_b.cpp", [("A", "pass")])
+        rc, out = self.t.run()
+        self.assertEqual(rc, 1, out)
+        self.assertIn("FAILED: test_a: none of its 3 test cases is in the results", out)
+        self.assertNotIn("T.B (", out)
 
 
 if __name__ == "__main__":
