@@ -188,14 +188,32 @@ TEST(Simulator, ResetGivesTheFramesOfANewSimulator) {
     ASSERT_TRUE(used.moveToCell(Cell2{3 + k + 1, 2}).success);
     ASSERT_TRUE(fresh.moveToCell(Cell2{3 + k + 1, 2}).success);
   }
-  // A start off the grid, or a bad scene, throws and changes nothing.
-  const Cell2 before = used.cell();
+  // A start off the grid, or a bad scene, throws and changes nothing: the world is still w2
+  // box for box (w1 has as many boxes: a count cannot tell them apart), the arm, the camera and
+  // the cell are where they were, and the camera noise goes on as it would have: the next frames
+  // are the new simulator's still.
   EXPECT_THROW(used.reset(kGrid, w1, 1, Cell2{20, 0}), std::invalid_argument);
   WorldDescription bad;
   bad.table_size_x_m = 0.0;
+  bad.boxes = w1.boxes;
   EXPECT_THROW(used.reset(kGrid, bad, 1, Cell2{0, 0}), std::invalid_argument);
-  EXPECT_EQ(used.cell(), before);
-  EXPECT_EQ(used.world().boxes().size(), w2.boxes.size() + 1);  // still w2 (and the table)
+  EXPECT_EQ(used.cell(), fresh.cell());
+  EXPECT_EQ(used.joints(), fresh.joints());
+  EXPECT_TRUE(used.cameraPose().isApprox(fresh.cameraPose(), 0.0));
+  const std::vector<Box>& kept = used.world().boxes();
+  const std::vector<Box>& want = fresh.world().boxes();
+  ASSERT_EQ(kept.size(), want.size());
+  for (size_t b = 0; b < kept.size(); ++b) {
+    EXPECT_EQ(kept[b].center_m, want[b].center_m) << "box " << b;
+    EXPECT_EQ(kept[b].half_extents_m, want[b].half_extents_m) << "box " << b;
+    EXPECT_EQ(kept[b].rgb, want[b].rgb) << "box " << b;
+    EXPECT_EQ(kept[b].label, want[b].label) << "box " << b;
+  }
+  for (int k = 0; k < 2; ++k) {
+    const RgbdFrame fu = used.render(), ff = fresh.render();
+    EXPECT_EQ(fu.rgb, ff.rgb) << "frame " << k << " after the refused resets";
+    EXPECT_EQ(fu.depth, ff.depth) << "frame " << k << " after the refused resets";
+  }
 }
 
 // reset() onto another grid: the cells' joints are those of a new simulator for that grid,
