@@ -728,6 +728,39 @@ TEST(Perception, IcpWithTooFewPointsReturnsTheIdentity) {
 
 // ---------------------------------------------------------------- bad input
 
+// What a cloud with points lost (every tenth NaN, every seventh far off the grid) must still
+// give: no core voxel the clean frame did not have, at least kMinCoreKept of the clean frame's
+// core voxels and kMinDecidedKept of its decided voxels (core, empty or other object) -- an
+// observation that returned nothing would pass the first condition alone. Measured over the
+// 16 scenes and cameras of CoreVoxelsOfFlatAndUprightLettersAgreeWithARayCast with 3 to 7 core
+// voxels: every core voxel kept in each; decided voxels kept 73 % to 84 % with NaN holes
+// (84 % in the scene below, the same for 20 noise seeds), 95 % to 100 % with far points.
+constexpr double kMinCoreKept = 0.75;
+constexpr double kMinDecidedKept = 0.6;
+
+void expectKeepsTheCleanObservation(const PoseObservation& clean, const PoseObservation& damaged,
+                                    const GridSpec& g, const std::string& what) {
+  const auto clean_core = coreVoxels(clean), core = coreVoxels(damaged);
+  ASSERT_GE(clean_core.size(), 3u) << "the clean frame shows too little to compare with";
+  size_t kept = 0;
+  for (int v : core) {
+    const bool in_clean = std::binary_search(clean_core.begin(), clean_core.end(), v);
+    EXPECT_TRUE(in_clean) << what << ": core but not in the clean frame: " << str({v}, g);
+    kept += in_clean;
+  }
+  std::set<int> clean_decided(clean.voxels.begin(), clean.voxels.end());
+  size_t decided = 0;
+  for (int v : damaged.voxels) decided += clean_decided.count(v);
+  std::printf("[ measured ] %s: %zu of %zu core voxels kept, %zu of %zu decided voxels\n",
+              what.c_str(), kept, clean_core.size(), decided, clean_decided.size());
+  EXPECT_GE(static_cast<double>(kept), kMinCoreKept * static_cast<double>(clean_core.size()))
+      << what << ": core " << str(core, g) << "; clean " << str(clean_core, g);
+  EXPECT_GE(static_cast<double>(decided),
+            kMinDecidedKept * static_cast<double>(clean_decided.size()))
+      << what;
+  EXPECT_EQ(damaged.voxels.size(), damaged.values.size()) << what;
+}
+
 TEST(Perception, BadImagesAreRefusedAndNanPointsSkipped) {
   const ObjectLibrary lib = library();
   const Scene scene = sceneWith(PlacedObject{"L", 0, Cell2{8, 8}});
@@ -759,16 +792,14 @@ TEST(Perception, BadImagesAreRefusedAndNanPointsSkipped) {
   EXPECT_TRUE(targetPoints(CloudView{nan.data(), f.point_rgb.data(), nan.size()}, f.camera_pose,
                            opt.colours)
                   .empty());
-  // Every tenth point lost: no crash, and no voxel is called object that the clean frame
-  // did not call object.
+  // Every tenth point lost: no crash, no voxel called object that the clean frame did not call
+  // object, and what the other nine tenths show is still seen (within the tolerances above).
   std::vector<Eigen::Vector3f> holes = f.points;
   for (size_t i = 0; i < holes.size(); i += 10) holes[i].x() = std::numeric_limits<float>::quiet_NaN();
   const PoseObservation holed =
       voxelObservation(CloudView{holes.data(), f.point_rgb.data(), holes.size()}, f.camera_pose,
                        f.K, on(scene.grid), opt);
-  const auto clean_core = coreVoxels(clean);
-  for (int v : coreVoxels(holed))
-    EXPECT_TRUE(std::binary_search(clean_core.begin(), clean_core.end(), v));
+  expectKeepsTheCleanObservation(clean, holed, scene.grid, "every tenth point NaN");
 }
 
 // Found by fuzz_cloud (test/fuzz/): a finite point far off the grid (1e30 m, a broken
@@ -790,10 +821,9 @@ TEST(Perception, FarFinitePointsAreSkipped) {
     const PoseObservation o =
         voxelObservation(CloudView{far.data(), f.point_rgb.data(), n}, f.camera_pose, f.K,
                          on(scene.grid), opt);
-    const auto clean_core = coreVoxels(clean);
-    for (int v : coreVoxels(o))
-      EXPECT_TRUE(std::binary_search(clean_core.begin(), clean_core.end(), v)) << v;
-    EXPECT_EQ(o.voxels.size(), o.values.size());
+    // The far points lie on no voxel; the other six sevenths still show what they showed.
+    expectKeepsTheCleanObservation(clean, o, scene.grid,
+                                   organised ? "far points, organised" : "far points, unorganised");
   }
 }
 
