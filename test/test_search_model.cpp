@@ -217,6 +217,7 @@ TEST(SearchModel, ReinvigoratesWhenEveryParticleDies) {
   pomcp::Belief<SearchState> wrong;
   wrong.particles.assign(50, SearchState{s.find(Cell2{15, 15}, 0), 0, {}});
   planner.setBelief(wrong);
+  planner.plan();  // a tree grown from the wrong belief, as an episode would have
   const auto stats = planner.update(-1, o);
   EXPECT_TRUE(stats.rebuilt);
   EXPECT_EQ(stats.consistent, 0);
@@ -228,8 +229,19 @@ TEST(SearchModel, ReinvigoratesWhenEveryParticleDies) {
   for (const auto& p : planner.belief().particles) {
     EXPECT_EQ(s.model->observationLogLikelihood(p, -1, o), 0.0);
   }
-  // The planner can plan from the rebuilt belief.
-  EXPECT_GE(planner.plan(), 0);
+  // The planner plans from the rebuilt belief, in a tree of its own (the wrong belief's is
+  // gone): all N_sim simulations from the real cell (0, 0), whose only legal moves are NORTH and
+  // EAST, and it returns one of them.
+  const int action = planner.plan();
+  EXPECT_TRUE(action == kNorth || action == kEast) << "action " << action << " from (0, 0)";
+  EXPECT_EQ(planner.lastPlanStats().simulations, po.num_simulations);
+  const auto root = planner.rootActionStats();
+  ASSERT_EQ(root.size(), 4u);
+  EXPECT_EQ(root[kSouth].first, 0) << "an illegal move was simulated";
+  EXPECT_EQ(root[kWest].first, 0) << "an illegal move was simulated";
+  EXPECT_EQ(root[kNorth].first + root[kEast].first, po.num_simulations);
+  EXPECT_GT(root[kNorth].first, 0);
+  EXPECT_GT(root[kEast].first, 0);
 }
 
 TEST(SearchModel, BinaryObservationLikelihood) {
