@@ -5,8 +5,11 @@
 // pays 10, and opening ends the episode.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "active_pose_estimation/pomcp/episode.h"
@@ -93,6 +96,19 @@ class Tiger {
 };
 
 static_assert(pomcp::IsModel<Tiger>::value, "the toy model satisfies the Model concept");
+
+// The tiger with a generative step that takes at least kStepMs of wall-clock time (it sleeps):
+// every simulation makes at least one step, so a time budget of B ms allows at most B / kStepMs
+// simulations on any machine, however fast, and a slow machine only allows fewer.
+class SlowTiger : public Tiger {
+ public:
+  static constexpr double kStepMs = 0.5;
+  pomcp::StepResult step(const State& s, int action, State* next, Rng& rng) const {
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(kStepMs));
+    return Tiger::step(s, action, next, rng);
+  }
+};
+static_assert(pomcp::IsModel<SlowTiger>::value, "the slow tiger too");
 
 pomcp::PlannerOptions options(int n_sim = 2000, uint64_t seed = 1) {
   pomcp::PlannerOptions o;
@@ -256,14 +272,27 @@ TEST(PlannerToy, AFixedNumberOfSimulationsOrATimeBudget) {
   counted.initialiseBelief();
   counted.plan();
   EXPECT_EQ(counted.lastPlanStats().simulations, 37);
-  // With a budget of 20 ms, N_sim (1) is ignored: a tiger simulation takes microseconds.
-  o.num_simulations = 1;
-  o.time_budget_ms = 20.0;
-  pomcp::Planner<Tiger> timed(&tiger, o);
-  timed.initialiseBelief();
-  timed.plan();
-  EXPECT_GT(timed.lastPlanStats().simulations, 100);
-  EXPECT_GE(timed.lastPlanStats().elapsed_ms, 20.0);
+  // With a time budget, N_sim is ignored both ways and the budget decides the count: planning
+  // goes on until the budget is spent (however slow the machine), past an N_sim of 1, and stops
+  // once it is spent, long before an N_sim of a million. The planner looks at the clock every
+  // 16 simulations: at most 15 more than the budget allows. (No wall-clock bound: the count's
+  // ceiling comes from the slow tiger's minimum step time, which a slow machine only lengthens.)
+  SlowTiger slow;
+  const double budget_ms = 20.0;
+  const int allowed = static_cast<int>(budget_ms / SlowTiger::kStepMs);
+  for (const int n_sim : {1, 1000000}) {
+    o.num_simulations = n_sim;
+    o.time_budget_ms = budget_ms;
+    pomcp::Planner<SlowTiger> timed(&slow, o);
+    timed.initialiseBelief();
+    timed.plan();
+    const pomcp::PlanStats& st = timed.lastPlanStats();
+    std::printf("[ measured ] N_sim %d, budget %.0f ms: %d simulations in %.2f ms\n", n_sim,
+                budget_ms, st.simulations, st.elapsed_ms);
+    EXPECT_GE(st.elapsed_ms, budget_ms) << "N_sim " << n_sim << ": stopped before the budget";
+    if (n_sim == 1) EXPECT_GT(st.simulations, 1) << "N_sim stopped it, not the budget";
+    EXPECT_LE(st.simulations, allowed + 15) << "N_sim " << n_sim << ": the budget did not stop it";
+  }
 }
 
 TEST(PlannerToy, TheSameSeedPlansTheSame) {
