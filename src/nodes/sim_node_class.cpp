@@ -49,6 +49,11 @@ std::vector<std::string> splitList(const std::string& list) {
 // ------------------------------------------------------------------------------ options
 
 SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
+  // A private parameter read below by no one (a typo, another node's) stops the node naming it.
+  refuseUnknownParams(nh, {"scene", "objects", "urdf", "seed", "image_width_px", "image_height_px",
+                           "fov_x_deg", "depth_noise_sigma_m", "colour_noise_sigma",
+                           "publish_rate_hz", "world_frame", "table_frame", "base_frame",
+                           "camera_frame", "scene_folders"});
   SimNodeOptions o;
   readParam(nh, "scene", &o.scene);
   readParam(nh, "objects", &o.objects_path);

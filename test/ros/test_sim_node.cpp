@@ -2,7 +2,8 @@
 // new view arrive, with the camera (TF table -> camera_optical_frame at the image stamp, via
 // robot_state_publisher) over the new cell's centre at 0.20 m; refused moves change nothing;
 // sim/reset loads scenes and refuses bad ones with a message (keeping the old scene), puts the
-// camera over the scene's start cell, draws random scenes from its seed; image format and depth.
+// camera over the scene's start cell, draws random scenes from its seed; image format and depth;
+// a private parameter it does not know stops it, named (a second sim_node this test starts).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,10 +11,16 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <mutex>
+#include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -27,6 +34,9 @@
 #include "active_pose_estimation/GroundTruth.h"
 #include "active_pose_estimation/Move.h"
 #include "active_pose_estimation/Reset.h"
+#include "../temp_dir.h"
+
+extern char** environ;
 
 namespace {
 
@@ -358,6 +368,64 @@ TEST_F(SimNodeTest, MoveRoundTripTime) {
   ROS_INFO("sim/move round trip: median %.2f ms (min %.2f, max %.2f) over %d calls", median,
            ms.front(), ms.back(), timing_moves_);
   EXPECT_LT(median, 1000.0);
+}
+
+/// Runs `program` with `args` in this test's environment (the rostest's master), stdout and
+/// stderr into `log`; waits up to `timeout_s` for it to end. The exit code, or -1 when it was
+/// still running (then it is killed) or did not exit normally.
+int runAndWait(const std::string& program, const std::vector<std::string>& args,
+               const std::string& log, double timeout_s) {
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<std::string> argv_strings = args;
+  argv_strings.insert(argv_strings.begin(), program);
+  std::vector<char*> argv;
+  for (std::string& a : argv_strings) argv.push_back(&a[0]);
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, program.c_str(), &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (rc != 0) {
+    ADD_FAILURE() << "cannot start " << program << ": " << std::strerror(rc);
+    return -1;
+  }
+  int status = 0;
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (ros::WallTime::now() > end) {
+      kill(pid, SIGKILL);  // this test's own child, by its pid
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    ros::WallDuration(0.02).sleep();
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A private parameter sim_node does not read (a typo, another node's) stops it with exit code 1
+// and one line naming the parameter and the ones it knows, as search_node does; it does not run
+// on as if nothing were wrong. (Known ones are accepted: this launch's sim_node runs with four.)
+TEST(SimNodeParams, AnUnknownPrivateParameterStopsTheNodeNamingIt) {
+  ape::testing::TempDir dir;
+  const std::string log = dir.file("sim_node.log");
+  // Its own name and namespace: should it run, it serves nothing the other cases use.
+  const std::string ns = "/param_check", name = "sim_node_bogus";
+  const int code = runAndWait(APE_SIM_NODE_BIN,
+                              {"__name:=" + name, "__ns:=" + ns, "_bogus_param:=1",
+                               "_scene:=flat_l"},
+                              log, 30.0);
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ros::param::del(ns + "/" + name);
+  EXPECT_EQ(code, 1) << "sim_node with _bogus_param:=1 "
+                     << (code < 0 ? "ran on (killed after 30 s)" : "exited with another code")
+                     << "; its output:\n" << out;
+  EXPECT_NE(out.find("~bogus_param: unknown parameter"), std::string::npos) << out;
+  EXPECT_NE(out.find("scene_folders"), std::string::npos) << "the known ones are not named: "
+                                                          << out;
 }
 
 }  // namespace
