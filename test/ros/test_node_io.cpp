@@ -1,9 +1,9 @@
 // rostest of each estimator node alone (test/ros/search_node_io.test, pose_node_io.test)
 // against a stand-in camera and arm: a Move service, a static TF table -> camera frame over
-// the camera's cell, camera_info, and a camera thread that publishes images and clouds of an
-// empty table (20 Hz, fresh stamps). The stand-in can also restart (the camera back at (0, 0),
-// the service gone for a while), hang (the service accepts a call and never answers), or be
-// absent (passive mode).
+// the camera's cell (the passive one: TF with each view at its stamp), camera_info, and a camera
+// thread that publishes images and clouds of an empty table (20 Hz, fresh stamps). The stand-in
+// can also restart (the camera back at (0, 0), the service gone for a while), hang (the service
+// accepts a call and never answers), or be absent (passive mode).
 //
 // What is asserted: bad goals and bad input are refused with the field named and nothing
 // moves; a good goal is answered with moves; a restart is noticed and the episode continues
@@ -13,6 +13,12 @@
 // node refuses bad beliefs (goal and topic: bad fields, another grid, an unknown object) and
 // then starts from a good one, ignoring a second belief while it runs; what search_node
 // publishes on search/belief; neither node subscribes to sim/ground_truth.
+//
+// Where a case says that nothing happened (no move, no episode), it first waits, with a
+// generous timeout, for the event that makes it mean something -- the node's /diagnostics say
+// the episode runs (passive or not), that it skipped the view, that it is still idle in the
+// same episode; its /rosout says it refused the belief -- never for a fixed time, which a
+// loaded machine can outlast.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -20,15 +26,21 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <actionlib/client/simple_action_client.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
+#include <ros/network.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include "active_pose_estimation/BeliefArray.h"
 #include "active_pose_estimation/EpisodeProgress.h"
@@ -82,13 +94,16 @@ sensor_msgs::PointCloud2 tableCloud(const std_msgs::Header& header) {
   return ape_nodes::toPointCloud(frame, header);
 }
 
-/// The stand-in: camera, TF and Move service under `ns`, camera frame `frame`.
+/// The stand-in: camera, TF and Move service under `ns`, camera frame `frame`. TF is static
+/// (the camera's latest cell), or with `stamped_tf` sent with each view at its stamp, as a
+/// robot's camera does: then a view is where TF at its stamp says, whenever the TF arrives.
 class StandIn {
  public:
   enum class Mode { kNormal, kHang };
 
-  StandIn(const std::string& ns, const std::string& frame, bool serve_moves)
-      : nh_(ns), frame_(frame), serve_moves_(serve_moves) {
+  StandIn(const std::string& ns, const std::string& frame, bool serve_moves,
+          bool stamped_tf = false)
+      : nh_(ns), frame_(frame), serve_moves_(serve_moves), stamped_tf_(stamped_tf) {
     info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera/rgb/camera_info", 1, true);
     image_pub_ = nh_.advertise<sensor_msgs::Image>("camera/rgb/image_raw", 5);
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("camera/depth/points", 5);
@@ -122,6 +137,7 @@ class StandIn {
       // A distinct byte per cell: a real camera's views of two cells differ.
       img.data[0] = static_cast<uint8_t>(200 + (cell_.x * 7 + cell_.y) % 50);
       cloud.data[12] = img.data[0];
+      if (stamped_tf_) sendTfLocked(h.stamp);
     }
     image_pub_.publish(img);
     cloud_pub_.publish(cloud);
@@ -195,13 +211,19 @@ class StandIn {
     publishTfLocked();
   }
   void publishTfLocked() {
+    if (stamped_tf_) return;  // sent with each view
     tf_.sendTransform(ape_nodes::toTransform(
         ape::cameraPoseOverCell(kGrid, cell_, kCamera.height_m), "table", frame_, ros::Time(0)));
+  }
+  void sendTfLocked(const ros::Time& stamp) {
+    stamped_tf_pub_.sendTransform(ape_nodes::toTransform(
+        ape::cameraPoseOverCell(kGrid, cell_, kCamera.height_m), "table", frame_, stamp));
   }
 
   ros::NodeHandle nh_;
   std::string frame_;
   bool serve_moves_;
+  bool stamped_tf_;
   std::mutex mutex_;
   ape::Cell2 cell_{0, 0};
   std::atomic<int> calls_{0};
@@ -213,6 +235,7 @@ class StandIn {
   ros::ServiceServer srv_;
   ros::Publisher info_pub_, image_pub_, cloud_pub_;
   tf2_ros::StaticTransformBroadcaster tf_;
+  tf2_ros::TransformBroadcaster stamped_tf_pub_;
 };
 
 /// The progress messages of a node, kept.
@@ -255,6 +278,136 @@ bool nodeAlive(const std::string& name) {
   return false;
 }
 
+/// The estimators' /diagnostics (1 Hz; EstimatorNode::publishDiagnostics), by publishing node:
+/// what a test waits on before it says that nothing happened -- the node has seen the views
+/// (their count of skipped views grew), has begun the episode, or is still idle after a refusal.
+class Diagnostics {
+ public:
+  using Status = diagnostic_msgs::DiagnosticStatus;
+  explicit Diagnostics(ros::NodeHandle& nh) {
+    // The full callback type: the message event knows the publisher.
+    using Event = ros::MessageEvent<diagnostic_msgs::DiagnosticArray const>;
+    ros::SubscribeOptions ops;
+    ops.initByFullCallbackType<const Event&>("/diagnostics", 50, [this](const Event& e) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const auto& st : e.getMessage()->status)
+        all_.push_back({e.getPublisherName(), e.getMessage()->header.stamp, st});
+    });
+    sub_ = nh.subscribe(ops);
+  }
+  /// The first status of `node` published at or after `since` for which `pred` holds.
+  std::optional<Status> waitFor(const std::string& node, const ros::Time& since,
+                                const std::function<bool(const Status&)>& pred, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& e : all_)
+          if (e.node == node && e.stamp >= since && pred(e.status)) return e.status;
+      }
+      ros::WallDuration(0.01).sleep();
+    }
+    return std::nullopt;
+  }
+  /// The first status of `node` published at or after `since`.
+  std::optional<Status> after(const std::string& node, const ros::Time& since, double timeout_s) {
+    return waitFor(node, since, [](const Status&) { return true; }, timeout_s);
+  }
+  /// Waits until `node` has skipped more than `skipped` views; their count, or -1.
+  int waitForSkipsBeyond(const std::string& node, int skipped, double timeout_s) {
+    const auto s = waitFor(node, ros::Time(0),
+                           [&](const Status& st) { return skips(st) > skipped; }, timeout_s);
+    return s ? skips(*s) : -1;
+  }
+  static std::string value(const Status& s, const std::string& key) {
+    for (const auto& kv : s.values)
+      if (kv.key == key) return kv.value;
+    return "";
+  }
+  static int skips(const Status& s) { return std::stoi("0" + value(s, "views_skipped")); }
+
+ private:
+  struct Entry {
+    std::string node;
+    ros::Time stamp;
+    Status status;
+  };
+  std::mutex mutex_;
+  std::vector<Entry> all_;
+  ros::Subscriber sub_;
+};
+
+/// The log lines of the nodes (/rosout): a refusal that leaves no other trace (a bad belief on
+/// search/belief) is waited for here.
+class RosLog {
+ public:
+  explicit RosLog(ros::NodeHandle& nh)
+      : sub_(nh.subscribe<rosgraph_msgs::Log>("/rosout", 200,
+                                              [this](const rosgraph_msgs::Log::ConstPtr& m) {
+                                                std::lock_guard<std::mutex> lock(mutex_);
+                                                all_.push_back(*m);
+                                              })) {}
+  /// Lines of `node` that contain `text`.
+  int count(const std::string& node, const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return static_cast<int>(std::count_if(all_.begin(), all_.end(), [&](const auto& m) {
+      return m.name == node && m.msg.find(text) != std::string::npos;
+    }));
+  }
+  /// The last line of `node` that contains `text` ("" if none).
+  std::string last(const std::string& node, const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = all_.rbegin(); it != all_.rend(); ++it)
+      if (it->name == node && it->msg.find(text) != std::string::npos) return it->msg;
+    return "";
+  }
+  bool waitForCount(const std::string& node, const std::string& text, int n, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end && count(node, text) < n)
+      ros::WallDuration(0.01).sleep();
+    return count(node, text) >= n;
+  }
+  /// Waits until `node` sends its /rosout to this process (its bus info lists the connection),
+  /// so that no line it logs from then on is missed.
+  bool waitConnected(const std::string& node, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::ok() && ros::WallTime::now() < end) {
+      if (sendsRosoutHere(node)) return true;
+      ros::WallDuration(0.05).sleep();
+    }
+    return false;
+  }
+
+ private:
+  static bool sendsRosoutHere(const std::string& node) {
+    XmlRpc::XmlRpcValue args, result, payload;
+    args[0] = ros::this_node::getName();
+    args[1] = node;
+    if (!ros::master::execute("lookupNode", args, result, payload, false)) return false;
+    std::string host;
+    uint32_t port = 0;
+    if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return false;
+    XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+    XmlRpc::XmlRpcValue info_args, info;
+    info_args[0] = ros::this_node::getName();
+    if (!client.execute("getBusInfo", info_args, info) ||
+        info.getType() != XmlRpc::XmlRpcValue::TypeArray || info.size() < 3)
+      return false;
+    XmlRpc::XmlRpcValue& links = info[2];  // [id, destination, direction, transport, topic, ...]
+    for (int i = 0; i < links.size(); ++i) {
+      XmlRpc::XmlRpcValue& l = links[i];
+      if (l.size() >= 5 && static_cast<std::string>(l[1]) == ros::this_node::getName() &&
+          static_cast<std::string>(l[2]) == "o" && static_cast<std::string>(l[4]) == "/rosout")
+        return true;
+    }
+    return false;
+  }
+
+  std::mutex mutex_;
+  std::vector<rosgraph_msgs::Log> all_;
+  ros::Subscriber sub_;
+};
+
 /// The topics `node` subscribes to, from the master.
 std::vector<std::string> subscriptionsOf(const std::string& node) {
   XmlRpc::XmlRpcValue args, result, payload;
@@ -291,28 +444,23 @@ class LatestOf {
       : sub_(nh.subscribe<M>(topic, 5, [this](const boost::shared_ptr<const M>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           latest_ = m;
-          ++count_;
         })) {}
-  boost::shared_ptr<const M> waitForMore(int seen, double timeout_s) {
+  /// The latest message, once one for which `pred` holds has arrived.
+  boost::shared_ptr<const M> waitFor(const std::function<bool(const M&)>& pred, double timeout_s) {
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
     while (ros::ok() && ros::WallTime::now() < end) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (count_ > seen) return latest_;
+        if (latest_ && pred(*latest_)) return latest_;
       }
       ros::WallDuration(0.01).sleep();
     }
     return nullptr;
   }
-  int count() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return count_;
-  }
 
  private:
   std::mutex mutex_;
   boost::shared_ptr<const M> latest_;
-  int count_ = 0;
   ros::Subscriber sub_;
 };
 
@@ -332,6 +480,7 @@ struct SearchFixture : testing::Test {
   StandIn sim{"", "camera_optical_frame", true};
   SearchClient client{nh, "search_node/search", true};
   Progress progress{nh, "search_node/progress"};
+  Diagnostics diag{nh};
   void SetUp() override {
     spinner.start();
     ASSERT_TRUE(client.waitForServer(ros::Duration(20.0))) << "no search_node/search server";
@@ -355,24 +504,34 @@ TEST_F(SearchFixture, RefusesBadGoalsAndInputThenMovesOnGoodViews) {
       << client.getResult()->message;
 
   // A good goal; then a wrong encoding and a frame without TF: skipped, no move, no crash.
+  // "No move" is asserted once the node has begun the episode (its diagnostics say running)
+  // and has skipped each bad view (its count of skipped views grew by one for each; one at a
+  // time, as the node's queue holds two views): no wall-clock wait decides it.
+  const ros::Time goal_sent = ros::Time::now();
   client.sendGoal(searchGoal("L", 3));
-  ros::WallDuration(0.3).sleep();
-  for (int i = 0; i < 5; ++i) {
+  const auto running = diag.waitFor("/search_node", goal_sent,
+                                    [](const Diagnostics::Status& st) { return st.message == "running"; },
+                                    20.0);
+  ASSERT_TRUE(running) << "search_node's diagnostics never said that the episode runs";
+  int skipped = Diagnostics::skips(*running);
+  for (int i = 0; i < 2; ++i) {
     sim.publish(tableImage(sim.header(), "mono8"));
+    const int after_mono = diag.waitForSkipsBeyond("/search_node", skipped, 20.0);
+    ASSERT_EQ(after_mono, skipped + 1) << "a mono8 image was not skipped (round " << i << ")";
     auto no_tf = tableImage(sim.header(), "rgb8");
     no_tf.header.frame_id = "no_such_frame";
     sim.publish(no_tf);
-    ros::WallDuration(0.1).sleep();
+    skipped = diag.waitForSkipsBeyond("/search_node", after_mono, 20.0);
+    ASSERT_EQ(skipped, after_mono + 1) << "a view without TF was not skipped (round " << i << ")";
   }
-  ros::WallDuration(1.0).sleep();  // > the node's TF timeout
   EXPECT_EQ(sim.calls(), 0);
   EXPECT_TRUE(nodeAlive("/search_node"));
   EXPECT_FALSE(client.getState().isDone());
 
-  // Good views (bgr8 is accepted too): a move per view until the budget of 3 ends it.
+  // Good views (bgr8 is accepted too): a move per view until the budget of 3 ends it. The
+  // belief it publishes is stamped at the episode's end: a latched one of an earlier episode
+  // is older than this goal.
   LatestOf<active_pose_estimation::BeliefArray> published(nh, "search/belief");
-  ros::WallDuration(0.3).sleep();  // the latched belief of an earlier episode, if any
-  const int beliefs_before = published.count();
   sim.publish(tableImage(sim.header(), "bgr8"));
   ASSERT_TRUE(sim.waitForCalls(1, 5.0)) << "no sim/move call after a valid image";
   expectBlindToTheTruth("/search_node", "/camera/rgb/image_raw");
@@ -389,7 +548,9 @@ TEST_F(SearchFixture, RefusesBadGoalsAndInputThenMovesOnGoodViews) {
   // What search/belief carries: the result's belief, of the goal's object on the node's grid,
   // from the camera's last cell, its weights a distribution, every particle's pose on the grid
   // and consistent with the map the views built (nothing seen: no cell is object).
-  const auto b = published.waitForMore(beliefs_before, 5.0);
+  const auto b = published.waitFor(
+      [&](const active_pose_estimation::BeliefArray& m) { return m.header.stamp > goal_sent; },
+      10.0);
   ASSERT_TRUE(b) << "nothing published on search/belief at the end of the episode";
   EXPECT_EQ(b->header.frame_id, "table");
   EXPECT_EQ(b->object, "L");
@@ -474,25 +635,40 @@ TEST(SearchPassive, UsesEveryFreshViewWithoutAMoveServer) {
   ros::NodeHandle nh;
   ros::AsyncSpinner spinner(2);
   spinner.start();
-  StandIn camera("passive", "passive_camera", false);
+  // TF with each view at its stamp: the cell of a view is decided by TF, not by how soon the
+  // node hears of the camera's move.
+  StandIn camera("passive", "passive_camera", false, true);
   SearchClient client(nh, "passive/search_node/search", true);
   Progress progress(nh, "passive/search_node/progress");
+  Diagnostics diag(nh);
   ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
   ASSERT_TRUE(camera.waitForSubscriber(10.0));
+  const ros::Time goal_sent = ros::Time::now();
   client.sendGoal(searchGoal("L", 4));
-  ros::WallDuration(2.5).sleep();  // the node waits ~move_wait_s for a server, then goes passive
-  // The camera moved by someone else: views from five cells, each sent twice (the copy, the
-  // same bytes with a newer stamp, is skipped).
+  // The node waits ~move_wait_s for a Move server, then runs the episode passive: its
+  // diagnostics say so before any view is sent.
+  const auto passive = diag.waitFor(
+      "/passive/search_node", goal_sent,
+      [](const Diagnostics::Status& st) { return st.message == "running (passive)"; }, 20.0);
+  ASSERT_TRUE(passive) << "the node never said it runs the episode passive";
+  int skipped = Diagnostics::skips(*passive);
+  // The camera moved by someone else: views from five cells, each used (a step) before the
+  // next; each but the last sent again, the same bytes with a newer stamp: that copy is
+  // skipped (the node's count of skipped views grows by one). The last view ends the episode.
   const std::vector<ape::Cell2> cells = {{0, 0}, {1, 0}, {1, 1}, {2, 1}, {3, 1}};
-  for (const ape::Cell2& c : cells) {
-    camera.moveTo(c);
-    ros::WallDuration(0.1).sleep();
+  for (size_t i = 0; i < cells.size(); ++i) {
+    camera.moveTo(cells[i]);
     camera.publishView();
-    ros::WallDuration(0.1).sleep();
+    ASSERT_TRUE(progress.waitFor([&](const EpisodeProgress& p) {
+      return p.step == static_cast<int>(i);
+    }, 20.0)) << "the view of cell " << i << " was not used";
+    if (i + 1 == cells.size()) break;
     camera.publishView();
-    ros::WallDuration(0.2).sleep();
+    const int now_skipped = diag.waitForSkipsBeyond("/passive/search_node", skipped, 20.0);
+    ASSERT_EQ(now_skipped, skipped + 1) << "the copy of view " << i << " was not skipped";
+    skipped = now_skipped;
   }
-  ASSERT_TRUE(client.waitForResult(ros::Duration(10.0))) << "the passive episode does not end";
+  ASSERT_TRUE(client.waitForResult(ros::Duration(20.0))) << "the passive episode does not end";
   EXPECT_EQ(client.getResult()->stop, "budget");
   EXPECT_EQ(client.getResult()->steps, 4);
   const auto all = progress.all();
@@ -542,15 +718,33 @@ std::pair<GoalState, std::string> refusedGoal(PoseClient& client,
   return {client.getState(), client.getResult()->message};
 }
 
+const char* const kPoseNode = "/pose_estimation_node";
+const char* const kTopicRefusal = "search/belief belief rejected";
+
+/// The pose node is idle, in the episode it was in before (`episode`), according to its
+/// diagnostics published after now: a refusal started nothing.
+void expectStillIdle(Diagnostics& diag, const std::string& episode, const std::string& what) {
+  const auto st = diag.after(kPoseNode, ros::Time::now(), 20.0);
+  ASSERT_TRUE(st) << "no diagnostics of " << kPoseNode;
+  EXPECT_EQ(st->message.rfind("idle", 0), 0u) << what << ": " << st->message;
+  EXPECT_EQ(Diagnostics::value(*st, "episode"), episode) << what << " started an episode";
+}
+
 TEST(PoseNodeIo, RefusesBadBeliefsThenEstimatesFromAGoodOne) {
   ros::NodeHandle nh;
   ros::AsyncSpinner spinner(4);
   spinner.start();
   StandIn sim("", "camera_optical_frame", true);
   PoseClient client(nh, "pose_estimation_node/estimate", true);
+  Diagnostics diag(nh);
+  RosLog log(nh);
   auto belief_pub = nh.advertise<active_pose_estimation::BeliefArray>("search/belief", 2, true);
   ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
   ASSERT_TRUE(sim.waitForSubscriber(10.0));
+  ASSERT_TRUE(log.waitConnected(kPoseNode, 20.0)) << "no /rosout of the pose node here";
+  const auto idle = diag.after(kPoseNode, ros::Time(0), 20.0);
+  ASSERT_TRUE(idle) << "no diagnostics of " << kPoseNode;
+  const std::string idle_episode = Diagnostics::value(*idle, "episode");
   sim.startCamera();
 
   // Through the action: each bad belief aborts its goal with the field named; nothing moves.
@@ -577,14 +771,19 @@ TEST(PoseNodeIo, RefusesBadBeliefsThenEstimatesFromAGoodOne) {
   r = refusedGoal(client, msg);
   EXPECT_EQ(r.first, GoalState::ABORTED);
   EXPECT_NE(r.second.find("weight"), std::string::npos) << r.second;
-  ros::WallDuration(0.3).sleep();
+  expectStillIdle(diag, idle_episode, "a refused goal");
   EXPECT_EQ(sim.calls(), 0);
   EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
 
-  // On search/belief (~start_on_belief): a bad one is refused and the node waits for the next;
-  // a good one starts an episode, which moves the camera.
+  // On search/belief (~start_on_belief): a bad one is refused (the node logs it, naming the
+  // field) and the node waits for the next; a good one starts an episode, which moves the camera.
+  const int refusals = log.count(kPoseNode, kTopicRefusal);
   belief_pub.publish(toMsg(off));
-  ros::WallDuration(1.0).sleep();
+  ASSERT_TRUE(log.waitForCount(kPoseNode, kTopicRefusal, refusals + 1, 20.0))
+      << "the bad belief on search/belief was not refused";
+  EXPECT_NE(log.last(kPoseNode, kTopicRefusal).find("anchor"), std::string::npos)
+      << log.last(kPoseNode, kTopicRefusal);
+  expectStillIdle(diag, idle_episode, "a refused search/belief");
   EXPECT_EQ(sim.calls(), 0);
   belief_pub.publish(toMsg(sampleHandOff()));
   EXPECT_TRUE(sim.waitForCalls(2, 10.0)) << "no moves after a good search/belief";
@@ -614,9 +813,15 @@ TEST(PoseNodeIo, RefusesAnotherGridAndAnUnknownObjectAndIgnoresASecondBelief) {
   StandIn sim("", "camera_optical_frame", true);
   PoseClient client(nh, "pose_estimation_node/estimate", true);
   Progress progress(nh, "pose_estimation_node/progress");
+  Diagnostics diag(nh);
+  RosLog log(nh);
   auto belief_pub = nh.advertise<active_pose_estimation::BeliefArray>("search/belief", 2, true);
   ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
   ASSERT_TRUE(sim.waitForSubscriber(10.0));
+  ASSERT_TRUE(log.waitConnected(kPoseNode, 20.0)) << "no /rosout of the pose node here";
+  const auto idle = diag.after(kPoseNode, ros::Time(0), 20.0);
+  ASSERT_TRUE(idle) << "no diagnostics of " << kPoseNode;
+  const std::string idle_episode = Diagnostics::value(*idle, "episode");
   sim.startCamera();
 
   // A belief built on another grid (size, or cell size), and one of an object the library
@@ -630,15 +835,22 @@ TEST(PoseNodeIo, RefusesAnotherGridAndAnUnknownObjectAndIgnoresASecondBelief) {
   ape::BeliefHandOff unknown = sampleHandOff();
   unknown.object = "Q";
   for (auto& p : unknown.particles) p.pose.object = "Q";
+  // Each belief on the topic is waited for until the node has logged its refusal (its queue
+  // holds one); then its diagnostics say it is still idle, in the same episode.
   const int calls0 = sim.calls();
   for (const auto& [h, field] : {std::pair{small, "grid"}, std::pair{coarse, "grid"},
                                  std::pair{unknown, "object"}}) {
     const auto r = refusedGoal(client, toMsg(h));
     EXPECT_EQ(r.first, GoalState::ABORTED) << field;
     EXPECT_NE(r.second.find(field), std::string::npos) << r.second;
+    const int refusals = log.count(kPoseNode, kTopicRefusal);
     belief_pub.publish(toMsg(h));
+    ASSERT_TRUE(log.waitForCount(kPoseNode, kTopicRefusal, refusals + 1, 20.0))
+        << "a belief of another " << field << " on search/belief was not refused";
+    EXPECT_NE(log.last(kPoseNode, kTopicRefusal).find(field), std::string::npos)
+        << log.last(kPoseNode, kTopicRefusal);
   }
-  ros::WallDuration(1.0).sleep();
+  expectStillIdle(diag, idle_episode, "a refused belief");
   EXPECT_EQ(sim.calls(), calls0) << "a refused belief moved the camera";
   EXPECT_TRUE(nodeAlive("/pose_estimation_node"));
 
