@@ -150,8 +150,13 @@ class StandInRobot {
     lock.lock();
     cell_ = next;
     shown_ = next;
+    // The answer waits for the frame of the new cell (the event), not for a fixed time: a
+    // loaded machine may take long to render it, and an answer before it would break the
+    // contract this stand-in is to keep. 30 s is a generous bound for one frame.
     const int seen = frames_;
-    frame_cv_.wait_for(lock, std::chrono::seconds(2), [&] { return frames_ > seen; });
+    if (!frame_cv_.wait_for(lock, std::chrono::seconds(30), [&] { return frames_ > seen; }))
+      ADD_FAILURE() << "the stand-in streamed no frame of cell (" << next.x << ", " << next.y
+                    << ") within 30 s of the move";
     ++moves_;
     res.success = true;
     res.cell_x = cell_.x;
