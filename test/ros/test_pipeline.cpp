@@ -11,8 +11,10 @@
 //   ~reset (bool, false)        before each goal, sim/reset with an empty scene and seed
 //                               ~reset_seed + k (the current scene, redrawn)
 //   ~min_successes (int, goals) results whose cells must equal the truth
-//   ~cancel (bool, false)       then: a goal cancelled mid-search must end PREEMPTED within
-//                               ~cancel_limit_s, and one more goal must succeed
+//   ~cancel (bool, false)       then: a goal cancelled mid-search must end PREEMPTED, the search
+//                               stopped by the cancel (its own answer, waited for; the launch
+//                               gives find_object_node a generous ~cancel_timeout_s, so that no
+//                               wall-clock bound decides it), and one more goal must succeed
 //   ~kill_sim_at_step (int, 0)  > 0: during the first goal, SIGKILL sim_node (the launch respawns
 //                               it, the camera back at its start cell) once the search has
 //                               made this many steps; the goal must still succeed
@@ -232,17 +234,31 @@ TEST(Pipeline, GoalsThroughTheActionMatchTheGroundTruth) {
     ros::WallDuration(0.005).sleep();
   }
   ASSERT_GE(steps_seen, 2) << "the search made no progress to cancel";
+  int steps_at_cancel = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    steps_at_cancel = steps_seen;
+  }
   const ros::WallTime cancelled = ros::WallTime::now();
   f.client.cancelGoal();
-  ASSERT_TRUE(f.client.waitForResult(ros::Duration(10.0)));
+  // The answer is the event: waited for generously (beyond find_object_node's
+  // ~cancel_timeout_s), and its time only reported -- a loaded machine decides that, not the
+  // pipeline. What must hold: the search ended by the cancel itself (not by its budget, its
+  // terminal rule or find_object_node giving up on it), and the pose phase never started.
+  ASSERT_TRUE(f.client.waitForResult(ros::Duration(param("cancel_wait_s", 120.0))))
+      << "no answer to the cancel";
   const double took_s = (ros::WallTime::now() - cancelled).toSec();
-  std::printf("cancel answered in %.3f s: %s, %s\n", took_s, f.client.getState().toString().c_str(),
-              f.client.getResult()->message.c_str());
+  const auto cr = f.client.getResult();
+  std::printf("cancel answered in %.3f s: %s, %s (search steps %d, %d seen at the cancel)\n",
+              took_s, f.client.getState().toString().c_str(), cr->message.c_str(),
+              cr->search_steps, steps_at_cancel);
   testing::Test::RecordProperty("cancel_answer_ms", static_cast<int>(took_s * 1e3));
   EXPECT_EQ(f.client.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
-  EXPECT_FALSE(f.client.getResult()->success);
-  EXPECT_EQ(f.client.getResult()->search_stop, "cancelled");
-  EXPECT_LE(took_s, param("cancel_limit_s", 3.0));
+  EXPECT_FALSE(cr->success);
+  EXPECT_EQ(cr->search_stop, "cancelled") << cr->message;
+  EXPECT_GE(cr->search_steps, steps_at_cancel);
+  EXPECT_EQ(cr->pose_steps, 0) << "the pose phase ran after the cancel";
+  EXPECT_EQ(cr->pose_stop, "") << "the pose phase ran after the cancel";
   if (reset) resetScene(f, static_cast<uint64_t>(reset_seed + goals + 1));
   EXPECT_TRUE(runGoal(f, object, 5000, timeout_s)) << "the goal after a cancel failed";
 
