@@ -44,6 +44,8 @@ TEST_MACRO = re.compile(r"^\s*(TEST|TEST_F|TEST_P|TYPED_TEST)\s*\(", re.M)
 # A test case's definition: the macro, the suite (fixture) and the case name.
 TEST_CASE = re.compile(
     r"^[ \t]*(TEST|TEST_F|TEST_P|TYPED_TEST|TYPED_TEST_P)\s*\(\s*(\w+)\s*,\s*(\w+)\s*\)", re.M)
+# The smoke run's success rate (14 episodes; README "Tests" has the figures over 100 seeds).
+SMOKE_MIN_RATE = 0.85
 # The sanitizer step's results (scripts/test_sanitizers.sh), inside the results folder.
 SANITIZER_DIR = "sanitizers"
 
@@ -365,9 +367,11 @@ def main(argv=None):
             try:
                 with open(a.smoke) as fh:
                     summary = json.loads(fh.read().strip().splitlines()[-1])
-                # A smoke run: the tool works end to end and the planner finds the letters
-                # (about 0.98 at the reference; a broken planner scores near 0).
-                ok = summary["episodes"] >= 14 and summary["success_rate"] >= 0.75
+                # A smoke run: the tool works end to end and the planner finds the letters.
+                # Measured (README "Tests"): 13 or 14 of 14 for every seed of 1..100, 14 at
+                # seed 7; a planner with N_sim 1 or 4 at most 7 of 14, one with a twentieth
+                # of its simulations (N_sim 10) 11 of 14 at seed 7. At least 12 of 14.
+                ok = summary["episodes"] >= 14 and summary["success_rate"] >= SMOKE_MIN_RATE
                 why = f"episodes {summary['episodes']}, success_rate {summary['success_rate']}"
             except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
                 ok, why = False, f"no JSON summary ({e})"

@@ -296,6 +296,15 @@ class CountResultsTest(unittest.TestCase):
         rc, out = self.t.run("--smoke", smoke)
         self.assertEqual(rc, 0, out)
         self.assertEqual(self.last_line(out), "3 passed, 0 failed")
+        # 11 of 14: a planner with a twentieth of its simulations at seed 7 (the bound was 0.75).
+        self.t.write(smoke, json.dumps({"episodes": 14, "success_rate": 11 / 14}) + "\n")
+        rc, out = self.t.run("--smoke", smoke)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("smoke run: episodes 14, success_rate 0.785", out)
+        # 12 of 14, one failure more than the worst of 100 seeds: passes.
+        self.t.write(smoke, json.dumps({"episodes": 14, "success_rate": 12 / 14}) + "\n")
+        rc, out = self.t.run("--smoke", smoke)
+        self.assertEqual(rc, 0, out)
 
 
     # ---------------------------------------------------------- the sanitizer step's results
