@@ -49,12 +49,14 @@
   <exec_depend>rviz</exec_depend>
   <!-- scripts/ros_demo.sh reads a scene's target -->
   <exec_depend>python3-yaml</exec_depend>
+  <!-- nodes/find_object_client.py, the Python example client (actionlib's Python side is in
+       actionlib above) -->
+  <exec_depend>rospy</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <!-- test/ros/test_passive_bag.py records and plays a bag -->
   <test_depend>rosbag</test_depend>
-  <test_depend>rospy</test_depend>
 
   <export/>
 </package>

@@ -60,3 +60,8 @@ add_executable(find_object_client src/nodes/find_object_client.cpp)
 target_link_libraries(find_object_client ape_estimator_nodes CLI11::CLI11)
 list(APPEND APE_INSTALL_TARGETS ape_estimator_nodes search_node pose_estimation_node
   find_object_node find_object_client)
+# find_object_client.py: the same goal from Python (rospy + actionlib), an example to start a
+# Python client from; installed beside the C++ one (rosrun active_pose_estimation
+# find_object_client.py).
+catkin_install_python(PROGRAMS nodes/find_object_client.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
