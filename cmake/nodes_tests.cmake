@@ -5,6 +5,7 @@
 # decoding, scene -> world, the estimators' move handling).
 # test_sim_node: rostest of sim_node + robot_state_publisher (test/ros/sim_node.test).
 # test_node_io, test_pipeline: the estimators alone and the whole pipeline (below).
+# test_find_object_client_py: the Python example client against the whole pipeline (below).
 
 ape_add_gtest(test_nodes
   test/ros/test_conversions.cpp
@@ -49,3 +50,8 @@ add_dependencies(test_contract ${PROJECT_NAME}_generate_messages_cpp search_node
 # Passive mode from a bag the test records (test/ros/test_passive_bag.py).
 ape_add_rostest(test/ros/passive_bag.test DEPENDENCIES sim_node search_node pose_estimation_node
   find_object_node find_object_client)
+# The Python example client (nodes/find_object_client.py) run as a program against the whole
+# pipeline: a goal, an unknown object, two objects, no server, Ctrl-C
+# (test/ros/test_find_object_client_py.py).
+ape_add_rostest(test/ros/find_object_client_py.test DEPENDENCIES sim_node search_node
+  pose_estimation_node find_object_node ${PROJECT_NAME}_generate_messages_py)
