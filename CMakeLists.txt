@@ -80,6 +80,7 @@ add_library(ape_search
   src/search/pose_space.cpp
   src/search/search_model.cpp
   src/search/rollout_policies.cpp
+  src/search/baseline_policies.cpp
   src/search/grid_world.cpp
   src/search/search_episode.cpp)
 target_include_directories(ape_search PUBLIC ${APE_INCLUDE})
@@ -167,7 +168,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_pomcp ape_core gtest_main)
   ape_add_gtest(test_search
     test/test_search_model.cpp
-    test/test_planner.cpp)
+    test/test_planner.cpp
+    test/test_baselines.cpp)
   target_link_libraries(test_search ape_hierarchy gtest_main)
   ape_add_gtest(test_pose test/test_pose_model.cpp)
   target_link_libraries(test_pose ape_hierarchy gtest_main)

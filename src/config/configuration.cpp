@@ -113,8 +113,9 @@ std::set<std::string> withPhaseKeys(std::set<std::string> own) {
 }
 
 void readSearch(const YAML::Node& s, const std::string& origin, SearchOptions* o) {
-  checkKeys(s, withPhaseKeys({"observation", "placement", "rewards"}), "search", origin);
+  checkKeys(s, withPhaseKeys({"observation", "policy", "placement", "rewards"}), "search", origin);
   readEnum(s, "observation", "search", origin, observationKindFromString, &o->observation);
+  readEnum(s, "policy", "search", origin, searchPolicyFromString, &o->policy);
   readEnum(s, "placement", "search", origin, placementSetFromString, &o->placement);
   if (const YAML::Node r = s["rewards"]) {
     const std::string path = "search.rewards";
@@ -272,6 +273,11 @@ void ConfigOverrides::applyTo(Configuration* c, const std::string& prefix) const
     fail("observation", e.what());
   }
   try {
+    if (policy) c->search.policy = searchPolicyFromString(*policy);
+  } catch (const std::invalid_argument& e) {
+    fail("policy", e.what());
+  }
+  try {
     if (search_placement) c->search.placement = placementSetFromString(*search_placement);
   } catch (const std::invalid_argument& e) {
     fail("placement", e.what());
@@ -295,6 +301,7 @@ std::string ConfigOverrides::describe() const {
   put("max_steps", search_max_steps);
   put("pose_max_steps", pose_max_steps);
   put("observation", observation);
+  put("policy", policy);
   put("placement", search_placement);
   put("pose_placement", pose_placement);
   return s.str();

@@ -1,5 +1,9 @@
 #include "active_pose_estimation/search/search_episode.h"
 
+#include <memory>
+
+#include "active_pose_estimation/search/baseline_policies.h"
+
 namespace ape {
 
 std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid) {
@@ -21,6 +25,25 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
   episode_ = std::make_unique<pomcp::Episode<SearchModel>>(model_.get(), planner, options.max_steps,
                                                            plan_actions);
   episode_->startFromPrior();
+  if (!plan_actions) return;
+  SearchModel* m = model_.get();
+  pomcp::Episode<SearchModel>* e = episode_.get();
+  switch (options.policy) {
+    case SearchPolicy::kPomcp:
+      break;
+    case SearchPolicy::kSweep: {
+      auto sweep = std::make_shared<SweepPolicy>(*m);
+      e->setPolicy([m, e, sweep] { return sweep->next(*m, e->summary()); });
+      break;
+    }
+    case SearchPolicy::kGreedy: {
+      auto greedy = std::make_shared<GreedyPolicy>(seed);
+      e->setPolicy([m, e, greedy] {
+        return greedy->next(*m, e->planner().belief(), e->summary());
+      });
+      break;
+    }
+  }
 }
 
 std::vector<Cell2> SearchEpisode::estimatedCells() const {

@@ -25,6 +25,21 @@ RolloutPolicy rolloutPolicyFromString(const std::string& s) {
                               "' (random, greedy_exploration, towards_hypothesis, coverage)");
 }
 
+const char* toString(SearchPolicy p) {
+  switch (p) {
+    case SearchPolicy::kPomcp: return "pomcp";
+    case SearchPolicy::kSweep: return "sweep";
+    case SearchPolicy::kGreedy: return "greedy";
+  }
+  return "?";
+}
+
+SearchPolicy searchPolicyFromString(const std::string& s) {
+  for (auto p : {SearchPolicy::kPomcp, SearchPolicy::kSweep, SearchPolicy::kGreedy})
+    if (s == toString(p)) return p;
+  throw std::invalid_argument("unknown search policy '" + s + "' (pomcp, sweep, greedy)");
+}
+
 void PhaseOptions::validatePhase(const std::string& phase) const {
   try {
     planner.validate();

@@ -54,6 +54,7 @@ struct ConfigOverrides {
   std::optional<int> search_max_steps;
   std::optional<int> pose_max_steps;
   std::optional<std::string> observation;       // grid | binary
+  std::optional<std::string> policy;            // pomcp | sweep | greedy (the search's)
   std::optional<std::string> search_placement;  // flat | upright | any
   std::optional<std::string> pose_placement;    // flat | upright | any
 

@@ -21,6 +21,7 @@
 //   const GridSpec& grid() const;
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -77,6 +78,12 @@ class Episode {
     if (max_steps_ < 1) throw std::invalid_argument("episode: max_steps must be >= 1");
   }
 
+  // Who chooses the moves instead of the planner (a baseline, search/baseline_policies.h):
+  // called after each view's update, with the belief and the model's context as they now
+  // are; it must return a legal action (else the episode ends with kError). Its time is
+  // the step's planning_ms, its simulations 0. Unset: the planner plans.
+  void setPolicy(std::function<int()> policy) { policy_ = std::move(policy); }
+
   // Called with each step's record as it is made (e.g. to print progress).
   void setOnStep(std::function<void(const StepRecord&)> on_step) { on_step_ = std::move(on_step); }
 
@@ -117,12 +124,29 @@ class Episode {
     if (r.belief.terminal) return finish(StopReason::kTerminal);
     if (r.step >= max_steps_) return finish(StopReason::kBudget);
     if (!plan_actions_) return Decision{false, -1};
-    const int next = planner_.plan();
-    const PlanStats& ps = planner_.lastPlanStats();
-    planning_ms_.push_back(ps.elapsed_ms);
+    int next = -1;
+    double elapsed_ms = 0.0;
+    int simulations = 0;
+    if (policy_) {
+      const auto t0 = std::chrono::steady_clock::now();
+      next = policy_();
+      elapsed_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (next < 0 || next >= Model::kNumActions ||
+          !model_->grid().contains(moveCell(model_->agentCell(), next))) {
+        stop(StopReason::kError, "the policy chose no legal move (" + std::to_string(next) + ")");
+        return Decision{true, -1};
+      }
+    } else {
+      next = planner_.plan();
+      const PlanStats& ps = planner_.lastPlanStats();
+      elapsed_ms = ps.elapsed_ms;
+      simulations = ps.simulations;
+    }
+    planning_ms_.push_back(elapsed_ms);
     pending_action_ = next;
-    pending_planning_ms_ = ps.elapsed_ms;
-    pending_simulations_ = ps.simulations;
+    pending_planning_ms_ = elapsed_ms;
+    pending_simulations_ = simulations;
     return Decision{false, next};
   }
 
@@ -166,6 +190,7 @@ class Episode {
   int max_steps_;
   bool plan_actions_;
   std::function<void(const StepRecord&)> on_step_;
+  std::function<int()> policy_;
   std::vector<StepRecord> records_;
   std::vector<double> planning_ms_;
   int pending_action_ = -1;

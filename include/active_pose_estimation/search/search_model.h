@@ -78,6 +78,8 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   bool apparentlySeen(int agent_index, int hypothesis) const;
   // Whether the real views confirm hypothesis h's footprint (the terminal rule's second half).
   bool footprintConfirmed(int hypothesis) const;
+  // The cells the real views have confirmed as object (terminal_confirmations in a row).
+  const CellMask& confirmedCells() const { return evidence_.confirmed(); }
   const ViewRaster& raster() const { return *raster_; }
 
   // ---- what the rollout policies (rollout_policies.h) look at (and moves(): the base)

@@ -16,6 +16,12 @@ enum class RolloutPolicy { kRandom, kGreedyExploration, kTowardsHypothesis, kCov
 const char* toString(RolloutPolicy p);
 RolloutPolicy rolloutPolicyFromString(const std::string& s);
 
+// Who chooses the search's moves: the paper's POMCP planner, or a baseline on the same belief
+// and terminal rule (search/baseline_policies.h), to hold the planner against.
+enum class SearchPolicy { kPomcp, kSweep, kGreedy };
+const char* toString(SearchPolicy p);
+SearchPolicy searchPolicyFromString(const std::string& s);
+
 // R_2D = P_action + P_re-observe + R_terminal + R_exploration + R_discovery (paper §IV-A).
 struct SearchRewards {
   double action = -1.0;       // P_action, every step
@@ -73,6 +79,15 @@ struct SearchOptions : PhaseOptions {
   }
 
   ObservationKind observation = ObservationKind::kGrid;
+  // policy:
+  //   pomcp: the planner (the paper's);
+  //   sweep: boustrophedon strips of the view's width from the nearest corner; once one
+  //     footprint holds terminal_belief_share, the shortest walk that confirms it;
+  //   greedy: the move of the largest one-step expected information gain on the belief
+  //     (noise-free predicted views); where no move gains, the same walk.
+  // The baselines plan nothing: the planner's N_sim and tree are unused, its belief update
+  // and the terminal rule are the same.
+  SearchPolicy policy = SearchPolicy::kPomcp;
   PlacementSet placement = PlacementSet::kAny;  // the pose hypotheses the belief admits
   SearchRewards rewards;
   // rollout_policy:
