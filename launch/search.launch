@@ -4,7 +4,7 @@
 
      roslaunch active_pose_estimation search.launch [active:=false]
 
-     The overrides (observation, n_sim, particles, seed, max_steps, placement) are set only
+     The overrides (observation, policy, n_sim, particles, seed, max_steps, placement) are set only
      when given: their defaults are the configuration's (config/ape.yaml). -->
 <launch>
   <arg name="config" default="" doc="the configuration; empty: config/ape.yaml"/>
@@ -13,6 +13,7 @@
   <arg name="table_frame" default="table" doc="the frame of the grid"/>
   <arg name="active" default="true" doc="false: passive, never move the camera"/>
   <arg name="observation" default="" doc="grid | binary; empty: the configuration's"/>
+  <arg name="policy" default="" doc="pomcp | sweep | greedy; empty: the configuration's"/>
   <arg name="placement" default="" doc="flat | upright | any; empty: the configuration's"/>
   <arg name="n_sim" default="" doc="POMCP simulations per step; empty: the configuration's"/>
   <arg name="particles" default="" doc="particles of the belief; empty: the configuration's"/>
@@ -29,6 +30,7 @@
     <param name="active" value="$(arg active)"/>
     <param name="min_step_period_s" value="$(arg min_step_period_s)"/>
     <param if="$(eval observation != '')" name="observation" value="$(arg observation)"/>
+    <param if="$(eval policy != '')" name="policy" value="$(arg policy)"/>
     <param if="$(eval placement != '')" name="placement" value="$(arg placement)"/>
     <param if="$(eval n_sim != '')" name="n_sim" value="$(arg n_sim)"/>
     <param if="$(eval particles != '')" name="particles" value="$(arg particles)"/>

@@ -33,7 +33,7 @@ EstimatorNodeOptions EstimatorNodeOptions::load(const ros::NodeHandle& nh, Phase
       "tf_timeout_s",  "move_timeout_s",   "move_give_up_s", "move_wait_s",    "resync_timeout_s",
       "view_timeout_s", "min_step_period_s", "n_sim",        "particles",      "seed",
       "max_steps",     "placement"};
-  if (phase == Phase::kSearch) known.insert("observation");
+  if (phase == Phase::kSearch) known.insert({"observation", "policy"});
   known.insert(own.begin(), own.end());
   refuseUnknownParams(nh, known);
   EstimatorNodeOptions o;
@@ -56,7 +56,10 @@ EstimatorNodeOptions EstimatorNodeOptions::load(const ros::NodeHandle& nh, Phase
                                                              : &o.overrides.pose_max_steps);
   readOptionalParam(nh, "placement", phase == Phase::kSearch ? &o.overrides.search_placement
                                                              : &o.overrides.pose_placement);
-  if (phase == Phase::kSearch) readOptionalParam(nh, "observation", &o.overrides.observation);
+  if (phase == Phase::kSearch) {
+    readOptionalParam(nh, "observation", &o.overrides.observation);
+    readOptionalParam(nh, "policy", &o.overrides.policy);
+  }
   o.config_path = resolveConfigPath("config", o.config_path, "config/ape.yaml");
   o.objects_path = resolveConfigPath("objects", o.objects_path, "config/objects.yaml");
   auto fail = [](const std::string& name, const std::string& why) {

@@ -27,9 +27,11 @@ SearchNode::SearchNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   server_.registerPreemptCallback([this] { onPreempt(); });
   server_.start();
   const auto& s = config_.search;
-  ROS_INFO("search_node: ready for goals on %s (%s observations, N_sim %d, K %d, budget %d)",
+  ROS_INFO("search_node: ready for goals on %s (%s observations, %s policy, N_sim %d, K %d, "
+           "budget %d)",
            private_nh_.resolveName("search").c_str(), ape::toString(s.observation),
-           s.planner.num_simulations, s.planner.num_particles, s.max_steps);
+           ape::toString(s.policy), s.planner.num_simulations, s.planner.num_particles,
+           s.max_steps);
 }
 
 void SearchNode::onGoal() {
