@@ -189,6 +189,8 @@ if(CATKIN_ENABLE_TESTING)
   ape_add_pyunit(count_results test/test_count_results.py)
   # scripts/intervals.py, the study's intervals and paired tests.
   ape_add_pyunit(intervals test/test_intervals.py)
+  # scripts/compare_policies.py, the search policies' side-by-side table.
+  ape_add_pyunit(compare_policies test/test_compare_policies.py)
   # The quick sweep through two Dask workers gives the local runner's rows.
   ape_add_pyunit(sweep_dask test/test_sweep_dask.py
     ARGS --bin ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ape_experiment)
