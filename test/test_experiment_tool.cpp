@@ -300,6 +300,44 @@ TEST(ExperimentTool, AClosedOrFullStdoutIsAnError) {
       << full.err;
 }
 
+// --policy and --start: the rows and the summary name the policy, a baseline plans nothing
+// (no planning time to speak of, the same moves for any N_sim), and the start is the first
+// step's cell.
+TEST(ExperimentTool, PolicyAndStartAreTheRunsAndTheRowsSayWhich) {
+  testing::TempDir dir;
+  for (const std::string policy : {"sweep", "greedy"}) {
+    std::vector<std::string> moves[2];
+    for (int k = 0; k < 2; ++k) {
+      const std::string csv = dir.file(policy + std::to_string(k) + ".csv");
+      const Result r = run({"--world", "grid", "--objects", kSource + "/config/objects.yaml",
+                            "--object", "T", "--episodes", "2", "--n-sim", k ? "5" : "50",
+                            "--policy", policy, "--start", "9,4", "--verbose", "--csv", csv},
+                           dir.file("out.json"));
+      ASSERT_EQ(exitCode(r.status), 0) << r.err;
+      const nlohmann::json j = lastLineJson(readFile(dir.file("out.json")));
+      EXPECT_EQ(j["policy"], policy);
+      EXPECT_EQ(j["success_rate"], 1.0) << r.err;
+      const size_t first = r.err.find("step   0 ");
+      ASSERT_NE(first, std::string::npos) << r.err;
+      EXPECT_NE(r.err.substr(first, r.err.find('\n', first) - first).find("agent ( 9, 4)"),
+                std::string::npos)
+          << r.err;
+      bool complete = false;
+      const auto ls = lines(readFile(csv), &complete);
+      ASSERT_EQ(ls.size(), 3u);
+      const std::vector<std::string> header = cells(ls[0]);
+      const size_t col = std::find(header.begin(), header.end(), "policy") - header.begin();
+      const size_t steps = std::find(header.begin(), header.end(), "steps") - header.begin();
+      ASSERT_LT(col, header.size());
+      for (size_t i = 1; i < ls.size(); ++i) {
+        EXPECT_EQ(cells(ls[i])[col], policy);
+        moves[k].push_back(cells(ls[i])[steps]);
+      }
+    }
+    EXPECT_EQ(moves[0], moves[1]) << policy << ": N_sim changed a baseline's moves";
+  }
+}
+
 TEST(ExperimentTool, BadOptionsAreRefusedByNameBeforeAnyEpisode) {
   testing::TempDir dir;
   const std::string infinite = dir.file("infinite.yaml");
@@ -328,6 +366,12 @@ TEST(ExperimentTool, BadOptionsAreRefusedByNameBeforeAnyEpisode) {
        "set search.placement (--placement) to upright or any"},
       {{"--scene", upright_t, "--phase", "search+pose", "--pose-placement", "flat"},
        "set pose.placement (--pose-placement) to upright or any"},
+      {{"--policy", "oracle"}, "--policy: unknown search policy 'oracle' (pomcp, sweep, greedy)"},
+      {{"--start", "3"}, "--start: expected x,y, got '3'"},
+      {{"--start", "3,y"}, "--start 3,y: 'y' is not a whole number"},
+      {{"--start", "20,0"}, "--start: (20, 0) is off the 20 x 20 grid"},
+      {{"--start", "-1,4"}, "--start: (-1, 4) is off the 20 x 20 grid"},
+      {{"--scene", upright_t, "--start", "2,2"}, "--start: a --scene file names its own"},
   };
   for (const auto& [options, message] : cases) {
     // The small run's settings, unless the case gives its own.

@@ -157,6 +157,8 @@ int main(int argc, char** argv) {
   app.add_option("--objects", objects_file,
                  "object library YAML (default: the package's config/objects.yaml)");
   app.add_option("--object", cfg.objects, "object name (repeatable; default: every object)");
+  app.add_option("--policy", over.policy,
+                 "pomcp | sweep | greedy: who chooses the search's moves (default: the config's)");
   app.add_option("--placement", over.search_placement,
                  "flat | upright | any: the search's hypotheses and the random targets "
                  "(default: the config's)");
@@ -177,6 +179,9 @@ int main(int argc, char** argv) {
       ->check(number<int>());
   app.add_option("--time-budget-ms", over.time_budget_ms, "plan for this long instead of N_sim")
       ->check(number<double>());
+  std::string start;
+  app.add_option("--start", start,
+                 "x,y: the camera's first cell in random scenes (default: 0,0, a corner)");
   app.add_option("--episodes", cfg.episodes, "episodes per object")
       ->capture_default_str()
       ->check(number<int>());
@@ -212,6 +217,18 @@ int main(int argc, char** argv) {
     if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
     else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;
     else throw std::invalid_argument("--pose-prior: '" + pose_prior + "' (handoff, uniform)");
+    if (!start.empty()) {
+      const size_t comma = start.find(',');
+      if (comma == std::string::npos)
+        throw std::invalid_argument("--start: expected x,y, got '" + start + "'");
+      ape::Cell2 c;
+      for (auto [part, out] : {std::pair{start.substr(0, comma), &c.x},
+                               std::pair{start.substr(comma + 1), &c.y}}) {
+        const std::string problem = notANumber(part, out);
+        if (!problem.empty()) throw std::invalid_argument("--start " + start + ": " + problem);
+      }
+      cfg.start = c;
+    }
     const size_t slash = shard.find('/');
     if (slash == std::string::npos)
       throw std::invalid_argument("--shard: expected i/n, got '" + shard + "'");

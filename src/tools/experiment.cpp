@@ -29,6 +29,13 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
   if (cfg.episodes < 1) throw std::invalid_argument("--episodes: must be >= 1");
   if (cfg.distractors < 0) throw std::invalid_argument("--distractors: must be >= 0");
   if (cfg.occluders < 0) throw std::invalid_argument("--occluders: must be >= 0");
+  if (cfg.start && !cfg.scene_file.empty())
+    throw std::invalid_argument("--start: a --scene file names its own agent_start");
+  if (cfg.start && !cfg.config.shared.grid.contains(*cfg.start))
+    throw std::invalid_argument("--start: (" + std::to_string(cfg.start->x) + ", " +
+                                std::to_string(cfg.start->y) + ") is off the " +
+                                std::to_string(cfg.config.shared.grid.width) + " x " +
+                                std::to_string(cfg.config.shared.grid.height) + " grid");
 
   if (cfg.shard_count < 1 || cfg.shard_index < 0 || cfg.shard_index >= cfg.shard_count)
     throw std::invalid_argument("--shard: expected i/n with 0 <= i < n");
@@ -124,6 +131,7 @@ std::vector<EpisodeRecord> runExperiment(
         spec.object = object;
         spec.placement = config.search.placement;
         spec.num_occluders = cfg.occluders;
+        if (cfg.start) spec.agent_start = *cfg.start;
         r.scene = drawEpisodeScene(spec, cfg.distractors, lib, r.seed);
       }
       const auto start = std::chrono::steady_clock::now();
@@ -229,7 +237,7 @@ void writeCsvHeader(std::ostream& out) {
          "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,pose_ran,pose_prior,"
          "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
          "pose_estimate_orientation,pose_mean_planning_ms,pose_error_mm,pose_error_deg,wall_s,"
-         "error,search_stop,pose_stop,occluders,end_to_end,confidence,position_sd_mm\n";
+         "error,search_stop,pose_stop,occluders,end_to_end,confidence,position_sd_mm,policy\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -258,7 +266,7 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << ',' << cfg.occluders << ',' << h.success.end_to_end << ',';
   if (h.refined) out << h.estimate->confidence << ',' << 1e3 * h.estimate->positionSpreadM();
   else out << ',';  // empty: as the pose error
-  out << '\n';
+  out << ',' << toString(cfg.config.search.policy) << '\n';
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
@@ -321,6 +329,7 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["world"] = cfg.world;
   j["phase"] = cfg.phase;
   j["observation"] = toString(cfg.config.search.observation);
+  j["policy"] = toString(cfg.config.search.policy);
   if (cfg.withPose()) j["pose_prior"] = cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform";
   j["n_sim"] = cfg.config.search.planner.num_simulations;
   j["particles"] = cfg.config.search.planner.num_particles;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <ostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct ExperimentConfig {
   std::string scene_file;         // instead of random scenes
   int distractors = 0;
   int occluders = 0;  // tall objects next to the target (RandomSceneSpec)
+  std::optional<Cell2> start;     // random scenes: the camera's first cell (default (0, 0))
 
   int episodes = 100;             // per object
   uint64_t seed = 1;
