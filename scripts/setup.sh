@@ -73,6 +73,17 @@ ape_build() {
     ape_log "build failed; the whole log is $APE_WS/build.log"
     return 1
   }
+  # catkin snapshots the devel space's environment at the first configure, before the build
+  # made devel/lib: that snapshot (build/catkin_generated/setup_cached.sh, which ctest's
+  # env_cached.sh applies to every test) then sets PYTHONPATH and LD_LIBRARY_PATH to '', and a
+  # Python test cannot import the package's messages. Configure once more now that they exist.
+  if grep -qx "export PYTHONPATH=''" "$APE_WS/build/catkin_generated/setup_cached.sh" 2>/dev/null; then
+    (cd "$APE_WS/build" && cmake . >> "$APE_WS/build.log" 2>&1) || {
+      tail -n 30 "$APE_WS/build.log" >&2
+      ape_log "re-configuring failed; the whole log is $APE_WS/build.log"
+      return 1
+    }
+  fi
   touch "$APE_WS/.ape_build_stamp"
   ape_log "build done"
 }
