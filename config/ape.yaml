@@ -69,6 +69,10 @@ search:                # the 2D Active Visual Search (Hellwig et al. IV-A)
   terminal_confirmations: 3     # views in a row that must see a cell as object to count it found;
                                 # 2 let one flipped cell end a flat H's search on the upright
                                 # H's 3-cell bar inside it (placement any): 0.996 -> 0.998
+  settle_views: 6               # also stop (settled) after this many views in a row that left
+                                # one footprint holding the share, decided no new cell and
+                                # contradicted none of its unconfirmed cells: repeating views
+                                # cannot bring a confirmation that something hides; 0: off
   max_steps: 100                # budget of real steps
 
 pose:                  # the 3D Active Pose Estimation (Hellwig et al. IV-B), after the search
@@ -99,6 +103,7 @@ pose:                  # the 3D Active Pose Estimation (Hellwig et al. IV-B), af
   terminal_confirmations: 2     # views in a row that must see a voxel as object; 3 kept a voxel
                                 # on an edge that one Bullet view in three misreads from ever
                                 # confirming (pose phases of 50 steps)
+  settle_views: 6               # the search's settle rule, on voxels; 0: off
   max_steps: 50                 # budget of real steps after the search
 
 perception:            # RGB image -> grid observation or the binary bit; point cloud -> voxel

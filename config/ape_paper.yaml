@@ -13,6 +13,7 @@ search:
   rollout_policy: random          # uniformly random legal rollouts
   rollout_greedy_probability: 0.75
   terminal_confirmations: 2       # views in a row that must see a cell as object
+  settle_views: 0                 # no settle rule: the paper waits for the terminal rule
 
 pose:
   planner:
@@ -20,3 +21,4 @@ pose:
     exploration_constant: 10.0
   rollout_policy: random
   rollout_greedy_probability: 0.75
+  settle_views: 0

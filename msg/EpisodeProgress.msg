@@ -14,4 +14,4 @@ float64 top_share       # the belief's share of the top prediction
 float64 entropy_bits    # over the distinct predictions
 float64 planning_ms     # the plan that chose the move to this view
 float64 latency_ms      # view arrival to move call, planning excluded
-string stop             # "" while running; terminal | budget | move_failed | cancelled | error
+string stop             # "" while running; terminal | settled | budget | move_failed | cancelled | error

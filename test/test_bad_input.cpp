@@ -144,6 +144,8 @@ TEST(BadInput, TheConfigurationRefusesMeaninglessNumbersNamingTheField) {
       {"pose: {rewards: {terminal: -.inf}}", "pose.rewards.terminal"},
       {"search: {rollout_greedy_probability: .nan}", "search.rollout_greedy_probability"},
       {"search: {terminal_belief_share: 0}", "search.terminal_belief_share"},
+      {"pose: {settle_views: -1}", "pose.settle_views"},
+      {"search: {settle_views: 2.5}", "search.settle_views"},
       {"pose: {terminal_confirmations: 0}", "pose.terminal_confirmations"},
       {"search: {max_steps: 0}", "search.max_steps"},
       {"pose: {max_steps: -1}", "pose.max_steps"},

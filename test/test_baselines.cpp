@@ -5,8 +5,11 @@
 // episode, and a policy that returns an illegal move ends the episode in a defined state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/hierarchy/success.h"
@@ -120,7 +123,9 @@ TEST(BaselinePolicies, FindUnseenLettersOnTheSameBeliefAndTerminalRule) {
               << toString(p) << " " << name << " orientation " << orientation << " on "
               << shared->grid.width << " x " << shared->grid.height << ": stop "
               << pomcp::toString(r.stop) << " after " << r.steps << " steps";
-          if (r.terminal) EXPECT_GE(r.final_top_share, o.terminal_belief_share);
+          if (r.concluded()) {
+            EXPECT_GE(r.final_top_share, o.terminal_belief_share);
+          }
           EXPECT_EQ(simulations, 0) << "a baseline plans nothing";
         }
       }

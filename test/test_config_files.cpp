@@ -83,6 +83,7 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(f.search.rollout_greedy_probability, d.search.rollout_greedy_probability);
   EXPECT_EQ(f.search.terminal_belief_share, d.search.terminal_belief_share);
   EXPECT_EQ(f.search.terminal_confirmations, d.search.terminal_confirmations);
+  EXPECT_EQ(f.search.settle_views, d.search.settle_views);
   EXPECT_EQ(f.search.max_steps, d.search.max_steps);
   EXPECT_EQ(f.pose.placement, d.pose.placement);
   EXPECT_EQ(f.pose.rewards.action, d.pose.rewards.action);
@@ -94,6 +95,7 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(f.pose.rollout_greedy_probability, d.pose.rollout_greedy_probability);
   EXPECT_EQ(f.pose.terminal_belief_share, d.pose.terminal_belief_share);
   EXPECT_EQ(f.pose.terminal_confirmations, d.pose.terminal_confirmations);
+  EXPECT_EQ(f.pose.settle_views, d.pose.settle_views);
   EXPECT_EQ(f.pose.max_steps, d.pose.max_steps);
   const auto& pf = f.perception;
   const auto& pd = d.perception;
@@ -156,6 +158,11 @@ TEST(ConfigFiles, ThePapersPlannerDiffersWhereItSays) {
   EXPECT_EQ(paper.pose.planner.discount, 0.95);
   EXPECT_EQ(ours.search.planner.discount, 0.90);
   EXPECT_EQ(ours.search.rollout_policy, RolloutPolicy::kCoverage);
+  // The paper has no settle rule: its phases wait for the terminal rule or the budget.
+  EXPECT_EQ(paper.search.settle_views, 0);
+  EXPECT_EQ(paper.pose.settle_views, 0);
+  EXPECT_GT(ours.search.settle_views, 0);
+  EXPECT_GT(ours.pose.settle_views, 0);
   // What the paper file does not mention is ours.
   EXPECT_EQ(paper.search.planner.num_simulations, ours.search.planner.num_simulations);
   EXPECT_EQ(paper.pose.planner.reinvigoration_log_ratio,

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -336,6 +337,42 @@ TEST(ExperimentTool, PolicyAndStartAreTheRunsAndTheRowsSayWhich) {
     }
     EXPECT_EQ(moves[0], moves[1]) << policy << ": N_sim changed a baseline's moves";
   }
+}
+
+// The settle rule in the Bullet world: on a scene where one cube of the target can be
+// reported by a single view only, the terminal rule waits for a confirmation that never
+// comes. With the rule (the default) every episode ends right, some of them settled; without
+// it (settle_views 0) the budget ends some of them.
+TEST(ExperimentTool, TheSettleRuleEndsAPoseThatTheTerminalRuleWouldHoldUp) {
+  testing::TempDir dir;
+  const std::string off = dir.file("off.yaml");
+  std::ofstream(off) << "search: {settle_views: 0}\npose: {settle_views: 0}\n";
+  std::map<std::string, int> stops[2];
+  double end_to_end[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const std::string csv = dir.file(std::to_string(k) + ".csv");
+    std::vector<std::string> args = {"--world",   "bullet", "--phase", "search+pose",
+                                     "--objects", kSource + "/config/objects.yaml",
+                                     "--scene",   kSource + "/test/data/hidden_voxel.yaml",
+                                     "--episodes", "10", "--csv", csv};
+    if (k == 1) args = args + std::vector<std::string>{"--config", off};
+    const Result r = run(args, dir.file("out.json"));
+    ASSERT_EQ(exitCode(r.status), 0) << r.err;
+    end_to_end[k] = lastLineJson(readFile(dir.file("out.json")))["end_to_end_rate"];
+    bool complete = false;
+    const auto ls = lines(readFile(csv), &complete);
+    ASSERT_EQ(ls.size(), 11u);
+    const std::vector<std::string> header = cells(ls[0]);
+    const size_t col = std::find(header.begin(), header.end(), "pose_stop") - header.begin();
+    ASSERT_LT(col, header.size());
+    for (size_t i = 1; i < ls.size(); ++i) ++stops[k][cells(ls[i])[col]];
+  }
+  EXPECT_EQ(end_to_end[0], 1.0);
+  EXPECT_GE(stops[0]["settled"], 1);
+  EXPECT_EQ(stops[0]["budget"], 0);
+  EXPECT_GE(stops[1]["budget"], 1) << "the scene no longer holds the terminal rule up";
+  EXPECT_EQ(stops[1]["settled"], 0);
+  EXPECT_LT(end_to_end[1], 1.0);
 }
 
 TEST(ExperimentTool, BadOptionsAreRefusedByNameBeforeAnyEpisode) {

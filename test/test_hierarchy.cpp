@@ -132,15 +132,15 @@ TEST(CheckEstimate, RefusesATruthOfAnUnknownObject) {
   EXPECT_THROW((SuccessRule{0.005, -1.0}.validate()), std::invalid_argument);
 }
 
-TEST(Success, EndToEndNeedsBothTerminalRulesAndTheRightEstimate) {
+TEST(Success, EndToEndNeedsBothPhasesConcludedAndTheRightEstimate) {
   const ObjectLibrary lib = letters();
   const PlacedObject truth{"J", 2, Cell2{7, 7}};
   SearchResult search;
-  search.terminal = true;
+  search.stop = pomcp::StopReason::kTerminal;
   search.truth = truth.footprint(lib);
   search.estimate = search.truth;
   PoseResult pose;
-  pose.terminal = true;
+  pose.stop = pomcp::StopReason::kTerminal;
   pose.true_voxels = voxelsOf(truth, lib);
   std::sort(pose.true_voxels.begin(), pose.true_voxels.end());
   pose.estimated_voxels = pose.true_voxels;
@@ -150,15 +150,22 @@ TEST(Success, EndToEndNeedsBothTerminalRulesAndTheRightEstimate) {
 
   EpisodeSuccess s = judgeEpisode(search, &pose, &right, rule);
   EXPECT_TRUE(s.search && s.pose && s.end_to_end);
+  // The settle rule concludes a phase as the terminal rule does.
+  SearchResult search_settled = search;
+  search_settled.stop = pomcp::StopReason::kSettled;
+  PoseResult pose_settled = pose;
+  pose_settled.stop = pomcp::StopReason::kSettled;
+  s = judgeEpisode(search_settled, &pose_settled, &right, rule);
+  EXPECT_TRUE(s.search && s.pose && s.end_to_end);
   // The budget ran out with the right estimate: right, but not by the rule.
   PoseResult budget = pose;
-  budget.terminal = false;
+  budget.stop = pomcp::StopReason::kBudget;
   s = judgeEpisode(search, &budget, &right, rule);
   EXPECT_TRUE(s.search);
   EXPECT_FALSE(s.pose);
   EXPECT_FALSE(s.end_to_end);
   SearchResult search_budget = search;
-  search_budget.terminal = false;
+  search_budget.stop = pomcp::StopReason::kBudget;
   EXPECT_FALSE(judgeEpisode(search_budget, &pose, &right, rule).end_to_end);
   EXPECT_FALSE(endToEndSucceeded(false, true, right, rule));
   EXPECT_FALSE(endToEndSucceeded(true, false, right, rule));
@@ -240,7 +247,7 @@ TEST(Hierarchy, TheChainFindsTheTruthAndJudgesItByTheOneRule) {
   EXPECT_TRUE(r.success.pose);
   EXPECT_TRUE(r.success.end_to_end) << r.check->text;
   EXPECT_EQ(r.success.end_to_end,
-            endToEndSucceeded(r.search.terminal, r.pose.terminal, *r.check, SuccessRule{}));
+            endToEndSucceeded(r.search.concluded(), r.pose.concluded(), *r.check, SuccessRule{}));
   // The estimate: its belief share, no points to fit (confidence 0), a spread that is a
   // covariance (symmetric, no negative eigenvalue).
   EXPECT_GT(r.estimate->top_share, 0.0);

@@ -53,7 +53,7 @@ TEST(Planner, FindsEveryShippedLetterInAFixedScene) {
     ASSERT_NO_THROW(scene.validate(lib)) << name;
     Trace t;
     const SearchResult r = run(o, lib, scene, 5, &t);
-    EXPECT_TRUE(r.terminal) << name << " not found in " << r.steps << " steps";
+    EXPECT_TRUE(r.concluded()) << name << " not found in " << r.steps << " steps";
     EXPECT_TRUE(searchSucceeded(r)) << name;
     EXPECT_EQ(r.estimate, r.truth) << name;
     // The belief concentrated: at the end one footprint (the true one) holds >= 90 %.
@@ -182,7 +182,7 @@ std::vector<Cell2> sortedCells(std::vector<Cell2> v) {
 }
 
 bool endedOn(const SearchResult& r, const std::vector<Cell2>& sorted_cells) {
-  return r.terminal && sortedCells(r.estimate) == sorted_cells;
+  return r.concluded() && sortedCells(r.estimate) == sorted_cells;
 }
 
 TEST(Planner, FlippedCellsThatMakeAWrongFootprintLookCompleteDoNotEndTheSearch) {

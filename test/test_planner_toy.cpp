@@ -290,7 +290,9 @@ TEST(PlannerToy, AFixedNumberOfSimulationsOrATimeBudget) {
     std::printf("[ measured ] N_sim %d, budget %.0f ms: %d simulations in %.2f ms\n", n_sim,
                 budget_ms, st.simulations, st.elapsed_ms);
     EXPECT_GE(st.elapsed_ms, budget_ms) << "N_sim " << n_sim << ": stopped before the budget";
-    if (n_sim == 1) EXPECT_GT(st.simulations, 1) << "N_sim stopped it, not the budget";
+    if (n_sim == 1) {
+      EXPECT_GT(st.simulations, 1) << "N_sim stopped it, not the budget";
+    }
     EXPECT_LE(st.simulations, allowed + 15) << "N_sim " << n_sim << ": the budget did not stop it";
   }
 }
@@ -357,6 +359,92 @@ TEST(EpisodeToy, PassiveEpisodesNeverPlanAndAStopEndsTheEpisode) {
   e.startFromPrior();
   EXPECT_TRUE(e.observe(TigerObservation{kHeardLeft}, Cell2{1, 0}).done);
   EXPECT_EQ(e.stopReason(), pomcp::StopReason::kError);
+}
+
+// The tiger whose belief summaries are scripted, one per view (the last one repeats), to
+// drive the episode's settle rule.
+class ScriptedTiger : public Tiger {
+ public:
+  pomcp::BeliefSummary summarise(const pomcp::Belief<State>&) const {
+    const size_t i = std::min(views++, script.size() - 1);
+    return script[i];
+  }
+  std::vector<pomcp::BeliefSummary> script;
+  mutable size_t views = 0;
+};
+static_assert(pomcp::IsModel<ScriptedTiger>::value, "the scripted tiger too");
+
+pomcp::BeliefSummary summaryOf(uint64_t key, bool concentrated, int known,
+                               bool contradicted = false) {
+  pomcp::BeliefSummary s;
+  s.top_hypothesis = 0;
+  s.top_key = key;
+  s.top_share = concentrated ? 0.95 : 0.5;
+  s.concentrated = concentrated;
+  s.known = known;
+  s.contradicted = contradicted;
+  return s;
+}
+
+// Runs a scripted episode until it ends; returns its steps.
+int runScripted(ScriptedTiger* tiger, int settle_views, int max_steps, pomcp::StopReason* why) {
+  pomcp::Episode<ScriptedTiger> e(tiger, options(20), max_steps);
+  e.setSettleViews(settle_views);
+  e.startFromPrior();
+  for (pomcp::Decision d = e.observe(TigerObservation{kHeardLeft}, Cell2{0, 0}); !d.done;
+       d = e.observe(TigerObservation{kHeardLeft}, Cell2{0, 0})) {
+  }
+  *why = e.stopReason();
+  return e.steps();
+}
+
+TEST(EpisodeToy, TheSettleRuleEndsAfterViewsThatChangedNothing) {
+  pomcp::StopReason why;
+  ScriptedTiger still;  // concentrated from the first view on, nothing new ever decided
+  still.script = {summaryOf(7, true, 10)};
+  EXPECT_EQ(runScripted(&still, 3, 50, &why), 3);  // views 1, 2 and 3 repeat view 0
+  EXPECT_EQ(why, pomcp::StopReason::kSettled);
+  EXPECT_TRUE(pomcp::concluded(why));
+
+  ScriptedTiger off;  // 0: no settle rule, the budget ends the same episode
+  off.script = still.script;
+  EXPECT_EQ(runScripted(&off, 0, 8, &why), 8);
+  EXPECT_EQ(why, pomcp::StopReason::kBudget);
+  EXPECT_FALSE(pomcp::concluded(why));
+
+  // Each kind of change starts the count again: a newly decided cell, another top group, a
+  // belief that is not concentrated, a waiting cell contradicted.
+  ScriptedTiger changing;
+  changing.script = {summaryOf(7, true, 10), summaryOf(7, true, 10), summaryOf(7, true, 11),
+                     summaryOf(7, true, 11), summaryOf(8, true, 11), summaryOf(8, true, 11),
+                     summaryOf(8, false, 11), summaryOf(8, true, 11), summaryOf(8, true, 11, true),
+                     summaryOf(8, true, 11)};
+  // Views 0..9 follow the script; unchanged from view 9 on: 9 (after the contradiction, which
+  // broke the run), 10, 11 end it at the third.
+  EXPECT_EQ(runScripted(&changing, 3, 50, &why), 11);
+  EXPECT_EQ(why, pomcp::StopReason::kSettled);
+
+  ScriptedTiger budget;  // a run of unchanged views shorter than the rule: the budget
+  budget.script = still.script;
+  EXPECT_EQ(runScripted(&budget, 5, 4, &why), 4);
+  EXPECT_EQ(why, pomcp::StopReason::kBudget);
+
+  Tiger tiger;
+  pomcp::Episode<Tiger> e(&tiger, options(20), 5);
+  EXPECT_THROW(e.setSettleViews(-1), std::invalid_argument);
+}
+
+TEST(EpisodeToy, OnlyTheTerminalAndSettleRulesConcludeAPhase) {
+  using pomcp::StopReason;
+  for (StopReason r : {StopReason::kNone, StopReason::kTerminal, StopReason::kSettled,
+                       StopReason::kBudget, StopReason::kMoveFailed, StopReason::kCancelled,
+                       StopReason::kError}) {
+    const bool expected = r == StopReason::kTerminal || r == StopReason::kSettled;
+    EXPECT_EQ(pomcp::concluded(r), expected) << pomcp::toString(r);
+    EXPECT_EQ(pomcp::concluded(std::string(pomcp::toString(r))), expected) << pomcp::toString(r);
+  }
+  EXPECT_FALSE(pomcp::concluded(std::string("")));
+  EXPECT_FALSE(pomcp::concluded(std::string("Terminal")));
 }
 
 // A world that reports the tiger on alternate sides and counts its views.

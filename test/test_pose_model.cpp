@@ -264,5 +264,44 @@ TEST(PoseModel, VoxelsNoViewCanShowDoNotHoldThePhaseUp) {
   EXPECT_LT(r.steps, f.pose.max_steps);
 }
 
+TEST(PoseModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted) {
+  // An upright I (three cubes in one column) in the open; the belief all on it.
+  Fixture f;
+  const GridSpec& g = f.shared.grid;
+  const PlacedObject truth{"I", 4, Cell2{10, 10}};
+  const PoseSpace3D poses(f.lib.get("I"), f.pose.placement, g, {});
+  PoseModel model(f.shared, f.pose, &poses, Cell2{10, 12}, Grid2D(g.width, g.height));
+  const int h = poses.find(truth);
+  ASSERT_GE(h, 0);
+  pomcp::Belief<PoseState> sure;
+  PoseState st;
+  st.hypothesis = h;
+  st.agent = g.index(Cell2{10, 12});
+  sure.particles.push_back(st);
+  sure.weights.push_back(1.0);
+
+  pomcp::BeliefSummary b = model.summarise(sure);
+  EXPECT_TRUE(b.concentrated);
+  EXPECT_FALSE(b.contradicted);
+  EXPECT_EQ(b.known, 0);
+
+  const int top = g.index(Cell3{10, 10, 2}), middle = g.index(Cell3{10, 10, 1});
+  PoseObservation o;
+  o.voxels = {top, middle};
+  o.values = {CellValue::kObject, CellValue::kEmpty};  // the middle cube seen through
+  model.commit(-1, o);
+  b = model.summarise(sure);
+  EXPECT_EQ(b.known, 2);
+  EXPECT_TRUE(b.contradicted) << "the middle voxel was seen through";
+  EXPECT_FALSE(b.terminal);
+
+  o.values = {CellValue::kObject, CellValue::kObject};
+  model.commit(-1, o);
+  model.commit(-1, o);  // two object reports in a row: confirmed, no longer waited for
+  b = model.summarise(sure);
+  EXPECT_FALSE(b.contradicted);
+  EXPECT_EQ(b.known, 2);
+}
+
 }  // namespace
 }  // namespace ape

@@ -260,5 +260,55 @@ TEST(SearchModel, BinaryObservationLikelihood) {
   EXPECT_THROW(s.model->observationLogLikelihood(near, -1, grid), std::invalid_argument);
 }
 
+TEST(SearchModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted) {
+  World2D s(0.03);
+  const GridSpec& g = s.shared.grid;
+  Scene scene;
+  scene.target = PlacedObject{"L", 0, Cell2{1, 2}};  // (1,2),(2,2),(1,3),(1,4)
+  const int h = s.find(Cell2{1, 2}, 0);
+  ASSERT_GE(h, 0);
+  pomcp::Belief<SearchState> sure;
+  sure.particles.push_back(SearchState{h, 0, {}});
+  sure.weights.push_back(1.0);
+  pomcp::Belief<SearchState> split = sure;
+  split.particles.push_back(SearchState{s.find(Cell2{5, 5}, 0), 0, {}});
+  split.weights = {0.5, 0.5};
+
+  pomcp::BeliefSummary b = s.model->summarise(sure);
+  EXPECT_TRUE(b.concentrated);
+  EXPECT_FALSE(b.contradicted);
+  EXPECT_EQ(b.known, 0);
+  EXPECT_FALSE(s.model->summarise(split).concentrated);
+
+  const SearchObservation truth = s.truthObservation(scene, g.index(Cell2{0, 0}));
+  s.model->commit(-1, truth);
+  b = s.model->summarise(sure);
+  EXPECT_EQ(b.known, static_cast<int>(truth.cells.size()));
+  EXPECT_FALSE(b.contradicted);
+  EXPECT_EQ(b.top_key, s.poses[h].footprint.hash());
+
+  // The same view with one of the L's cells reported empty: the cell, not confirmed, now
+  // speaks against the footprint, however often it was seen as object.
+  SearchObservation flipped = truth;
+  const int cell = g.index(Cell2{1, 2});
+  bool in_view = false;
+  for (size_t i = 0; i < flipped.cells.size(); ++i)
+    if (flipped.cells[i] == cell) {
+      ASSERT_EQ(flipped.values[i], CellValue::kObject);
+      flipped.values[i] = CellValue::kEmpty;
+      in_view = true;
+    }
+  ASSERT_TRUE(in_view);
+  s.model->commit(-1, truth);
+  s.model->commit(-1, flipped);
+  b = s.model->summarise(sure);
+  EXPECT_TRUE(b.contradicted) << "one empty report to two object reports";
+  EXPECT_EQ(b.known, static_cast<int>(truth.cells.size())) << "nothing new was decided";
+  EXPECT_FALSE(b.terminal);
+  // Confirmed at last (terminal_confirmations object reports in a row): no longer waited for.
+  for (int k = 0; k < s.options.terminal_confirmations; ++k) s.model->commit(-1, truth);
+  EXPECT_FALSE(s.model->summarise(sure).contradicted);
+}
+
 }  // namespace
 }  // namespace ape

@@ -99,6 +99,7 @@ void readPhase(const YAML::Node& s, const std::string& path, const std::string& 
   readField(s, "rollout_greedy_probability", path, origin, &o->rollout_greedy_probability);
   readField(s, "terminal_belief_share", path, origin, &o->terminal_belief_share);
   readField(s, "terminal_confirmations", path, origin, &o->terminal_confirmations);
+  readField(s, "settle_views", path, origin, &o->settle_views);
   readField(s, "max_steps", path, origin, &o->max_steps);
 }
 const std::set<std::string> kPhaseKeys = {"planner",
@@ -106,6 +107,7 @@ const std::set<std::string> kPhaseKeys = {"planner",
                                           "rollout_greedy_probability",
                                           "terminal_belief_share",
                                           "terminal_confirmations",
+                                          "settle_views",
                                           "max_steps"};
 std::set<std::string> withPhaseKeys(std::set<std::string> own) {
   own.insert(kPhaseKeys.begin(), kPhaseKeys.end());

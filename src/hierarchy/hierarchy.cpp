@@ -45,11 +45,11 @@ HierarchyResult runHierarchy(const Configuration& config, const ObjectLibrary& l
       config.shared, config.search, lib, scene, &world.search(),
       Rng::derive(episode_seed, SeedStream::kSearchPlanner), options.on_search_step,
       [&](const SearchEpisode& e) {
-        if (with_pose && e.episode().stopReason() == pomcp::StopReason::kTerminal)
+        if (with_pose && pomcp::concluded(e.episode().stopReason()))
           handoff = makeHandOff(e);
       },
       options.cancelled);
-  if (r.search.stop == pomcp::StopReason::kCancelled || !with_pose || !r.search.terminal) {
+  if (r.search.stop == pomcp::StopReason::kCancelled || !with_pose || !r.search.concluded()) {
     r.success = judgeEpisode(r.search, nullptr, nullptr, options.success);
     return r;
   }

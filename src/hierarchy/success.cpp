@@ -59,16 +59,16 @@ EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> est
 }
 
 bool searchSucceeded(const SearchResult& search) {
-  return search.terminal && search.estimate == search.truth;
+  return search.concluded() && search.estimate == search.truth;
 }
 
 bool poseSucceeded(const PoseResult& pose) {
-  return pose.terminal && pose.estimated_voxels == pose.true_voxels;
+  return pose.concluded() && pose.estimated_voxels == pose.true_voxels;
 }
 
-bool endToEndSucceeded(bool search_terminal, bool pose_terminal, const EstimateCheck& check,
+bool endToEndSucceeded(bool search_concluded, bool pose_concluded, const EstimateCheck& check,
                        const SuccessRule& rule) {
-  return search_terminal && pose_terminal && check.within(rule);
+  return search_concluded && pose_concluded && check.within(rule);
 }
 
 EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
@@ -76,7 +76,7 @@ EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
   EpisodeSuccess s;
   s.search = searchSucceeded(search);
   if (pose) s.pose = poseSucceeded(*pose);
-  if (pose && check) s.end_to_end = endToEndSucceeded(search.terminal, pose->terminal, *check, rule);
+  if (pose && check) s.end_to_end = endToEndSucceeded(search.concluded(), pose->concluded(), *check, rule);
   return s;
 }
 

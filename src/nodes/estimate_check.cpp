@@ -61,7 +61,8 @@ ape::EstimateCheck checkEstimate(const active_pose_estimation::ObjectCells& esti
 
 bool endToEndSucceeded(const active_pose_estimation::FindObjectResult& result,
                        const ape::EstimateCheck& check, const ape::SuccessRule& rule) {
-  return ape::endToEndSucceeded(result.search_stop == "terminal", result.pose_stop == "terminal",
+  return ape::endToEndSucceeded(ape::pomcp::concluded(result.search_stop),
+                                ape::pomcp::concluded(result.pose_stop),
                                 check, rule);
 }
 

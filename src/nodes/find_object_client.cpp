@@ -42,6 +42,7 @@ void printProgress(const active_pose_estimation::EpisodeProgress& p, double t) {
 
 const char* stopInWords(const std::string& stop) {
   if (stop == "terminal") return "its terminal rule";
+  if (stop == "settled") return "its settle rule (the views changed nothing any more)";
   if (stop == "budget") return "the step budget (not its terminal rule)";
   if (stop == "move_failed") return "a move that failed";
   if (stop == "cancelled") return "a cancel";

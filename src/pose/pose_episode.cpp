@@ -40,6 +40,7 @@ PoseEpisode::PoseEpisode(const SharedOptions& shared, const PoseOptions& options
                                        handoff ? handoff->map : Grid2D{});
   episode_ = std::make_unique<pomcp::Episode<PoseModel>>(model_.get(), planner, options.max_steps,
                                                          plan_actions);
+  episode_->setSettleViews(options.settle_views);
   if (handoff) {
     model_->setPrior(footprintLogPrior(*handoff, *poses_, shared.error));
     episode_->startFrom(handOffBelief(*handoff, *poses_, shared.grid.index(start)));

@@ -298,6 +298,7 @@ const VoxelMask& PoseModel::observable(int hypothesis) const {
 pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) const {
   pomcp::BeliefSummary out =
       pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].voxels.hash(); });
+  out.known = known_.count();
   if (out.top_hypothesis < 0) return out;
   const int h = out.top_hypothesis;
   VoxelMask need = (*poses_)[h].voxels & observable(h);
@@ -315,7 +316,12 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
   });
   observable_[h] = need | (observable(h) & confirmed);  // the planner asks for these only
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
+  out.concentrated = true;
   out.terminal = (need & confirmed).any() && need.subsetOf(confirmed);
+  // For the settle rule: a voxel still waited for that some view reported empty (seen
+  // through) speaks against the top voxel set, as in the search.
+  andNot(need, confirmed).forEach(
+      [&](int v) { out.contradicted = out.contradicted || empty_reports_[v] > 0; });
   return out;
 }
 

@@ -20,11 +20,6 @@ int fallbackMove(const SearchModel& m, const pomcp::BeliefSummary& belief) {
   return a;
 }
 
-bool concentrated(const SearchModel& m, const pomcp::BeliefSummary& belief) {
-  return belief.top_hypothesis >= 0 &&
-         belief.top_share >= m.options().terminal_belief_share;
-}
-
 // The entropy (bits) of a distribution given by unnormalised weights.
 template <class Map>
 double entropyBits(const Map& weights, double total) {
@@ -130,7 +125,7 @@ SweepPolicy::SweepPolicy(const SearchModel& m) {
 }
 
 int SweepPolicy::next(const SearchModel& m, const pomcp::BeliefSummary& belief) {
-  if (concentrated(m, belief)) {
+  if (belief.concentrated) {  // the model's summary: top share >= terminal_belief_share
     const int a = confirmingMove(m, belief.top_hypothesis);
     if (a >= 0) return a;
   }
@@ -177,7 +172,7 @@ std::array<double, kNumMoves> GreedyPolicy::gains(const SearchModel& m,
 
 int GreedyPolicy::next(const SearchModel& m, const pomcp::Belief<SearchState>& belief,
                        const pomcp::BeliefSummary& summary) {
-  if (concentrated(m, summary)) {
+  if (summary.concentrated) {
     const int a = confirmingMove(m, summary.top_hypothesis);
     if (a >= 0) return a;
   }

@@ -24,6 +24,7 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
   model_ = std::make_unique<SearchModel>(shared, options, poses_.get(), start, obstacles);
   episode_ = std::make_unique<pomcp::Episode<SearchModel>>(model_.get(), planner, options.max_steps,
                                                            plan_actions);
+  episode_->setSettleViews(options.settle_views);
   episode_->startFromPrior();
   if (!plan_actions) return;
   SearchModel* m = model_.get();

@@ -371,11 +371,20 @@ bool SearchModel::footprintConfirmed(int hypothesis) const {
 pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) const {
   pomcp::BeliefSummary out =
       pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].footprint.hash(); });
+  out.known = known_.count();
   if (out.top_hypothesis < 0) return out;
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
+  out.concentrated = true;
   const CellMask& top = (*poses_)[out.top_hypothesis].footprint;
   if (options_.observation == ObservationKind::kGrid) {
     out.terminal = footprintConfirmed(out.top_hypothesis);
+    // For the settle rule: a footprint cell not yet confirmed that some view reported empty
+    // speaks against the top footprint (a cell of the object is reported empty only by a
+    // flip; cells that flips make look like an object are what the confirmations guard
+    // against, and the settle rule must not pass them).
+    andNot(andNot(top, blocked_), evidence_.confirmed()).forEach([&](int c) {
+      for (const RealView& v : views_) out.contradicted = out.contradicted || v.empty.test(c);
+    });
   } else {
     out.terminal = last_view_saw_target_ && top.subsetOf(footprint_[agent_]);
   }

@@ -54,6 +54,7 @@ void PhaseOptions::validatePhase(const std::string& phase) const {
   if (!(terminal_belief_share > 0.0 && terminal_belief_share <= 1.0))
     fail("terminal_belief_share", "must be in (0, 1]");
   if (terminal_confirmations < 1) fail("terminal_confirmations", "must be >= 1");
+  if (settle_views < 0) fail("settle_views", "must be >= 0 (0: off)");
   if (max_steps < 1) fail("max_steps", "must be >= 1");
 }
 

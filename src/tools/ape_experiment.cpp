@@ -131,6 +131,18 @@ CLI::Validator number() {
       "");
 }
 
+// How a phase ended, for the progress lines.
+const char* stopInWords(ape::pomcp::StopReason stop) {
+  switch (stop) {
+    case ape::pomcp::StopReason::kTerminal:
+      return "terminal rule";
+    case ape::pomcp::StopReason::kSettled:
+      return "settle rule";
+    default:
+      return ape::pomcp::toString(stop);
+  }
+}
+
 std::string cellsToString(const std::vector<ape::Cell2>& cells) {
   std::string s;
   for (const auto& c : cells)
@@ -274,8 +286,8 @@ int main(int argc, char** argv) {
       const ape::HierarchyResult& h = r.result;
       std::fprintf(
           stderr, "episode %d %s: search %s in %d steps (%s)%s\n", r.index, r.object.c_str(),
-          h.success.search ? "found it" : (h.search.terminal ? "WRONG" : "not found"),
-          h.search.steps, h.search.terminal ? "terminal rule" : ape::pomcp::toString(h.search.stop),
+          h.success.search ? "found it" : (h.search.concluded() ? "WRONG" : "not found"),
+          h.search.steps, stopInWords(h.search.stop),
           h.search.error.empty() ? "" : (" (" + h.search.error + ")").c_str());
       if (cfg.verbose) {
         std::fprintf(stderr, "  believed cells: %s\n  true cells:     %s\n",
@@ -293,7 +305,7 @@ int main(int argc, char** argv) {
                      : h.pose.estimated_voxels == h.pose.true_voxels ? "right, but not by the rule"
                                                                      : "WRONG",
                      h.pose.steps,
-                     h.pose.terminal ? "terminal rule" : ape::pomcp::toString(h.pose.stop),
+                     stopInWords(h.pose.stop),
                      e.orientation < 4 ? "flat" : "upright", 90 * (e.orientation % 4),
                      e.anchor.x, e.anchor.y, t.orientation < 4 ? "flat" : "upright",
                      90 * (t.orientation % 4), t.anchor.x, t.anchor.y);

@@ -250,12 +250,12 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << t.orientation << ',' << t.anchor.x << ',' << t.anchor.y << ',' << cfg.world << ','
       << cfg.phase << ',' << toString(cfg.config.search.observation) << ','
       << cfg.config.search.planner.num_simulations << ',' << cfg.config.search.planner.num_particles
-      << ',' << h.search.steps << ',' << h.search.terminal << ',' << h.success.search << ','
+      << ',' << h.search.steps << ',' << h.search.terminal() << ',' << h.success.search << ','
       << h.search.estimated_pose.anchor.x << ',' << h.search.estimated_pose.anchor.y << ','
       << h.search.estimated_pose.orientation << ',' << h.search.truth_cells_seen << ','
       << h.search.final_top_share << ',' << f.mean_planning_ms << ',' << f.p95_planning_ms << ','
       << h.pose_ran << ',' << (cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform") << ','
-      << h.pose.steps << ',' << h.pose.terminal << ',' << h.success.pose << ','
+      << h.pose.steps << ',' << h.pose.terminal() << ',' << h.success.pose << ','
       << h.pose.estimate.anchor.x << ',' << h.pose.estimate.anchor.y << ','
       << h.pose.estimate.orientation << ',' << f.mean_pose_planning_ms << ',';
   if (h.refined)

@@ -36,6 +36,7 @@
 #include "active_pose_estimation/core/scene.h"
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/estimate_check.h"
+#include "active_pose_estimation/pomcp/episode.h"
 #include "test_params.h"
 #include "active_pose_estimation/sim/rgbd_camera.h"
 #include "active_pose_estimation/sim/scene_world.h"
@@ -216,8 +217,8 @@ TEST(Contract, EstimatorsMeetAStandInThatOffersOnlyTheContract) {
                 r->confidence, robot.moves() - moves_before);
     ASSERT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED) << r->message;
     EXPECT_TRUE(r->success);
-    EXPECT_EQ(r->search_stop, "terminal");
-    EXPECT_EQ(r->pose_stop, "terminal");
+    EXPECT_TRUE(ape::pomcp::concluded(r->search_stop)) << r->search_stop;
+    EXPECT_TRUE(ape::pomcp::concluded(r->pose_stop)) << r->pose_stop;
     EXPECT_GT(robot.moves(), moves_before) << "the estimators never moved the stand-in";
     EXPECT_EQ(r->pose.header.frame_id, truth_header.frame_id);
     const auto check =

@@ -110,10 +110,11 @@ class PythonClient(unittest.TestCase):
         self.assertEqual(msg.status.status, GoalStatus.SUCCEEDED)
         r = msg.result
         self.assertTrue(r.success, r.message)
-        self.assertEqual((r.search_stop, r.pose_stop), ("terminal", "terminal"))
+        self.assertIn(r.search_stop, ("terminal", "settled"))
+        self.assertIn(r.pose_stop, ("terminal", "settled"))
         # What was printed is the result.
-        self.assertIn(f"  search: {r.search_steps} steps, stop terminal", lines)
-        self.assertIn(f"  pose:   {r.pose_steps} steps, stop terminal", lines)
+        self.assertIn(f"  search: {r.search_steps} steps, stop {r.search_stop}", lines)
+        self.assertIn(f"  pose:   {r.pose_steps} steps, stop {r.pose_stop}", lines)
         self.assertTrue(any(line.startswith("  estimate: L anchor") for line in lines), out)
         self.assertTrue(any(line.startswith("  truth:    L anchor") for line in lines), out)
 

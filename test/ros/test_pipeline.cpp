@@ -169,7 +169,7 @@ bool runGoal(Fixture& f, const std::string& object, uint64_t seed, double timeou
   const auto check = ape_nodes::checkEstimate(r->cells, r->pose, *truth, f.library, f.cell_size_m);
   std::printf("  %s\n", check.text.c_str());
   if (!ape_nodes::endToEndSucceeded(*r, check, rule)) {
-    std::printf("  not a success: search stop '%s', pose stop '%s' (both must be 'terminal'), "
+    std::printf("  not a success: search stop '%s', pose stop '%s' (both must be 'terminal' or 'settled'), "
                 "%s\n",
                 r->search_stop.c_str(), r->pose_stop.c_str(),
                 check.within(rule) ? "the estimate is right" : "the estimate is wrong");

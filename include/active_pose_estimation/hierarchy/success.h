@@ -2,11 +2,14 @@
 // ROS tests and find_object_client all use, and the check of an estimate against a truth it
 // rests on.
 //
-//   search      the search ended by its terminal rule with the believed footprint equal to
-//               the true footprint (the paper's measure of the search);
-//   pose        the pose phase ended by its terminal rule with the estimated voxels equal to
+// A phase ends by its stop rules when its terminal rule or its settle rule ended it
+// (pomcp::concluded): both answer with a belief that has concentrated. The budget does not.
+//
+//   search      the search ended by its stop rules with the believed footprint equal to the
+//               true footprint (the paper's measure of the search);
+//   pose        the pose phase ended by its stop rules with the estimated voxels equal to
 //               the true voxels (the paper's measure of the pose estimation);
-//   end to end  both phases ended by their terminal rules, and the final estimate is right:
+//   end to end  both phases ended by their stop rules, and the final estimate is right:
 //               its voxels are the true voxels and its pose (refined, where points were seen)
 //               lies within the rule's tolerances of the truth. A phase that spent its budget
 //               may still hand on the right estimate; that is not the hierarchy working.
@@ -52,7 +55,7 @@ bool searchSucceeded(const SearchResult& search);
 bool poseSucceeded(const PoseResult& pose);
 // The end-to-end rule from what any caller knows: how each phase ended and the final
 // estimate's check.
-bool endToEndSucceeded(bool search_terminal, bool pose_terminal, const EstimateCheck& check,
+bool endToEndSucceeded(bool search_concluded, bool pose_concluded, const EstimateCheck& check,
                        const SuccessRule& rule);
 
 struct EpisodeSuccess {

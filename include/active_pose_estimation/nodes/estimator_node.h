@@ -150,15 +150,15 @@ class EstimatorNode {
       server.setPreempted();
     }
   }
-  /// Answers the action's goal with the ended episode's result: succeeded after the terminal
-  /// rule, preempted after a cancel, aborted otherwise. Nothing when no goal is active (an
+  /// Answers the action's goal with the ended episode's result: succeeded after its stop
+  /// rules (terminal or settled), preempted after a cancel, aborted otherwise. Nothing when no goal is active (an
   /// episode started from a topic, or passive).
   template <class Server, class Result>
   void answerGoal(Server& server, const Result& result) const {
     if (!server.isActive()) return;
     if (stop_ == ape::pomcp::StopReason::kCancelled)
       server.setPreempted(result, result.message);
-    else if (stop_ == ape::pomcp::StopReason::kTerminal)
+    else if (ape::pomcp::concluded(stop_))
       server.setSucceeded(result, result.message);
     else
       server.setAborted(result, result.message);

@@ -1,14 +1,14 @@
 // find_object_node: the hierarchy as one action. It serves find_object
 // (active_pose_estimation/FindObject) by chaining the estimators' own actions: a SearchObject
-// goal to search_node, and, when the search ends by its terminal rule, an EstimatePose goal
-// with the search's belief to pose_estimation_node (the headless tool runs the pose phase on
-// the same condition). It holds no model of its own.
+// goal to search_node, and, when the search ends by its stop rules (terminal or settled), an
+// EstimatePose goal with the search's belief to pose_estimation_node (the headless tool runs
+// the pose phase on the same condition). It holds no model of its own.
 //
 // Action: find_object (relative name). The goal names the object; the observation kind and
 //   the budgets of both phases may be set; seed != 0 is the episode seed: the search's planner
 //   draws from its kSearchPlanner stream, the pose estimation's from its kPosePlanner stream
 //   (core/rng.h SeedStream), as in ape_experiment's episodes; 0 leaves them to the nodes. Feedback: each phase's EpisodeProgress.
-//   Result: succeeded when both phases ended by their terminal rules with an estimate; aborted
+//   Result: succeeded when both phases ended by their stop rules with an estimate; aborted
 //   otherwise (search_stop / pose_stop say why, message in words); preempted on a cancel or
 //   a new goal: the running phase's goal is cancelled, and the result follows its answer, or
 //   ~cancel_timeout_s later without one.

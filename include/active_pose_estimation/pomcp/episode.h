@@ -10,7 +10,8 @@
 //     if (!world.move(d.action, &error)) e.stop(StopReason::kMoveFailed, error);
 //
 // Stop rules, in this order, after each update: the model's terminal rule (its summarise());
-// the step budget; a stop() by the caller (a refused move, a cancel). A view taken from
+// the settle rule, when set (setSettleViews); the step budget; a stop() by the caller (a
+// refused move, a cancel). A view taken from
 // another cell than the last action leads to (the camera moved by someone else, or a
 // simulator that restarted) relocates the real context there before the update, so the
 // belief stays right; so does every view in passive mode (plan_actions false).
@@ -37,12 +38,20 @@ namespace pomcp {
 enum class StopReason {
   kNone,        // still running
   kTerminal,    // the model's terminal rule holds
+  kSettled,     // the belief has concentrated and the latest views changed nothing
   kBudget,      // the step budget is spent
   kMoveFailed,  // the world refused or could not carry out a move
   kCancelled,   // the caller ended it (e.g. an action's cancel)
   kError,       // something else ended it; see Episode::stopMessage()
 };
 const char* toString(StopReason r);
+// The phase ended by one of its own stop rules (terminal or settled), so its belief is its
+// answer; any other end (the budget, a failure, a cancel) leaves it without one.
+inline bool concluded(StopReason r) {
+  return r == StopReason::kTerminal || r == StopReason::kSettled;
+}
+// The same for a stop reason's name (toString), e.g. from an action's result.
+bool concluded(const std::string& stop_name);
 
 // One used view.
 struct StepRecord {
@@ -84,6 +93,18 @@ class Episode {
   // the step's planning_ms, its simulations 0. Unset: the planner plans.
   void setPolicy(std::function<int()> policy) { policy_ = std::move(policy); }
 
+  // The settle rule: the phase also ends (kSettled) once `views` views in a row left the
+  // belief concentrated on the same group (BeliefSummary::concentrated, the same top_key),
+  // decided no cell the real map did not know (BeliefSummary::known unchanged), and found
+  // none of the top group's waiting cells contradicted. The terminal rule waits for
+  // confirmations that such views cannot bring (a voxel that only one view shows, hidden
+  // from the others by something the map does not know): repeating them changes nothing.
+  // 0 (the default): off.
+  void setSettleViews(int views) {
+    if (views < 0) throw std::invalid_argument("episode: settle views must be >= 0");
+    settle_views_ = views;
+  }
+
   // Called with each step's record as it is made (e.g. to print progress).
   void setOnStep(std::function<void(const StepRecord&)> on_step) { on_step_ = std::move(on_step); }
 
@@ -122,6 +143,7 @@ class Episode {
     records_.push_back(r);
     if (on_step_) on_step_(r);
     if (r.belief.terminal) return finish(StopReason::kTerminal);
+    if (settles(r)) return finish(StopReason::kSettled);
     if (r.step >= max_steps_) return finish(StopReason::kBudget);
     if (!plan_actions_) return Decision{false, -1};
     int next = -1;
@@ -184,6 +206,17 @@ class Episode {
     reason_ = reason;
     return Decision{true, -1};
   }
+  // Counts the views in a row that changed nothing (records_ ends with r).
+  bool settles(const StepRecord& r) {
+    if (settle_views_ == 0) return false;
+    const BeliefSummary& now = r.belief;
+    const bool unchanged = records_.size() >= 2 && now.concentrated && !now.contradicted &&
+                           now.top_key == previous_top_key_ && now.known == previous_known_;
+    unchanged_views_ = unchanged ? unchanged_views_ + 1 : 0;
+    previous_top_key_ = now.top_key;
+    previous_known_ = now.known;
+    return unchanged_views_ >= settle_views_;
+  }
 
   Model* model_;
   Planner<Model> planner_;
@@ -196,6 +229,10 @@ class Episode {
   int pending_action_ = -1;
   double pending_planning_ms_ = 0.0;
   int pending_simulations_ = 0;
+  int settle_views_ = 0;
+  int unchanged_views_ = 0;
+  uint64_t previous_top_key_ = 0;
+  int previous_known_ = -1;
   StopReason reason_ = StopReason::kNone;
   std::string message_;
 };
@@ -203,7 +240,8 @@ class Episode {
 // What every phase's result holds, read off a finished episode.
 struct EpisodeOutcome {
   StopReason stop = StopReason::kNone;
-  bool terminal = false;            // ended by the model's terminal rule (not the budget)
+  bool terminal() const { return stop == StopReason::kTerminal; }  // by the terminal rule
+  bool concluded() const { return pomcp::concluded(stop); }        // terminal or settled
   int steps = 0;                    // moves made (views used after the first, passive)
   std::vector<double> planning_ms;  // every plan
   std::string error;                // why a refused move or an error ended it
@@ -213,7 +251,6 @@ template <class Model>
 EpisodeOutcome outcomeOf(const Episode<Model>& e) {
   EpisodeOutcome o;
   o.stop = e.stopReason();
-  o.terminal = o.stop == StopReason::kTerminal;
   o.steps = e.steps();
   o.planning_ms = e.planningMs();
   if (o.stop == StopReason::kMoveFailed || o.stop == StopReason::kError) o.error = e.stopMessage();
@@ -261,6 +298,8 @@ inline const char* toString(StopReason r) {
       return "running";
     case StopReason::kTerminal:
       return "terminal";
+    case StopReason::kSettled:
+      return "settled";
     case StopReason::kBudget:
       return "budget";
     case StopReason::kMoveFailed:
@@ -271,6 +310,11 @@ inline const char* toString(StopReason r) {
       return "error";
   }
   return "?";
+}
+
+inline bool concluded(const std::string& stop_name) {
+  return stop_name == toString(StopReason::kTerminal) ||
+         stop_name == toString(StopReason::kSettled);
 }
 
 }  // namespace pomcp

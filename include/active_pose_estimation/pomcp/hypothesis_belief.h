@@ -75,10 +75,15 @@ void sampleStates(const std::vector<double>& log_likelihoods, int agent, int n, 
 // terminal test on it. Both models' summarise() return this.
 struct BeliefSummary {
   int top_hypothesis = -1;  // a hypothesis of the heaviest group
+  uint64_t top_key = 0;     // that group's key
   double top_share = 0.0;   // that group's weight
   int distinct = 0;         // number of groups (distinct footprints or voxel sets)
   double entropy_bits = 0.0;
   bool terminal = false;  // the model's terminal rule holds: the phase may stop
+  // What the settle rule (Episode::setSettleViews) reads; the model fills these in:
+  bool concentrated = false;  // top_share is at least the terminal rule's share
+  bool contradicted = false;  // a cell the terminal rule still waits for was reported empty
+  int known = 0;              // cells (voxels) the real views have decided so far
 };
 
 // Groups the belief by key_of(hypothesis index) -> uint64_t (terminal left false). States
@@ -100,6 +105,7 @@ BeliefSummary groupBelief(const Belief<State>& belief, KeyOf&& key_of) {
     if (p > out.top_share) {
       out.top_share = p;
       out.top_hypothesis = kv.second.second;
+      out.top_key = kv.first;
     }
   }
   return out;

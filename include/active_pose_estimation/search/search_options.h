@@ -64,6 +64,11 @@ struct PhaseOptions {
   // A cell (voxel) counts as found object after this many consecutive object reports, so
   // that a flipped cell or two cannot end a phase on a wrong pose.
   int terminal_confirmations = 2;
+  // The settle rule (pomcp::Episode::setSettleViews): the phase also ends, as concluded,
+  // once this many views in a row left one prediction holding terminal_belief_share, decided
+  // no new cell and contradicted none of its waiting cells. 0: off (the paper has no such
+  // rule; its phases wait for every confirmation or the budget).
+  int settle_views = 6;
   int max_steps = 50;  // budget of real steps
 
   // Throws std::invalid_argument naming the bad field, "<phase>.<field>" for the phase's own.
