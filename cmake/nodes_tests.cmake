@@ -17,9 +17,10 @@ target_link_libraries(test_nodes ape_estimator_nodes gtest_main)
 find_package(rostest REQUIRED)
 ape_add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)
 target_link_libraries(test_sim_node ape_nodes gtest_main)
-add_dependencies(test_sim_node ${PROJECT_NAME}_generate_messages_cpp sim_node)
-# The node as a program (refused parameters end it; test_sim_node starts it itself).
-target_compile_definitions(test_sim_node PRIVATE APE_SIM_NODE_BIN="$<TARGET_FILE:sim_node>")
+add_dependencies(test_sim_node ${PROJECT_NAME}_generate_messages_cpp sim_node search_node)
+# The nodes as programs (refused parameters end them; test_sim_node starts them itself).
+target_compile_definitions(test_sim_node PRIVATE APE_SIM_NODE_BIN="$<TARGET_FILE:sim_node>"
+  APE_SEARCH_NODE_BIN="$<TARGET_FILE:search_node>")
 
 # test_node_io: each estimator alone against a fake move service and synthetic images /
 # clouds (test/ros/search_node_io.test, test/ros/pose_node_io.test).

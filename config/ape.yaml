@@ -23,8 +23,9 @@ error:                 # the per-cell (per-voxel) error model the belief updates
 search:                # the 2D Active Visual Search (Hellwig et al. IV-A)
   observation: grid    # grid (w x h cells classified by colour) | binary ("target seen")
   policy: pomcp        # who chooses the moves: pomcp (the planner below, the paper's) | sweep
-                       # | greedy: baselines on the same belief and terminal rule that plan
-                       # nothing (search/baseline_policies.h; doc/results.md compares them)
+                       # | greedy: baselines on the same belief and stop rules that plan
+                       # nothing | oracle: walks to the true pose (ape_experiment only)
+                       # (search/baseline_policies.h; doc/results.md compares them)
   placement: any       # pose hypotheses of the belief: flat | upright | any (ape_experiment:
                        # also the placements of its random targets)
   rewards:             # R_2D = P_action + P_re-observe + R_terminal + R_exploration + R_discovery

@@ -12,7 +12,7 @@
   <arg name="table_frame" default="table" doc="the frame of the grid"/>
   <arg name="active" default="true" doc="false: passive, the estimators never move the camera"/>
   <arg name="observation" default="" doc="grid | binary; empty: the configuration's"/>
-  <arg name="policy" default="" doc="the search's: pomcp | sweep | greedy; empty: config's"/>
+  <arg name="policy" default="" doc="the search's: pomcp | sweep | greedy (oracle is ape_experiment's only); empty: config's"/>
   <arg name="n_sim" default="" doc="POMCP simulations per step (both phases); empty: config's"/>
   <arg name="particles" default="" doc="particles (both phases); empty: the configuration's"/>
   <arg name="seed" default="" doc="planner seed (both phases); empty: the configuration's"/>

@@ -13,7 +13,7 @@
   <arg name="table_frame" default="table" doc="the frame of the grid"/>
   <arg name="active" default="true" doc="false: passive, never move the camera"/>
   <arg name="observation" default="" doc="grid | binary; empty: the configuration's"/>
-  <arg name="policy" default="" doc="pomcp | sweep | greedy; empty: the configuration's"/>
+  <arg name="policy" default="" doc="pomcp | sweep | greedy (oracle is ape_experiment's only); empty: the configuration's"/>
   <arg name="placement" default="" doc="flat | upright | any; empty: the configuration's"/>
   <arg name="n_sim" default="" doc="POMCP simulations per step; empty: the configuration's"/>
   <arg name="particles" default="" doc="particles of the belief; empty: the configuration's"/>

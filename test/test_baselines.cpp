@@ -99,7 +99,8 @@ TEST(SweepPolicy, TheRouteStartsAtTheNearestCornerAndCoversEveryCell) {
 // Letters the package does not ship, at poses out of the first view, on two grids.
 TEST(BaselinePolicies, FindUnseenLettersOnTheSameBeliefAndTerminalRule) {
   const ObjectLibrary lib = ObjectLibrary::loadFile(kTallLetters);
-  for (const SearchPolicy p : {SearchPolicy::kSweep, SearchPolicy::kGreedy}) {
+  for (const SearchPolicy p :
+       {SearchPolicy::kSweep, SearchPolicy::kGreedy, SearchPolicy::kOracle}) {
     for (const SharedOptions* shared : {&reference().shared, &oddGrid()}) {
       const SearchOptions o = withPolicy(p);
       int found = 0, episodes = 0;
@@ -155,6 +156,77 @@ TEST(BaselinePolicies, ATargetInTheFirstViewIsConfirmedAtOnce) {
   }
 }
 
+// The oracle knows where the target is: it walks there and confirms it, so on every scene it
+// needs fewer moves than the sweep (which covers the table until it sees the target) and it
+// never searches the far side of the table. It only runs with the truth, which is the true
+// pose's hypothesis.
+TEST(OraclePolicy, WalksStraightToTheTruthAndNeedsIt) {
+  const ObjectLibrary lib = ObjectLibrary::loadFile(kTallLetters);
+  const SharedOptions& shared = reference().shared;
+  int fewer = 0, scenes = 0;
+  for (const std::string& name : lib.names()) {
+    Scene scene;
+    scene.grid = shared.grid;
+    scene.target = PlacedObject{name, 1, Cell2{12, 11}};
+    scene.agent_start = Cell2{0, 0};
+    if (!fits(scene.target, lib, scene.grid)) continue;
+    int moves[2] = {0, 0};
+    for (const SearchPolicy p : {SearchPolicy::kOracle, SearchPolicy::kSweep}) {
+      GridWorld world(scene, lib, shared, ObservationKind::kGrid, 21);
+      int farthest = 0;  // the largest distance from the target's anchor the walk went
+      const SearchResult r = runSearchEpisode(
+          shared, withPolicy(p), lib, scene, &world, 21, [&](const pomcp::StepRecord& s) {
+            farthest = std::max(farthest, std::abs(s.agent.x - 12) + std::abs(s.agent.y - 11));
+          });
+      ASSERT_TRUE(searchSucceeded(r)) << toString(p) << " " << name;
+      moves[p == SearchPolicy::kSweep] = r.steps;
+      if (p == SearchPolicy::kOracle) {
+        // From (0, 0) the oracle's way is 23 cells long; it never walks away from the target.
+        EXPECT_LE(farthest, 23) << name;
+      }
+    }
+    ++scenes;
+    fewer += moves[0] < moves[1];
+    EXPECT_LT(moves[0], moves[1]) << name << ": oracle " << moves[0] << ", sweep " << moves[1];
+  }
+  EXPECT_GE(scenes, 4);
+  std::printf("[ measured ] oracle fewer moves than the sweep on %d of %d scenes\n", fewer, scenes);
+
+  const SearchOptions o = withPolicy(SearchPolicy::kOracle);
+  const PlacedObject truth{"J", 0, Cell2{9, 9}};
+  try {
+    SearchEpisode e(shared, o, lib.get("J"), Cell2{0, 0}, {}, 1);
+    ADD_FAILURE() << "an oracle without the truth was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("oracle needs the target's true pose"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(SearchEpisode(shared, withPolicy(SearchPolicy::kSweep), lib.get("J"), Cell2{0, 0},
+                             {}, 1, true, &truth),
+               std::invalid_argument)
+      << "only the oracle is given the truth";
+  SearchOptions flat = o;
+  flat.placement = PlacementSet::kFlat;
+  const PlacedObject upright{"J", 4, Cell2{9, 9}};
+  EXPECT_THROW(SearchEpisode(shared, flat, lib.get("J"), Cell2{0, 0}, {}, 1, true, &upright),
+               std::invalid_argument)
+      << "a truth that is none of the hypotheses";
+  EXPECT_NO_THROW(SearchEpisode(shared, o, lib.get("J"), Cell2{0, 0}, {}, 1, true, &truth));
+  // The true hypothesis is the one with the truth's voxels.
+  const PoseSpace poses(lib.get("J"), PlacementSet::kAny, shared.grid, {});
+  const int h = findTrueHypothesis(poses, truth);
+  ASSERT_GE(h, 0);
+  auto sortedVoxels = [&](const PlacedObject& p) {
+    std::vector<Cell3> v = p.voxels(lib);
+    std::sort(v.begin(), v.end(), [](const Cell3& a, const Cell3& b) {
+      return std::tie(a.z, a.y, a.x) < std::tie(b.z, b.y, b.x);
+    });
+    return v;
+  };
+  EXPECT_EQ(sortedVoxels(poses[h].pose), sortedVoxels(truth));
+  EXPECT_EQ(findTrueHypothesis(poses, PlacedObject{"J", 9, Cell2{9, 9}}), -1);
+}
+
 // After the first view from a corner, only the two moves into the grid are legal, and both
 // bring information (the view they add is unseen); the ones off the grid are -1.
 TEST(GreedyPolicy, GainsAreBitsOfTheLegalMovesOnly) {
@@ -184,7 +256,8 @@ TEST(BaselinePolicies, TheSameSeedGivesTheSameEpisode) {
   scene.grid = shared.grid;
   scene.target = PlacedObject{"Y", 2, Cell2{4, 13}};
   scene.agent_start = Cell2{15, 2};
-  for (const SearchPolicy p : {SearchPolicy::kSweep, SearchPolicy::kGreedy}) {
+  for (const SearchPolicy p :
+       {SearchPolicy::kSweep, SearchPolicy::kGreedy, SearchPolicy::kOracle}) {
     const SearchOptions o = withPolicy(p);
     std::vector<int> moves[2];
     for (auto& m : moves) {
@@ -224,11 +297,12 @@ TEST(BaselinePolicies, TheConfigurationNamesThePolicyAndRefusesAnUnknownOne) {
   EXPECT_EQ(loadConfigurationString(head + "greedy\n").search.policy, SearchPolicy::kGreedy);
   EXPECT_EQ(reference().search.policy, SearchPolicy::kPomcp) << "the paper's is the default";
   try {
-    loadConfigurationString(head + "oracle\n");
+    loadConfigurationString(head + "psychic\n");
     ADD_FAILURE() << "an unknown policy was accepted";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("search.policy"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("pomcp, sweep, greedy"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pomcp, sweep, greedy, oracle"), std::string::npos)
+        << e.what();
   }
   ConfigOverrides over;
   over.policy = "greedy";

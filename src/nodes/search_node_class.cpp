@@ -19,6 +19,10 @@ SearchNode::SearchNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : EstimatorNode(nh, private_nh, "search_node", Phase::kSearch, {}),
       it_(nh),
       server_(private_nh, "search", false) {
+  if (config_.search.policy == ape::SearchPolicy::kOracle)
+    throw std::invalid_argument(
+        "~policy / search.policy: oracle walks to the target's true pose, which the estimators "
+        "never see (it is ape_experiment's baseline); use pomcp, sweep or greedy");
   belief_pub_ = nh_.advertise<active_pose_estimation::BeliefArray>("search/belief", 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   // A queue of 2: the fresh view and one re-publication may arrive during a move call.

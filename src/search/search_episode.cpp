@@ -1,6 +1,7 @@
 #include "active_pose_estimation/search/search_episode.h"
 
 #include <memory>
+#include <stdexcept>
 
 #include "active_pose_estimation/search/baseline_policies.h"
 
@@ -17,7 +18,9 @@ std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid) {
 SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& options,
                              const Shape& target, Cell2 start,
                              const std::vector<Cell2>& obstacles, uint64_t seed,
-                             bool plan_actions) {
+                             bool plan_actions, const PlacedObject* truth) {
+  if (truth && options.policy != SearchPolicy::kOracle)
+    throw std::invalid_argument("search episode: only the oracle policy is given the truth");
   pomcp::PlannerOptions planner = options.planner;
   planner.seed = seed;
   poses_ = std::make_unique<PoseSpace>(target, options.placement, shared.grid, obstacles);
@@ -44,6 +47,21 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
       });
       break;
     }
+    case SearchPolicy::kOracle: {
+      if (!truth)
+        throw std::invalid_argument(
+            "search.policy: oracle needs the target's true pose, which only ape_experiment "
+            "gives it (the estimators never see the truth)");
+      const int h = findTrueHypothesis(*poses_, *truth);
+      if (h < 0)
+        throw std::invalid_argument("search.policy: oracle: the true pose is none of the "
+                                    "search's hypotheses (search.placement)");
+      auto oracle = std::make_shared<OraclePolicy>(h, seed);
+      e->setPolicy([m, e, oracle] {
+        return oracle->next(*m, e->planner().belief(), e->summary());
+      });
+      break;
+    }
   }
 }
 
@@ -65,8 +83,9 @@ SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& 
                               const std::function<void(const SearchEpisode&)>& on_end,
                               const std::function<bool()>& cancelled) {
   requireSameGrid(scene.grid, shared.grid, "runSearchEpisode");
+  const bool oracle = options.policy == SearchPolicy::kOracle;
   SearchEpisode search(shared, options, lib.get(scene.target.object), world->agentCell(),
-                       scene.obstacles, seed);
+                       scene.obstacles, seed, true, oracle ? &scene.target : nullptr);
   if (on_step) search.episode().setOnStep(on_step);
   pomcp::runEpisode(search.episode(), *world, cancelled);
 

@@ -30,14 +30,16 @@ const char* toString(SearchPolicy p) {
     case SearchPolicy::kPomcp: return "pomcp";
     case SearchPolicy::kSweep: return "sweep";
     case SearchPolicy::kGreedy: return "greedy";
+    case SearchPolicy::kOracle: return "oracle";
   }
   return "?";
 }
 
 SearchPolicy searchPolicyFromString(const std::string& s) {
-  for (auto p : {SearchPolicy::kPomcp, SearchPolicy::kSweep, SearchPolicy::kGreedy})
+  for (auto p :
+       {SearchPolicy::kPomcp, SearchPolicy::kSweep, SearchPolicy::kGreedy, SearchPolicy::kOracle})
     if (s == toString(p)) return p;
-  throw std::invalid_argument("unknown search policy '" + s + "' (pomcp, sweep, greedy)");
+  throw std::invalid_argument("unknown search policy '" + s + "' (pomcp, sweep, greedy, oracle)");
 }
 
 void PhaseOptions::validatePhase(const std::string& phase) const {

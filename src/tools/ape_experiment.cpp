@@ -170,7 +170,8 @@ int main(int argc, char** argv) {
                  "object library YAML (default: the package's config/objects.yaml)");
   app.add_option("--object", cfg.objects, "object name (repeatable; default: every object)");
   app.add_option("--policy", over.policy,
-                 "pomcp | sweep | greedy: who chooses the search's moves (default: the config's)");
+                 "pomcp | sweep | greedy | oracle (knows the truth): who chooses the search's "
+                 "moves (default: the config's)");
   app.add_option("--placement", over.search_placement,
                  "flat | upright | any: the search's hypotheses and the random targets "
                  "(default: the config's)");

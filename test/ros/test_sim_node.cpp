@@ -428,6 +428,24 @@ TEST(SimNodeParams, AnUnknownPrivateParameterStopsTheNodeNamingIt) {
                                                           << out;
 }
 
+// The oracle policy walks to the true pose, which an estimator never sees: search_node
+// refuses it at start (exit 1, naming it) instead of failing at the first goal.
+TEST(SearchNodeParams, TheOraclePolicyIsRefusedAtStart) {
+  ape::testing::TempDir dir;
+  const std::string log = dir.file("search_node.log");
+  const std::string ns = "/param_check", name = "search_node_oracle";
+  const int code =
+      runAndWait(APE_SEARCH_NODE_BIN, {"__name:=" + name, "__ns:=" + ns, "_policy:=oracle"}, log,
+                 30.0);
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ros::param::del(ns + "/" + name);
+  EXPECT_EQ(code, 1) << "search_node with _policy:=oracle "
+                     << (code < 0 ? "ran on (killed after 30 s)" : "exited with another code")
+                     << "; its output:\n" << out;
+  EXPECT_NE(out.find("oracle walks to the target's true pose"), std::string::npos) << out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -67,4 +67,25 @@ class GreedyPolicy {
   Rng rng_;
 };
 
+// A searcher that knows where the target is: the walk that confirms the true footprint
+// (confirmingMove of the true hypothesis), then, once its cells are confirmed and while the
+// stop rules have not ended the search (the belief not yet concentrated on it), the greedy
+// move. It ends on the same stop rules as every policy, so its moves are what those rules
+// ask of a walker that needs no search: an upper bound on the fewest moves they allow (its
+// walk is greedy, not the shortest), and the yardstick the other policies are held against.
+class OraclePolicy {
+ public:
+  OraclePolicy(int true_hypothesis, uint64_t seed) : truth_(true_hypothesis), greedy_(seed) {}
+  int next(const SearchModel& m, const pomcp::Belief<SearchState>& belief,
+           const pomcp::BeliefSummary& summary);
+
+ private:
+  int truth_;
+  GreedyPolicy greedy_;
+};
+
+// The hypothesis of `poses` with the voxels of `truth` (its object's placement), else one
+// with its footprint; -1 when none has.
+int findTrueHypothesis(const PoseSpace& poses, const PlacedObject& truth);
+
 }  // namespace ape

@@ -23,14 +23,17 @@ class SearchEpisode {
  public:
   // The search for `target` (options.placement's poses, none covering an obstacle) from
   // `start`, planner seeded by `seed`; the belief starts from the uniform prior. Passive
-  // (plan_actions false): views are used as they come, nothing is planned. `shared` must
-  // outlive the episode. Throws std::invalid_argument for bad options or a target that fits
-  // nowhere.
+  // (plan_actions false): views are used as they come, nothing is planned. `truth`, the
+  // target's true placement, is for the oracle policy only (options.policy kOracle needs it;
+  // every other policy is given none). `shared` must outlive the episode. Throws
+  // std::invalid_argument for bad options, a target that fits nowhere, or an oracle without
+  // a truth among the hypotheses.
   SearchEpisode(const SharedOptions& shared, const SearchOptions& options, const Shape& target,
                 Cell2 start, const std::vector<Cell2>& obstacles, uint64_t seed,
-                bool plan_actions = true);
+                bool plan_actions = true, const PlacedObject* truth = nullptr);
   SearchEpisode(SharedOptions&&, const SearchOptions&, const Shape&, Cell2,
-                const std::vector<Cell2>&, uint64_t, bool = true) = delete;
+                const std::vector<Cell2>&, uint64_t, bool = true,
+                const PlacedObject* = nullptr) = delete;
 
   pomcp::Decision observe(const SearchObservation& o, Cell2 agent) {
     return episode_->observe(o, agent);

@@ -18,7 +18,7 @@ RolloutPolicy rolloutPolicyFromString(const std::string& s);
 
 // Who chooses the search's moves: the paper's POMCP planner, or a baseline on the same belief
 // and terminal rule (search/baseline_policies.h), to hold the planner against.
-enum class SearchPolicy { kPomcp, kSweep, kGreedy };
+enum class SearchPolicy { kPomcp, kSweep, kGreedy, kOracle };
 const char* toString(SearchPolicy p);
 SearchPolicy searchPolicyFromString(const std::string& s);
 
@@ -89,9 +89,12 @@ struct SearchOptions : PhaseOptions {
   //   sweep: boustrophedon strips of the view's width from the nearest corner; once one
   //     footprint holds terminal_belief_share, the shortest walk that confirms it;
   //   greedy: the move of the largest one-step expected information gain on the belief
-  //     (noise-free predicted views); where no move gains, the same walk.
+  //     (noise-free predicted views); where no move gains, the same walk;
+  //   oracle: knows the true pose: the walk that confirms the true footprint, then greedy
+  //     moves until the belief has concentrated on it (ape_experiment only: the estimators
+  //     never see the truth).
   // The baselines plan nothing: the planner's N_sim and tree are unused, its belief update
-  // and the terminal rule are the same.
+  // and the stop rules are the same.
   SearchPolicy policy = SearchPolicy::kPomcp;
   PlacementSet placement = PlacementSet::kAny;  // the pose hypotheses the belief admits
   SearchRewards rewards;
