@@ -73,7 +73,8 @@ search:                # the 2D Active Visual Search (Hellwig et al. IV-A)
   settle_views: 6               # also stop (settled) after this many views in a row that left
                                 # one footprint holding the share, decided no new cell and
                                 # contradicted none of its unconfirmed cells: repeating views
-                                # cannot bring a confirmation that something hides; 0: off
+                                # cannot bring a confirmation that something hides; 0: off.
+                                # Grid observations only (a binary view decides no cell)
   max_steps: 100                # budget of real steps
 
 pose:                  # the 3D Active Pose Estimation (Hellwig et al. IV-B), after the search

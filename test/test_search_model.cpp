@@ -310,5 +310,18 @@ TEST(SearchModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted
   EXPECT_FALSE(s.model->summarise(sure).contradicted);
 }
 
+// The settle rule reads per-cell evidence: a grid search has it (search.settle_views), a
+// binary one, which decides no cell, does not.
+TEST(SearchEpisode, TheSettleRuleIsTheGridObservationsOnly) {
+  World2D s;
+  SearchOptions o = s.options;
+  o.settle_views = 4;
+  o.observation = ObservationKind::kGrid;
+  const Shape& l = s.objects.get("L");
+  EXPECT_EQ(SearchEpisode(s.shared, o, l, Cell2{0, 0}, {}, 1).episode().settleViews(), 4);
+  o.observation = ObservationKind::kBinary;
+  EXPECT_EQ(SearchEpisode(s.shared, o, l, Cell2{0, 0}, {}, 1).episode().settleViews(), 0);
+}
+
 }  // namespace
 }  // namespace ape

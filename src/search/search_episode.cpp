@@ -27,7 +27,11 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
   model_ = std::make_unique<SearchModel>(shared, options, poses_.get(), start, obstacles);
   episode_ = std::make_unique<pomcp::Episode<SearchModel>>(model_.get(), planner, options.max_steps,
                                                            plan_actions);
-  episode_->setSettleViews(options.settle_views);
+  // The settle rule reads per-cell evidence (decided cells, contradicted ones), which a
+  // binary view does not give; the binary terminal rule (the target in the latest view)
+  // also leaves the camera over the object for the pose phase. Grid observations only.
+  episode_->setSettleViews(options.observation == ObservationKind::kGrid ? options.settle_views
+                                                                         : 0);
   episode_->startFromPrior();
   if (!plan_actions) return;
   SearchModel* m = model_.get();

@@ -104,6 +104,7 @@ class Episode {
     if (views < 0) throw std::invalid_argument("episode: settle views must be >= 0");
     settle_views_ = views;
   }
+  int settleViews() const { return settle_views_; }
 
   // Called with each step's record as it is made (e.g. to print progress).
   void setOnStep(std::function<void(const StepRecord&)> on_step) { on_step_ = std::move(on_step); }

@@ -67,7 +67,8 @@ struct PhaseOptions {
   // The settle rule (pomcp::Episode::setSettleViews): the phase also ends, as concluded,
   // once this many views in a row left one prediction holding terminal_belief_share, decided
   // no new cell and contradicted none of its waiting cells. 0: off (the paper has no such
-  // rule; its phases wait for every confirmation or the budget).
+  // rule; its phases wait for every confirmation or the budget). The search applies it to
+  // grid observations only: a binary view decides no cell.
   int settle_views = 6;
   int max_steps = 50;  // budget of real steps
 
