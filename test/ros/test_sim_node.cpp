@@ -405,24 +405,32 @@ int runAndWait(const std::string& program, const std::vector<std::string>& args,
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// Starts `program` as node `name` in its own namespace (should it run, it serves nothing the
+/// other cases use) with the private parameters `params` (_key:=value), expects it to stop
+/// with exit code 1 within 30 s, and returns what it printed.
+std::string expectRefusedAtStart(const std::string& program, const std::string& name,
+                                 const std::vector<std::string>& params) {
+  ape::testing::TempDir dir;
+  const std::string log = dir.file(name + ".log");
+  const std::string ns = "/param_check";
+  std::vector<std::string> args = {"__name:=" + name, "__ns:=" + ns};
+  args.insert(args.end(), params.begin(), params.end());
+  const int code = runAndWait(program, args, log, 30.0);
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ros::param::del(ns + "/" + name);
+  EXPECT_EQ(code, 1) << name << " "
+                     << (code < 0 ? "ran on (killed after 30 s)" : "exited with another code")
+                     << "; its output:\n" << out;
+  return out;
+}
+
 // A private parameter sim_node does not read (a typo, another node's) stops it with exit code 1
 // and one line naming the parameter and the ones it knows, as search_node does; it does not run
 // on as if nothing were wrong. (Known ones are accepted: this launch's sim_node runs with four.)
 TEST(SimNodeParams, AnUnknownPrivateParameterStopsTheNodeNamingIt) {
-  ape::testing::TempDir dir;
-  const std::string log = dir.file("sim_node.log");
-  // Its own name and namespace: should it run, it serves nothing the other cases use.
-  const std::string ns = "/param_check", name = "sim_node_bogus";
-  const int code = runAndWait(APE_SIM_NODE_BIN,
-                              {"__name:=" + name, "__ns:=" + ns, "_bogus_param:=1",
-                               "_scene:=flat_l"},
-                              log, 30.0);
-  std::ifstream in(log);
-  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  ros::param::del(ns + "/" + name);
-  EXPECT_EQ(code, 1) << "sim_node with _bogus_param:=1 "
-                     << (code < 0 ? "ran on (killed after 30 s)" : "exited with another code")
-                     << "; its output:\n" << out;
+  const std::string out = expectRefusedAtStart(APE_SIM_NODE_BIN, "sim_node_bogus",
+                                               {"_bogus_param:=1", "_scene:=flat_l"});
   EXPECT_NE(out.find("~bogus_param: unknown parameter"), std::string::npos) << out;
   EXPECT_NE(out.find("scene_folders"), std::string::npos) << "the known ones are not named: "
                                                           << out;
@@ -431,18 +439,8 @@ TEST(SimNodeParams, AnUnknownPrivateParameterStopsTheNodeNamingIt) {
 // The oracle policy walks to the true pose, which an estimator never sees: search_node
 // refuses it at start (exit 1, naming it) instead of failing at the first goal.
 TEST(SearchNodeParams, TheOraclePolicyIsRefusedAtStart) {
-  ape::testing::TempDir dir;
-  const std::string log = dir.file("search_node.log");
-  const std::string ns = "/param_check", name = "search_node_oracle";
-  const int code =
-      runAndWait(APE_SEARCH_NODE_BIN, {"__name:=" + name, "__ns:=" + ns, "_policy:=oracle"}, log,
-                 30.0);
-  std::ifstream in(log);
-  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  ros::param::del(ns + "/" + name);
-  EXPECT_EQ(code, 1) << "search_node with _policy:=oracle "
-                     << (code < 0 ? "ran on (killed after 30 s)" : "exited with another code")
-                     << "; its output:\n" << out;
+  const std::string out =
+      expectRefusedAtStart(APE_SEARCH_NODE_BIN, "search_node_oracle", {"_policy:=oracle"});
   EXPECT_NE(out.find("oracle walks to the target's true pose"), std::string::npos) << out;
 }
 
