@@ -191,6 +191,8 @@ if(CATKIN_ENABLE_TESTING)
   ape_add_pyunit(intervals test/test_intervals.py)
   # scripts/compare_policies.py, the search policies' side-by-side table.
   ape_add_pyunit(compare_policies test/test_compare_policies.py)
+  # scripts/sweep.py's settings and commands (policies, starts, the planner's names kept).
+  ape_add_pyunit(sweep_settings test/test_sweep_settings.py)
   # The quick sweep through two Dask workers gives the local runner's rows.
   ape_add_pyunit(sweep_dask test/test_sweep_dask.py
     ARGS --bin ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ape_experiment)

@@ -12,6 +12,9 @@
 #   particles    particles K                             (list allowed)
 #   pose_prior   handoff | uniform: the pose phase's prior (search+pose; list allowed;
 #                default handoff)
+#   policy       pomcp | sweep | greedy | oracle: who chooses the search's moves (list
+#                allowed; default pomcp)
+#   start        "x,y": the camera's first cell in the random scenes (default: 0,0)
 #   episodes     episodes per object and setting
 #   seed         master seed. The same seed in every setting of a group means every
 #                setting sees the same scenes (common random numbers), so differences
@@ -79,3 +82,22 @@ groups:
   #     the table: the scenes of (b) without distractors, so the report pairs the planners.
   - name: letters_paper
     search_config: config/ape_paper.yaml
+
+  # (f) The search's policies side by side (doc/results.md (vi)): the planner, the sweep, the
+  #     greedy walk and the oracle on the same scenes, search + pose, any placement, from the
+  #     corner and from the middle of the table.  4 + 4 settings x 7 letters.
+  - name: policies
+    phase: search+pose
+    placement: any
+    observation: grid
+    policy: [pomcp, sweep, greedy, oracle]
+    episodes: 50
+    seed: 2024
+  - name: policies_mid
+    phase: search+pose
+    placement: any
+    observation: grid
+    policy: [pomcp, sweep, greedy, oracle]
+    start: "10,10"
+    episodes: 50
+    seed: 2024

@@ -14,7 +14,7 @@ Figures (each only if its group's CSVs are there):
   fig6_L_paper_planner.png      fig1 with the paper's planner (config/ape_paper.yaml)
   fig7_letters_paper_planner.png  every letter alone: our planner vs the paper's, same scenes
 and tables.md (markdown tables of the same figures, paired comparisons of settings that
-share scenes, and every setting against the same setting in another world, --against). Every success rate has its Wilson 95 % interval, every mean a seeded percentile
+share scenes, the search's policies side by side (groups policies, policies_mid), and every setting against the same setting in another world, --against). Every success rate has its Wilson 95 % interval, every mean a seeded percentile
 bootstrap 95 % interval (2000 resamples), in the tables ([lo, hi]) and as error bars; paired
 comparisons give the difference of rates with Newcombe's paired interval and the exact McNemar
 p-value, and the mean difference of steps with a paired bootstrap interval (scripts/intervals.py).
@@ -29,6 +29,7 @@ import re
 
 import matplotlib
 matplotlib.use("Agg")
+import compare_policies  # noqa: E402  (scripts/compare_policies.py, next to this script)
 import intervals as iv  # noqa: E402  (scripts/intervals.py, next to this script)
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -550,6 +551,21 @@ def paired_tables(L, L_paper, letters, letters_paper, pose, prior, tables):
         tables.append(("Paired comparisons (settings that share scenes)", lines))
 
 
+def policies_table(rows, where, tables):
+    """The search's policies side by side (scripts/compare_policies.py's table), the planner
+    first; the rows of one group, one setting per policy, the same scenes."""
+    by_policy = {}
+    for r in rows:
+        by_policy.setdefault(r.get("policy") or "pomcp", {})[(r["episode"], r["object"],
+                                                               r["seed"])] = r
+    known = ["pomcp", "sweep", "greedy", "oracle"]  # the planner first, the yardstick last
+    order = sorted(by_policy, key=lambda p: (known.index(p) if p in known else len(known), p))
+    if len(order) < 2:
+        return
+    lines = compare_policies.table([(p, by_policy[p]) for p in order], per_object=True)
+    tables.append(("The search's policies side by side, %s" % where, lines))
+
+
 def world_table(csv_dir, other_dir, tables):
     """Every setting of the sweep in this world (the Bullet world) against the same setting in
     another (the grid world), on the same scenes: the rates in both, their paired difference,
@@ -627,9 +643,14 @@ def main():
                      path("fig7_letters_paper_planner.png"), tables)
     prior = load_group(a.csv, "letters_pose_prior")
     paired_tables(L, L_paper, letters, letters_paper, pose, prior, tables)
+    policies = load_group(a.csv, "policies")
+    policies_table(policies, "start in the corner", tables)
+    policies_mid = load_group(a.csv, "policies_mid")
+    policies_table(policies_mid, "start in the middle (10, 10)", tables)
     if a.against and os.path.isdir(a.against) and os.path.abspath(a.against) != os.path.abspath(a.csv):
         world_table(a.csv, a.against, tables)
-    errors = [r for r in L + L_paper + letters + letters_paper + pose + prior if r.get("error")]
+    errors = [r for r in L + L_paper + letters + letters_paper + pose + prior + policies +
+              policies_mid if r.get("error")]
     with open(os.path.join(a.out, a.prefix + "tables.md"), "w") as f:
         f.write("<!-- written by scripts/plot_results.py from %s -->\n" % os.path.relpath(a.csv, a.out))
         for title, lines in tables:

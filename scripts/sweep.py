@@ -49,7 +49,8 @@ def default_bin():
     ws = os.environ.get("APE_WS") or subprocess.run(
         ["bash", os.path.join(ROOT, "scripts/ws")], capture_output=True, text=True).stdout.strip()
     return os.path.join(ws, "devel/lib/active_pose_estimation/ape_experiment")
-LIST_KEYS = ("observation", "distractors", "n_sim", "particles", "pose_prior")
+LIST_KEYS = ("observation", "distractors", "n_sim", "particles", "pose_prior", "policy")
+POLICIES = ("pomcp", "sweep", "greedy", "oracle")
 # The measured times in ape_experiment's CSV rows and JSON summaries: they differ from run to
 # run (machine load, which host); every other column is a function of the seed and options
 # (no config sets planner.time_budget_ms, so N_sim, not the clock, ends a planning step).
@@ -57,7 +58,8 @@ TIMING_COLUMNS = ("mean_planning_ms", "p95_planning_ms", "pose_mean_planning_ms"
 TIMING_SUMMARY_KEYS = ("mean_planning_ms", "p95_planning_ms", "mean_pose_planning_ms", "wall_s",
                        "time_s")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
-         "particles", "episodes", "seed", "shards", "search_config", "pose_prior"}
+         "particles", "episodes", "seed", "shards", "search_config", "pose_prior", "policy",
+         "start"}
 
 
 def load_config(path):
@@ -87,20 +89,24 @@ def expand(cfg, only=None):
         bad = set(g) - KNOWN - {"name"}
         if bad:
             sys.exit("sweep.py: group %s: unknown key(s) %s" % (name, sorted(bad)))
-        p = {"pose_prior": "handoff"}
+        p = {"pose_prior": "handoff", "policy": "pomcp"}
         p.update(defaults)
         p.update({k: v for k, v in g.items() if k != "name"})
         lists = [as_list(p[k]) for k in LIST_KEYS]
-        for obs, dis, n, k, prior in itertools.product(*lists):
+        for obs, dis, n, k, prior, policy in itertools.product(*lists):
             if prior not in ("handoff", "uniform"):
                 sys.exit("sweep.py: group %s: pose_prior %r (handoff, uniform)" % (name, prior))
+            if policy not in POLICIES:
+                sys.exit("sweep.py: group %s: policy %r (%s)" % (name, policy, ", ".join(POLICIES)))
             s = dict(p, observation=obs, distractors=int(dis), n_sim=int(n), particles=int(k),
-                     pose_prior=prior, group=name)
+                     pose_prior=prior, policy=policy, group=name)
             s["objects"] = as_list(p.get("objects") or [])
-            # The name of a hand-off setting stays what it was before pose_prior existed.
-            s["name"] = "%s_%s_n%d_k%d_d%d%s" % (
+            # The name of a hand-off setting of the planner stays what it was before pose_prior
+            # and policy existed.
+            s["name"] = "%s_%s_n%d_k%d_d%d%s%s" % (
                 s["phase"].replace("+", "_"), obs, s["n_sim"], s["particles"], s["distractors"],
-                "" if prior == "handoff" else "_" + prior)
+                "" if prior == "handoff" else "_" + prior,
+                "" if policy == "pomcp" else "_" + policy)
             settings.append(s)
     return settings
 
@@ -133,6 +139,10 @@ def command(a, s, shard, nshards):
            "--seed", str(s["seed"]), "--shard", "%d/%d" % (shard, nshards)]
     if s["phase"] == "search+pose":
         cmd += ["--pose-prior", s["pose_prior"]]
+    if s.get("policy", "pomcp") != "pomcp":
+        cmd += ["--policy", s["policy"]]
+    if s.get("start"):
+        cmd += ["--start", str(s["start"])]
     for o in s["objects"]:
         cmd += ["--object", str(o)]
     return cmd
