@@ -76,7 +76,8 @@ EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
   EpisodeSuccess s;
   s.search = searchSucceeded(search);
   if (pose) s.pose = poseSucceeded(*pose);
-  if (pose && check) s.end_to_end = endToEndSucceeded(search.concluded(), pose->concluded(), *check, rule);
+  if (pose && check)
+    s.end_to_end = endToEndSucceeded(search.concluded(), pose->concluded(), *check, rule);
   return s;
 }
 

@@ -151,8 +151,8 @@ class EstimatorNode {
     }
   }
   /// Answers the action's goal with the ended episode's result: succeeded after its stop
-  /// rules (terminal or settled), preempted after a cancel, aborted otherwise. Nothing when no goal is active (an
-  /// episode started from a topic, or passive).
+  /// rules (terminal or settled), preempted after a cancel, aborted otherwise. Nothing when
+  /// no goal is active (an episode started from a topic, or passive).
   template <class Server, class Result>
   void answerGoal(Server& server, const Result& result) const {
     if (!server.isActive()) return;

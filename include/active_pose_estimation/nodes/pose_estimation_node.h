@@ -9,9 +9,9 @@
 //   the configuration's grid, every particle's orientation, weight and voxels on the grid, at
 //   most ape::kMaxHandOffParticles particles); a rejected one aborts the goal with the field
 //   named. Feedback: EpisodeProgress per step. The result: succeeded when the terminal rule
-//   or the settle rule ended the episode (no view changes the estimate), aborted otherwise (stop: budget,
-//   move_failed, error), preempted on a cancel or a new goal; with the estimate whenever the
-//   belief has one.
+//   or the settle rule ended the episode (no view changes the estimate), aborted otherwise
+//   (stop: budget, move_failed, error), preempted on a cancel or a new goal; with the
+//   estimate whenever the belief has one.
 // Subscribes (relative names):
 //   search/belief           active_pose_estimation/BeliefArray (latched); only with
 //                           ~start_on_belief: a belief that arrives while no episode runs

@@ -7,9 +7,9 @@
 //   (a name in ~objects; else the goal is aborted at once) and may set the observation kind,
 //   the step budget and the planner seed. Feedback: EpisodeProgress per step. The result:
 //   succeeded when the search's stop rules ended it (terminal: the footprint found and
-//   confirmed; settled: found, and the latest views changed nothing),
-//   aborted otherwise (stop: budget, move_failed, error), preempted on a cancel or a new goal;
-//   each with the belief, the believed footprint and the steps.
+//   confirmed; settled: found, and the latest views changed nothing), aborted otherwise
+//   (stop: budget, move_failed, error), preempted on a cancel or a new goal; each with the
+//   belief, the believed footprint and the steps.
 // Subscribes (relative names):
 //   camera/rgb/image_raw    sensor_msgs/Image, rgb8 or bgr8 (image_transport); others are
 //                           rejected with a throttled error

@@ -11,10 +11,10 @@
 //
 // Stop rules, in this order, after each update: the model's terminal rule (its summarise());
 // the settle rule, when set (setSettleViews); the step budget; a stop() by the caller (a
-// refused move, a cancel). A view taken from
-// another cell than the last action leads to (the camera moved by someone else, or a
-// simulator that restarted) relocates the real context there before the update, so the
-// belief stays right; so does every view in passive mode (plan_actions false).
+// refused move, a cancel). A view taken from another cell than the last action leads to
+// (the camera moved by someone else, or a simulator that restarted) relocates the real
+// context there before the update, so the belief stays right; so does every view in passive
+// mode (plan_actions false).
 //
 // A Model here is a pomcp::Planner Model (planner.h) with, in addition:
 //   pomcp::BeliefSummary summarise(const Belief<State>&) const;  // its terminal rule
