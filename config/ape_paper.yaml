@@ -1,7 +1,8 @@
 # The paper's reference planner (Hellwig et al.; Silver & Veness 2010), for both phases:
 # uniformly random rollouts, discount 0.95, UCB c 10, R_exploration 1 and no coverage shaping,
-# two confirmations. config/ape.yaml differs in those keys, and its comments say why; every
-# key not given here is config/ape.yaml's.
+# two confirmations, no settle rule (a phase ends by its terminal rule or its budget).
+# config/ape.yaml differs in those keys, and its comments say why; every key not given here
+# is config/ape.yaml's.
 
 search:
   rewards:
