@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "active_pose_estimation/core/enum_names.h"
+
 namespace ape {
 
 const char* toString(CellValue v) {
@@ -21,12 +23,10 @@ const char* toString(CellValue v) {
 }
 
 CellValue cellValueFromString(const std::string& s) {
-  for (int i = 0; i < kNumCellValues; ++i) {
-    const auto v = static_cast<CellValue>(i);
-    if (s == toString(v)) return v;
-  }
-  throw std::invalid_argument("unknown cell value '" + s +
-                              "' (empty, candidate, object, other_object, blocked)");
+  return enumFromName(s,
+                      {CellValue::kEmpty, CellValue::kCandidate, CellValue::kObject,
+                       CellValue::kOtherObject, CellValue::kBlocked},
+                      "cell value");
 }
 
 void GridSpec::validate() const {

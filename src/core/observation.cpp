@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "active_pose_estimation/core/enum_names.h"
+
 namespace ape {
 
 const char* toString(ObservationKind k) {
@@ -9,9 +11,7 @@ const char* toString(ObservationKind k) {
 }
 
 ObservationKind observationKindFromString(const std::string& s) {
-  if (s == "grid") return ObservationKind::kGrid;
-  if (s == "binary") return ObservationKind::kBinary;
-  throw std::invalid_argument("unknown observation '" + s + "' (grid, binary)");
+  return enumFromName(s, {ObservationKind::kGrid, ObservationKind::kBinary}, "observation");
 }
 
 void ErrorModel::validate() const {

@@ -6,21 +6,19 @@
 #include <set>
 #include <stdexcept>
 
+#include "active_pose_estimation/core/enum_names.h"
+
 namespace ape {
 
 const char* toString(Placement p) { return p == Placement::kFlat ? "flat" : "upright"; }
 
 Placement placementFromString(const std::string& s) {
-  if (s == "flat") return Placement::kFlat;
-  if (s == "upright") return Placement::kUpright;
-  throw std::invalid_argument("unknown placement '" + s + "' (flat, upright)");
+  return enumFromName(s, {Placement::kFlat, Placement::kUpright}, "placement");
 }
 
 PlacementSet placementSetFromString(const std::string& s) {
-  if (s == "flat") return PlacementSet::kFlat;
-  if (s == "upright") return PlacementSet::kUpright;
-  if (s == "any") return PlacementSet::kAny;
-  throw std::invalid_argument("unknown placement '" + s + "' (flat, upright, any)");
+  return enumFromName(s, {PlacementSet::kFlat, PlacementSet::kUpright, PlacementSet::kAny},
+                      "placement");
 }
 
 const char* toString(PlacementSet p) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <utility>
 
+#include "active_pose_estimation/core/enum_names.h"
+
 namespace ape {
 
 const char* toString(RolloutPolicy p) {
@@ -18,11 +20,10 @@ const char* toString(RolloutPolicy p) {
 }
 
 RolloutPolicy rolloutPolicyFromString(const std::string& s) {
-  for (auto p : {RolloutPolicy::kRandom, RolloutPolicy::kGreedyExploration,
-                 RolloutPolicy::kTowardsHypothesis, RolloutPolicy::kCoverage})
-    if (s == toString(p)) return p;
-  throw std::invalid_argument("unknown rollout policy '" + s +
-                              "' (random, greedy_exploration, towards_hypothesis, coverage)");
+  return enumFromName(s,
+                      {RolloutPolicy::kRandom, RolloutPolicy::kGreedyExploration,
+                       RolloutPolicy::kTowardsHypothesis, RolloutPolicy::kCoverage},
+                      "rollout policy");
 }
 
 const char* toString(SearchPolicy p) {
@@ -36,10 +37,9 @@ const char* toString(SearchPolicy p) {
 }
 
 SearchPolicy searchPolicyFromString(const std::string& s) {
-  for (auto p :
-       {SearchPolicy::kPomcp, SearchPolicy::kSweep, SearchPolicy::kGreedy, SearchPolicy::kOracle})
-    if (s == toString(p)) return p;
-  throw std::invalid_argument("unknown search policy '" + s + "' (pomcp, sweep, greedy, oracle)");
+  return enumFromName(
+      s, {SearchPolicy::kPomcp, SearchPolicy::kSweep, SearchPolicy::kGreedy, SearchPolicy::kOracle},
+      "search policy");
 }
 
 void PhaseOptions::validatePhase(const std::string& phase) const {
