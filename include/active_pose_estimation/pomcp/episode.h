@@ -207,15 +207,16 @@ class Episode {
     reason_ = reason;
     return Decision{true, -1};
   }
-  // Counts the views in a row that changed nothing (records_ ends with r).
+  // Counts the views in a row that changed nothing against the view before them (records_
+  // ends with r).
   bool settles(const StepRecord& r) {
     if (settle_views_ == 0) return false;
     const BeliefSummary& now = r.belief;
-    const bool unchanged = records_.size() >= 2 && now.concentrated && !now.contradicted &&
-                           now.top_key == previous_top_key_ && now.known == previous_known_;
+    const BeliefSummary* before =
+        records_.size() >= 2 ? &records_[records_.size() - 2].belief : nullptr;
+    const bool unchanged = before && now.concentrated && !now.contradicted &&
+                           now.top_key == before->top_key && now.known == before->known;
     unchanged_views_ = unchanged ? unchanged_views_ + 1 : 0;
-    previous_top_key_ = now.top_key;
-    previous_known_ = now.known;
     return unchanged_views_ >= settle_views_;
   }
 
@@ -232,8 +233,6 @@ class Episode {
   int pending_simulations_ = 0;
   int settle_views_ = 0;
   int unchanged_views_ = 0;
-  uint64_t previous_top_key_ = 0;
-  int previous_known_ = -1;
   StopReason reason_ = StopReason::kNone;
   std::string message_;
 };
