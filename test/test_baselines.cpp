@@ -214,7 +214,7 @@ TEST(OraclePolicy, WalksStraightToTheTruthAndNeedsIt) {
   EXPECT_NO_THROW(SearchEpisode(shared, o, lib.get("J"), Cell2{0, 0}, {}, 1, true, &truth));
   // The true hypothesis is the one with the truth's voxels.
   const PoseSpace poses(lib.get("J"), PlacementSet::kAny, shared.grid, {});
-  const int h = findTrueHypothesis(poses, truth);
+  const int h = findTrueHypothesis(poses, lib.get("J"), truth);
   ASSERT_GE(h, 0);
   auto sortedVoxels = [&](const PlacedObject& p) {
     std::vector<Cell3> v = p.voxels(lib);
@@ -224,7 +224,7 @@ TEST(OraclePolicy, WalksStraightToTheTruthAndNeedsIt) {
     return v;
   };
   EXPECT_EQ(sortedVoxels(poses[h].pose), sortedVoxels(truth));
-  EXPECT_EQ(findTrueHypothesis(poses, PlacedObject{"J", 9, Cell2{9, 9}}), -1);
+  EXPECT_EQ(findTrueHypothesis(poses, lib.get("J"), PlacedObject{"J", 9, Cell2{9, 9}}), -1);
 }
 
 // After the first view from a corner, only the two moves into the grid are legal, and both

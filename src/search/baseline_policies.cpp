@@ -193,30 +193,13 @@ int OraclePolicy::next(const SearchModel& m, const pomcp::Belief<SearchState>& b
   return a >= 0 ? a : greedy_.next(m, belief, summary);
 }
 
-int findTrueHypothesis(const PoseSpace& poses, const PlacedObject& truth) {
+int findTrueHypothesis(const PoseSpace& poses, const Shape& shape, const PlacedObject& truth) {
   if (truth.orientation < 0 || truth.orientation >= Shape::kNumOrientations) return -1;
-  auto voxelsOf = [&](const PlacedObject& p) {
-    std::vector<std::array<int, 3>> v;
-    for (const Cell3& c : poses.orientationCells(p.orientation))
-      v.push_back({c.z, p.anchor.y + c.y, p.anchor.x + c.x});
-    std::sort(v.begin(), v.end());
-    return v;
-  };
-  auto footprintOf = [&](const PlacedObject& p) {
-    std::vector<std::array<int, 2>> f;
-    for (const Cell2& c : poses.orientationFootprint(p.orientation))
-      f.push_back({p.anchor.y + c.y, p.anchor.x + c.x});
-    std::sort(f.begin(), f.end());
-    return f;
-  };
-  const auto voxels = voxelsOf(truth);
-  const auto footprint = footprintOf(truth);
-  int same_footprint = -1;
-  for (int i = 0; i < poses.size(); ++i) {
-    if (voxelsOf(poses[i].pose) == voxels) return i;
-    if (same_footprint < 0 && footprintOf(poses[i].pose) == footprint) same_footprint = i;
-  }
-  return same_footprint;
+  const int orientation = shape.canonicalOrientation(truth.orientation);
+  for (int i = 0; i < poses.size(); ++i)
+    if (poses[i].pose.orientation == orientation && poses[i].pose.anchor == truth.anchor)
+      return i;
+  return -1;
 }
 
 }  // namespace ape

@@ -56,7 +56,7 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
         throw std::invalid_argument(
             "search.policy: oracle needs the target's true pose, which only ape_experiment "
             "gives it (the estimators never see the truth)");
-      const int h = findTrueHypothesis(*poses_, *truth);
+      const int h = findTrueHypothesis(*poses_, target, *truth);
       if (h < 0)
         throw std::invalid_argument("search.policy: oracle: the true pose is none of the "
                                     "search's hypotheses (search.placement)");

@@ -84,8 +84,9 @@ class OraclePolicy {
   GreedyPolicy greedy_;
 };
 
-// The hypothesis of `poses` with the voxels of `truth` (its object's placement), else one
-// with its footprint; -1 when none has.
-int findTrueHypothesis(const PoseSpace& poses, const PlacedObject& truth);
+// The hypothesis of `poses` (of `shape`) with the voxels of `truth`, a placement of that
+// shape: its anchor and its orientation's canonical one (PoseSpace keeps one orientation per
+// set of voxels); -1 when none has (the truth is outside the hypotheses' placements).
+int findTrueHypothesis(const PoseSpace& poses, const Shape& shape, const PlacedObject& truth);
 
 }  // namespace ape
