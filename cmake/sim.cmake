@@ -21,6 +21,7 @@ add_library(ape_sim
   src/sim/panda.cpp
   src/sim/world.cpp
   src/sim/rgbd_camera.cpp
+  src/sim/sensor_profile.cpp
   src/sim/simulator.cpp
   src/sim/scene_world.cpp)
 target_include_directories(ape_sim PUBLIC

@@ -3,5 +3,6 @@
 ape_add_gtest(test_sim
   test/sim/test_panda.cpp
   test/sim/test_world_camera.cpp
-  test/sim/test_simulator.cpp)
+  test/sim/test_simulator.cpp
+  test/sim/test_sensor_profile.cpp)
 target_link_libraries(test_sim ape_sim gtest_main)

@@ -4,8 +4,10 @@ image_width_px: 64          # RGB and depth images, pixels
 image_height_px: 64
 fov_x_deg: 0.0              # horizontal field of view; 0: the view is 5 cells wide at 0.20 m
                             # at any resolution (doc/design.md section 1)
-depth_noise_sigma_m: 0.001  # Gaussian depth noise, metres (seeded)
-colour_noise_sigma: 0.02    # Gaussian colour noise on [0, 1] channels (seeded)
+sensor: ideal               # config/sensors/<name>.yaml (ideal, d405, d435) or a profile's path
+# depth_noise_sigma_m: 0.001  # replaces the profile's constant depth noise, metres (not
+                              # for a stereo profile, whose noise grows with the range)
+# colour_noise_sigma: 0.02    # replaces the profile's colour pixel noise on [0, 1] channels
 publish_rate_hz: 2.0        # re-publish the latest view for late subscribers; 0: only on moves
 world_frame: world          # world -> table is the identity
 table_frame: table          # origin at the outer corner of cell (0, 0), z up

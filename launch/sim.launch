@@ -1,6 +1,6 @@
 <!-- The simulated Panda with its down-looking RGB-D camera over the table (doc/design.md sections 1, 10).
 
-     roslaunch active_pose_estimation sim.launch [scene:=flat_l] [seed:=0] [rviz:=false]
+     roslaunch active_pose_estimation sim.launch [scene:=flat_l] [seed:=0] [sensor:=ideal] [rviz:=false]
      rosservice call /sim/move "direction: 1"        # NORTH=0 EAST=1 SOUTH=2 WEST=3
      rosservice call /sim/reset "{scene: upright_t, seed: 0}"
 
@@ -15,6 +15,7 @@
   <arg name="image_width_px" default="64" doc="camera image width"/>
   <arg name="image_height_px" default="64" doc="camera image height"/>
   <arg name="fov_x_deg" default="0.0" doc="horizontal field of view; 0: 5 cells wide at 0.20 m"/>
+  <arg name="sensor" default="ideal" doc="sensor profile: ideal, d405, d435 (config/sensors/) or a file"/>
   <arg name="respawn" default="false" doc="restart sim_node when it dies (the camera is back at the start cell)"/>
 
   <param name="robot_description" textfile="$(find active_pose_estimation)/urdf/panda.urdf"/>
@@ -30,6 +31,7 @@
     <param name="image_width_px" value="$(arg image_width_px)"/>
     <param name="image_height_px" value="$(arg image_height_px)"/>
     <param name="fov_x_deg" value="$(arg fov_x_deg)"/>
+    <param name="sensor" value="$(arg sensor)"/>
   </node>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">

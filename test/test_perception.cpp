@@ -427,7 +427,7 @@ PoseObservation observeScene(const Scene& scene, const ObjectLibrary& lib, Cell2
                              uint64_t noise_seed, sim::RgbdFrame* frame_out = nullptr) {
   sim::SimOptions so;
   so.start = camera;
-  so.noise.seed = noise_seed;
+  so.noise_seed = noise_seed;
   sim::Simulator sim(kUrdf, so);
   sim.setWorld(sim::worldFromScene(scene, lib));
   sim::RgbdFrame f = sim.render();
@@ -629,7 +629,7 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
     for (uint64_t noise_seed : {1, 2, 7, 8}) {  // 7, 8: the worst of the 10
       sim::SimOptions so;
       so.start = Cell2{10, 10};
-      so.noise.seed = noise_seed;
+      so.noise_seed = noise_seed;
       sim::Simulator sim(kUrdf, so);
       sim.setWorld(sim::worldFromScene(scene, lib));
       std::vector<Eigen::Vector3d> observed;

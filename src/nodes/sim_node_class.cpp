@@ -51,7 +51,7 @@ std::vector<std::string> splitList(const std::string& list) {
 SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   // A private parameter read below by no one (a typo, another node's) stops the node naming it.
   refuseUnknownParams(nh, {"scene", "objects", "urdf", "seed", "image_width_px", "image_height_px",
-                           "fov_x_deg", "depth_noise_sigma_m", "colour_noise_sigma",
+                           "fov_x_deg", "sensor", "depth_noise_sigma_m", "colour_noise_sigma",
                            "publish_rate_hz", "world_frame", "table_frame", "base_frame",
                            "camera_frame", "scene_folders"});
   SimNodeOptions o;
@@ -62,6 +62,7 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "image_width_px", &o.image_width_px);
   readParam(nh, "image_height_px", &o.image_height_px);
   readParam(nh, "fov_x_deg", &o.fov_x_deg);
+  readParam(nh, "sensor", &o.sensor);
   readParam(nh, "depth_noise_sigma_m", &o.depth_noise_sigma_m);
   readParam(nh, "colour_noise_sigma", &o.colour_noise_sigma);
   readParam(nh, "publish_rate_hz", &o.publish_rate_hz);
@@ -72,6 +73,12 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "scene_folders", &o.scene_folders);
   if (o.objects_path.empty()) o.objects_path = packageDirectory() + "/config/objects.yaml";
   if (o.urdf_path.empty()) o.urdf_path = packageDirectory() + "/urdf/panda.urdf";
+  try {
+    o.sensor_profile = ape::sim::loadSensorProfileFile(
+        ape::sim::sensorProfilePath(o.sensor, packageDirectory()));
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("~sensor: ") + e.what());
+  }
   o.validate();
   return o;
 }
@@ -88,9 +95,17 @@ void SimNodeOptions::validate() const {
   if (image_height_px < 1 || image_height_px > 4096) fail("image_height_px", "must be 1..4096");
   if (!(fov_x_deg >= 0.0 && fov_x_deg < 179.0))
     fail("fov_x_deg", "must be in [0, 179) (0: a 5-cell wide view at the camera height)");
-  if (!(depth_noise_sigma_m >= 0.0) || !std::isfinite(depth_noise_sigma_m))
-    fail("depth_noise_sigma_m", "must be a finite value >= 0");
-  if (!(colour_noise_sigma >= 0.0) || !std::isfinite(colour_noise_sigma))
+  // NaN: not given, the profile's value.
+  if (!std::isnan(depth_noise_sigma_m)) {
+    if (!(depth_noise_sigma_m >= 0.0) || !std::isfinite(depth_noise_sigma_m))
+      fail("depth_noise_sigma_m", "must be a finite value >= 0");
+    if (sensor_profile.depth.stereo())
+      fail("depth_noise_sigma_m", "the sensor '" + sensor_profile.name +
+                                      "' has a stereo depth model; its noise grows with the "
+                                      "range (edit the profile instead)");
+  }
+  if (!std::isnan(colour_noise_sigma) &&
+      (!(colour_noise_sigma >= 0.0) || !std::isfinite(colour_noise_sigma)))
     fail("colour_noise_sigma", "must be a finite value >= 0");
   if (!(publish_rate_hz >= 0.0) || !std::isfinite(publish_rate_hz))
     fail("publish_rate_hz", "must be a finite value >= 0 (0: no re-publication)");
@@ -172,9 +187,11 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   if (options_.publish_rate_hz > 0.0)
     timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / options_.publish_rate_hz),
                                  &SimNode::onTimer, this);
-  ROS_INFO("sim_node: scene '%s' (target %s), camera over cell (%d, %d), %d x %d px",
+  const ape::sim::SensorProfile& sensor = options_.sensor_profile;
+  ROS_INFO("sim_node: scene '%s' (target %s), camera over cell (%d, %d), %d x %d px, sensor %s%s%s",
            scene_path_.c_str(), scene_.target.object.c_str(), sim_->cell().x, sim_->cell().y,
-           options_.image_width_px, options_.image_height_px);
+           options_.image_width_px, options_.image_height_px, sensor.name.c_str(),
+           sensor.depth_mode.empty() ? "" : " depth mode ", sensor.depth_mode.c_str());
 }
 
 SimNode::~SimNode() = default;
@@ -190,8 +207,11 @@ ape::sim::SimOptions SimNode::simOptions() const {
           : ape::sim::intrinsicsFromFootprint(options_.image_width_px, options_.image_height_px,
                                               5.0 * scene_.grid.cell_size_m,
                                               so.camera.height_m);
-  so.noise.depth_sigma_m = options_.depth_noise_sigma_m;
-  so.noise.colour_sigma = options_.colour_noise_sigma;
+  so.sensor = options_.sensor_profile;
+  if (!std::isnan(options_.depth_noise_sigma_m))
+    so.sensor.depth.constant_sigma_m = options_.depth_noise_sigma_m;
+  if (!std::isnan(options_.colour_noise_sigma))
+    so.sensor.colour.noise_sigma = options_.colour_noise_sigma;
   return so;
 }
 

@@ -43,7 +43,7 @@ std::unique_ptr<Simulator> makeSceneSimulator(const std::string& urdf_path, SimO
                                               uint64_t noise_seed, const SceneColours& colours) {
   options.grid = scene.grid;
   options.start = scene.agent_start;
-  options.noise.seed = noise_seed;
+  options.noise_seed = noise_seed;
   auto sim = std::make_unique<Simulator>(urdf_path, options);
   startScene(sim.get(), scene, library, noise_seed, colours);
   return sim;

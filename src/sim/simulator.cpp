@@ -22,8 +22,11 @@ void SimOptions::validate() const {
   if (!std::isfinite(base_yaw_rad)) throw std::invalid_argument("base_yaw_rad: not finite");
   if (!grid.contains(start))
     throw std::invalid_argument("start: cell " + cellText(start) + " is off the grid");
-  noise.validate();
-  shading.validate();
+  try {
+    sensor.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("sensor.") + e.what());
+  }
 }
 
 namespace {
@@ -38,7 +41,7 @@ Simulator::Simulator(const std::string& urdf_path, const SimOptions& options)
       kinematics_(urdf_path,
                   PandaKinematics::basePose(options.base_position_m, options.base_yaw_rad),
                   options.ik),
-      camera_(options.camera.intrinsics, options.noise, options.shading),
+      camera_(options.camera.intrinsics, options.sensor, options.noise_seed),
       world_(std::make_unique<World>()) {
   const size_t cells = static_cast<size_t>(options_.grid.numCells());
   cell_joints_.resize(cells);

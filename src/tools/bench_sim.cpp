@@ -1,5 +1,5 @@
 // Google Benchmark microbenchmarks of the simulator (ape_sim): one rendered 64 x 64 RGB-D +
-// cloud frame; one move to a visited cell (look-up + render); the IK of a cell's first visit;
+// cloud frame, under each shipped sensor profile (ideal, d405, d435); one move to a visited cell (look-up + render); the IK of a cell's first visit;
 // an episode's start, by reset and by a new simulator. BENCHMARK_MAIN lives in bench_main.cpp.
 #include <string>
 
@@ -26,9 +26,16 @@ ape::sim::WorldDescription benchWorld() {
   return w;
 }
 
+// state.range(0): the profile, an index into kSensors.
+const char* const kSensors[] = {"ideal", "d405", "d435"};
+
 void BM_SimRender64(benchmark::State& state) {
   ape::sim::SimOptions options;
   options.start = ape::Cell2{10, 10};
+  const char* sensor = kSensors[state.range(0)];
+  options.sensor = ape::sim::loadSensorProfileFile(
+      ape::packageFile(std::string("config/sensors/") + sensor + ".yaml"));
+  state.SetLabel(sensor);
   ape::sim::Simulator sim(ape::packageFile("urdf/panda.urdf"), options);
   sim.setWorld(benchWorld());
   const double rays = double(options.camera.intrinsics.width) * options.camera.intrinsics.height;
@@ -39,7 +46,7 @@ void BM_SimRender64(benchmark::State& state) {
   state.counters["rays_per_s"] =
       benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_SimRender64)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimRender64)->Unit(benchmark::kMicrosecond)->DenseRange(0, 2);
 
 void BM_SimMove(benchmark::State& state) {
   ape::sim::SimOptions options;

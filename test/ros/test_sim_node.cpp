@@ -436,6 +436,22 @@ TEST(SimNodeParams, AnUnknownPrivateParameterStopsTheNodeNamingIt) {
                                                           << out;
 }
 
+// A sensor profile that cannot be loaded stops sim_node naming ~sensor and what it tried; a
+// constant depth noise given beside a stereo profile (whose noise grows with the range) is
+// refused rather than ignored.
+TEST(SimNodeParams, ABadSensorProfileStopsTheNodeNamingIt) {
+  std::string out = expectRefusedAtStart(APE_SIM_NODE_BIN, "sim_node_no_sensor",
+                                         {"_sensor:=no_such_sensor", "_scene:=flat_l"});
+  EXPECT_NE(out.find("~sensor: sensor: 'no_such_sensor' is neither a readable file nor a profile"),
+            std::string::npos)
+      << out;
+  out = expectRefusedAtStart(APE_SIM_NODE_BIN, "sim_node_stereo_sigma",
+                             {"_sensor:=d405", "_depth_noise_sigma_m:=0.001", "_scene:=flat_l"});
+  EXPECT_NE(out.find("~depth_noise_sigma_m: the sensor 'd405' has a stereo depth model"),
+            std::string::npos)
+      << out;
+}
+
 // The oracle policy walks to the true pose, which an estimator never sees: search_node
 // refuses it at start (exit 1, naming it) instead of failing at the first goal.
 TEST(SearchNodeParams, TheOraclePolicyIsRefusedAtStart) {

@@ -87,8 +87,8 @@ TEST(Simulator, RefusesUnreachableCellsAndChangesNothing) {
 
 TEST(Simulator, TargetSeenFromAboveLandsInItsCell) {
   SimOptions options;
-  options.noise.depth_sigma_m = 0.0;
-  options.noise.colour_sigma = 0.0;
+  options.sensor.depth.constant_sigma_m = 0.0;
+  options.sensor.colour.noise_sigma = 0.0;
   Simulator sim(kUrdf, options);
   WorldDescription w;
   const int ti = 14, tj = 3;
@@ -128,7 +128,7 @@ TEST(Simulator, TargetSeenFromAboveLandsInItsCell) {
 
 TEST(Simulator, SameSeedSameFrames) {
   SimOptions options;
-  options.noise.seed = 5;
+  options.noise_seed = 5;
   Simulator a(kUrdf, options), b(kUrdf, options);
   WorldDescription w;
   w.boxes.push_back(cube(1, 1, 0, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
@@ -165,13 +165,13 @@ TEST(Simulator, ResetGivesTheFramesOfANewSimulator) {
   w1.boxes.push_back(cube(1, 1, 0, Eigen::Vector3f(0.9f, 0.1f, 0.1f), kLabelTarget));
   w2.boxes.push_back(cube(4, 3, 0, Eigen::Vector3f(0.1f, 0.1f, 0.9f), kLabelTarget));
   SimOptions options;
-  options.noise.seed = 9;
+  options.noise_seed = 9;
   options.start = Cell2{3, 2};
   Simulator fresh(kUrdf, options);
   fresh.setWorld(w2);
 
   SimOptions other;
-  other.noise.seed = 4;
+  other.noise_seed = 4;
   Simulator used(kUrdf, other);
   used.setWorld(w1);
   for (int k = 0; k < 5; ++k) {
@@ -272,8 +272,8 @@ TEST(Simulator, BadOptionsAndMissingUrdfThrowNamingTheField) {
   o.camera.height_m = std::nan("");
   expectThrowWith(o, "camera.height_m");
   o = SimOptions();
-  o.noise.colour_sigma = -1;
-  expectThrowWith(o, "noise.colour_sigma");
+  o.sensor.colour.noise_sigma = -1;
+  expectThrowWith(o, "sensor.colour.noise_sigma");
   EXPECT_THROW(Simulator("/no/such/panda.urdf"), std::invalid_argument);
 }
 

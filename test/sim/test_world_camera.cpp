@@ -64,10 +64,10 @@ WorldDescription testScene() {
   return w;
 }
 
-CameraNoise noNoise() {
-  CameraNoise n;
-  n.depth_sigma_m = 0.0;
-  n.colour_sigma = 0.0;
+SensorProfile noNoise() {
+  SensorProfile n;
+  n.depth.constant_sigma_m = 0.0;
+  n.colour.noise_sigma = 0.0;
   return n;
 }
 
@@ -235,11 +235,9 @@ TEST(RgbdCamera, NanWhereNothingIsHit) {
 TEST(RgbdCamera, SameSeedSameNoisyFrame) {
   const World world(testScene());
   const Eigen::Isometry3d pose = PandaKinematics::cameraDownPose(0.11, 0.12, 0.20);
-  CameraNoise noise;  // defaults: 1 mm depth, 0.02 colour
-  noise.seed = 42;
-  RgbdCamera a(Intrinsics(), noise), b(Intrinsics(), noise);
-  noise.seed = 43;
-  RgbdCamera c(Intrinsics(), noise);
+  const SensorProfile ideal;  // defaults: 1 mm depth, 0.02 colour
+  RgbdCamera a(Intrinsics(), ideal, 42), b(Intrinsics(), ideal, 42);
+  RgbdCamera c(Intrinsics(), ideal, 43);
   const RgbdFrame fa = a.render(world, pose), fb = b.render(world, pose), fc = c.render(world, pose);
   EXPECT_EQ(fa.rgb, fb.rgb);
   EXPECT_EQ(fa.depth, fb.depth);
@@ -262,9 +260,9 @@ TEST(RgbdCamera, ReferenceIntrinsicsAndValidation) {
   EXPECT_DOUBLE_EQ(K.cx, 32.0);
   Intrinsics bad;
   bad.fx = 0.0;
-  EXPECT_THROW(RgbdCamera(bad, CameraNoise()), std::invalid_argument);
-  CameraNoise bad_noise;
-  bad_noise.depth_sigma_m = -1.0;
+  EXPECT_THROW(RgbdCamera(bad, SensorProfile()), std::invalid_argument);
+  SensorProfile bad_noise;
+  bad_noise.depth.constant_sigma_m = -1.0;
   EXPECT_THROW(RgbdCamera(Intrinsics(), bad_noise), std::invalid_argument);
 }
 

@@ -38,8 +38,12 @@
 //   ~image_width_px, ~image_height_px (int, 64, 64)
 //   ~fov_x_deg (double, 0)           horizontal field of view; 0: the view is 5 cells wide at
 //                                    the camera height whatever the resolution
-//   ~depth_noise_sigma_m (double >= 0, 0.001)   Gaussian depth noise
-//   ~colour_noise_sigma (double >= 0, 0.02)     Gaussian colour noise on the [0, 1] scale
+//   ~sensor (string, "ideal")        sensor profile: a name of config/sensors/<name>.yaml
+//                                    (ideal, d405, d435) or a profile file's path
+//   ~depth_noise_sigma_m (double >= 0, the profile's)  replaces the constant Gaussian depth
+//                                    noise of a profile without a stereo model
+//   ~colour_noise_sigma (double >= 0, the profile's)   replaces the profile's colour pixel
+//                                    noise on the [0, 1] scale
 //   ~publish_rate_hz (double >= 0, 2.0)         re-publication rate; 0 disables it
 //   ~world_frame ("world"), ~table_frame ("table"), ~base_frame ("panda_link0"),
 //   ~camera_frame ("camera_optical_frame")      TF frame names
@@ -48,6 +52,7 @@
 // Threading: all callbacks run on the single ros::spin() thread; no locking.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,8 +76,10 @@ struct SimNodeOptions {
   int image_width_px = 64;
   int image_height_px = 64;
   double fov_x_deg = 0.0;  ///< horizontal field of view; 0: a 5-cell wide view at the camera height
-  double depth_noise_sigma_m = 0.001;
-  double colour_noise_sigma = 0.02;
+  std::string sensor = "ideal";
+  ape::sim::SensorProfile sensor_profile;  ///< loaded from `sensor` by load()
+  double depth_noise_sigma_m = std::nan("");  ///< NaN: the profile's
+  double colour_noise_sigma = std::nan("");   ///< NaN: the profile's
   double publish_rate_hz = 2.0;
   std::string world_frame = "world";
   std::string table_frame = "table";

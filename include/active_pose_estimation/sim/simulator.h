@@ -32,8 +32,8 @@ struct SimOptions {
   GridSpec grid;      ///< the table's cells (the camera moves between their centres)
   CameraSpec camera;  ///< intrinsics (default: 64 x 64, a 0.10 m footprint at 0.20 m) and
                       ///< the optical centre's height above the table top
-  CameraNoise noise;
-  Shading shading;
+  SensorProfile sensor;    ///< the camera's noise, range limits and light (default: ideal)
+  uint64_t noise_seed = 1; ///< the camera's generator (RgbdCamera)
   Eigen::Vector3d base_position_m{0.20, -0.35, 0.0};  ///< panda_link0 in the table frame
   double base_yaw_rad = M_PI / 2;                      ///< base x axis = table +y
   Cell2 start;                                         ///< the camera's first cell
