@@ -116,6 +116,10 @@ perception:            # RGB image -> grid observation or the binary bit; point 
     min_saturation: 0.45          # below: unsaturated (the light grey table, or dark grey)
     max_table_value_drop: 0.5     # unsaturated and darker than this share of white: an obstacle
                                   # (other_object); lighter: the table
+    normalise_illumination: true  # divide the colours by the view's reference white (the mean
+                                  # of its brightest tenth of unsaturated pixels: the lit table)
+                                  # first: light level, exposure and white balance cancel
+    min_reference_value: 0.5      # a darker reference (no lit table in view): colours as they are
   grid:                           # grid observation: the table cells of the camera footprint
     min_cell_share: 0.3           # a cell is object / other_object when that class has the most
                                   # pixels and at least this share of the cell's pixels, else empty
@@ -145,4 +149,7 @@ perception:            # RGB image -> grid observation or the binary bit; point 
     max_correction_deg: 10.0      # turns it more, is discarded (the discrete pose is kept)
     inlier_distance_m: 0.003      # the fit's inliers (the estimate's confidence): observed
                                   # points this near the model at the final pose
+    flying_pixel_max_incidence_deg: 80.0  # the fitted points leave out those whose depth step to a
+                                  # neighbour pixel is steeper than a surface seen at 80 deg:
+                                  # a stereo camera's mixed depths at edges (0: off)
 

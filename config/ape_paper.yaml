@@ -1,6 +1,7 @@
 # The paper's reference planner (Hellwig et al.; Silver & Veness 2010), for both phases:
 # uniformly random rollouts, discount 0.95, UCB c 10, R_exploration 1 and no coverage shaping,
-# two confirmations, no settle rule (a phase ends by its terminal rule or its budget).
+# two confirmations, no settle rule (a phase ends by its terminal rule or its budget), and
+# ICP fits every target point (no flying-pixel filter: the paper's camera is ideal).
 # config/ape.yaml differs in those keys, and its comments say why; every key not given here
 # is config/ape.yaml's.
 
@@ -23,3 +24,7 @@ pose:
   rollout_policy: random
   rollout_greedy_probability: 0.75
   settle_views: 0
+
+perception:
+  icp:
+    flying_pixel_max_incidence_deg: 0.0  # off: every target point is fitted

@@ -103,6 +103,9 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.colours.target_hue_tolerance_deg, pd.colours.target_hue_tolerance_deg);
   EXPECT_EQ(pf.colours.min_saturation, pd.colours.min_saturation);
   EXPECT_EQ(pf.colours.max_table_value_drop, pd.colours.max_table_value_drop);
+  EXPECT_EQ(pf.colours.normalise_illumination, pd.colours.normalise_illumination);
+  EXPECT_EQ(pf.colours.min_reference_value, pd.colours.min_reference_value);
+  EXPECT_EQ(pf.flying_pixel_max_incidence_deg, pd.flying_pixel_max_incidence_deg);
   EXPECT_EQ(f.shared.grid_rules.min_cell_share, d.shared.grid_rules.min_cell_share);
   EXPECT_EQ(f.shared.grid_rules.min_pixels_per_cell, d.shared.grid_rules.min_pixels_per_cell);
   EXPECT_EQ(f.shared.grid_rules.min_target_pixels, d.shared.grid_rules.min_target_pixels);
@@ -163,6 +166,9 @@ TEST(ConfigFiles, ThePapersPlannerDiffersWhereItSays) {
   EXPECT_EQ(paper.pose.settle_views, 0);
   EXPECT_GT(ours.search.settle_views, 0);
   EXPECT_GT(ours.pose.settle_views, 0);
+  // Nor a flying-pixel filter before ICP: its camera is ideal.
+  EXPECT_EQ(paper.perception.flying_pixel_max_incidence_deg, 0.0);
+  EXPECT_GT(ours.perception.flying_pixel_max_incidence_deg, 0.0);
   // What the paper file does not mention is ours.
   EXPECT_EQ(paper.search.planner.num_simulations, ours.search.planner.num_simulations);
   EXPECT_EQ(paper.pose.planner.reinvigoration_log_ratio,

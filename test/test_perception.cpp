@@ -20,6 +20,7 @@
 #include "active_pose_estimation/perception/nearest_points.h"
 #include "active_pose_estimation/perception/perception.h"
 #include "active_pose_estimation/sim/scene_world.h"
+#include "active_pose_estimation/sim/sensor_profile.h"
 #include "active_pose_estimation/sim/simulator.h"
 
 
@@ -289,6 +290,42 @@ TEST(Perception, ClassifiesTheSceneColoursUnderEveryShade) {
             (std::vector<PixelClass>{PixelClass::kTarget, PixelClass::kTable}));
 }
 
+TEST(Perception, ReferenceWhiteKeepsAShadowedTableTheTableUnderAnyExposure) {
+  // A view of the table, half of it in a cast shadow (ambient light only), a dark grey
+  // obstacle and the red target, under a dim exposure with a white-balance shift.
+  const sim::SceneColours colours;
+  const double lit = 0.6 + 0.4 * 0.9, shadow = 0.6;
+  const Eigen::Vector3d gain(0.8 * 1.06, 0.8 * 0.95, 0.8 * 1.0);
+  std::vector<uint8_t> image;
+  std::vector<PixelClass> want;
+  auto add = [&](const Eigen::Vector3f& rgb, double shade, PixelClass cls, int n) {
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k)
+        image.push_back(static_cast<uint8_t>(std::lround(255 * std::min(1.0, gain[k] * shade * rgb[k]))));
+      want.push_back(cls);
+    }
+  };
+  add(colours.table, lit, PixelClass::kTable, 400);
+  add(colours.table, shadow, PixelClass::kTable, 300);
+  add(colours.obstacle, lit, PixelClass::kOther, 100);
+  add(colours.obstacle, shadow, PixelClass::kOther, 100);
+  add(colours.target, lit, PixelClass::kTarget, 50);
+  add(colours.target, shadow, PixelClass::kTarget, 50);
+  ColourClasses c;
+  ASSERT_TRUE(c.normalise_illumination);
+  EXPECT_EQ(classifyPixels(image.data(), want.size(), c), want);
+  // Without the reference white the shadowed table is as dark as an obstacle.
+  c.normalise_illumination = false;
+  const std::vector<PixelClass> raw = classifyPixels(image.data(), want.size(), c);
+  EXPECT_EQ(std::count(raw.begin() + 400, raw.begin() + 700, PixelClass::kOther), 300);
+  // A view with no lit table: the brightest grey is an obstacle, which must not become white.
+  c.normalise_illumination = true;
+  const std::vector<PixelClass> dark =
+      classifyPixels(image.data() + 3 * 700, want.size() - 700, c);
+  EXPECT_EQ(std::vector<PixelClass>(dark.begin(), dark.begin() + 200),
+            std::vector<PixelClass>(200, PixelClass::kOther));
+}
+
 TEST(Perception, BadOptionsAreRefused) {
   PerceptionOptions bad;
   bad.min_points_per_voxel = 0;
@@ -307,10 +344,14 @@ struct ViewStats {
 
 // Random scenes (any placement, two distractors, one obstacle) seen from random cells and
 // from cells near the target; grid and binary observations against the ground truth.
-ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed) {
+// Each scene is a new episode of the camera: its light and colour shifts drawn anew.
+ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed,
+                               const sim::SensorProfile& sensor = sim::SensorProfile()) {
   const ObjectLibrary lib = library();
   const PerceptionOptions opt;
-  sim::Simulator sim(kUrdf);
+  sim::SimOptions so;
+  so.sensor = sensor;
+  sim::Simulator sim(kUrdf, so);
   Rng rng(seed);
   ViewStats st;
   const auto names = lib.names();
@@ -323,6 +364,7 @@ ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed) {
     spec.num_obstacles = 1;
     const Scene scene = randomScene(spec, lib, Rng::derive(seed, s));
     sim.setWorld(sim::worldFromScene(scene, lib));
+    if (sensor.name != "ideal") sim.camera().reseed(Rng::derive(seed, 1000 + s));
     const Grid2D truth = scene.groundTruth2D(lib);
     const auto fp = scene.target.footprint(lib);
     for (int k = 0; k < views_per_scene; ++k) {
@@ -398,6 +440,30 @@ TEST(Perception, GridObservationMatchesTheTruthAtTheReferenceCamera) {
   EXPECT_GT(all.tp, 100);
   EXPECT_GE(precision, 0.95);
   EXPECT_GE(recall, 0.95);
+}
+
+TEST(Perception, GridObservationHoldsTheAssumedErrorRateUnderTheRealSensorProfiles) {
+  // The search's error model assumes 3 % flipped cells: under the shipped wrist cameras (cast
+  // shadows, exposure and white balance, holes, flying pixels) perception must not flip more.
+  for (const char* name : {"d405", "d435"}) {
+    const sim::SensorProfile sensor =
+        sim::loadSensorProfileFile(sim::sensorProfilePath(name, kSource));
+    ViewStats all;
+    for (uint64_t seed : {17, 29}) {
+      const ViewStats st = measureGridAndBinary(14, 12, seed, sensor);
+      all.cells += st.cells;
+      all.right += st.right;
+      all.tp += st.tp;
+      all.fp += st.fp;
+      all.fn += st.fn;
+    }
+    const double share = double(all.right) / std::max(1L, all.cells);
+    std::printf("[ measured ] %s: grid cells right %.4f of %ld; binary tp %d fp %d fn %d\n", name,
+                share, all.cells, all.tp, all.fp, all.fn);
+    EXPECT_GE(share, 0.97) << name;
+    EXPECT_GE(double(all.tp) / std::max(1, all.tp + all.fn), 0.95) << name;
+    EXPECT_GE(double(all.tp) / std::max(1, all.tp + all.fp), 0.95) << name;
+  }
 }
 
 TEST(Perception, GridObservationOfAKnownSceneIsExactOverIt) {
@@ -624,7 +690,11 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
     // Synthetic: the exact surface, densely sampled.
     expectRecovers(T, refineByIcp(truth, model, 200), p.object + " synthetic", &worst);
     // Rendered: the target's points of five noisy views (1 mm depth noise), as the pose phase
-    // accumulates them; several noise seeds.
+    // accumulates them; several noise seeds. The ideal camera has no flying pixels, and the
+    // faces it sees at a grazing angle (which a stereo camera would not return) are exact:
+    // no filter.
+    PerceptionOptions ideal;
+    ideal.flying_pixel_max_incidence_deg = 0.0;
     const Scene scene = sceneWith(p);
     for (uint64_t noise_seed : {1, 2, 7, 8}) {  // 7, 8: the worst of the 10
       sim::SimOptions so;
@@ -636,7 +706,7 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
       for (Cell2 cam : {Cell2{10, 10}, Cell2{12, 10}, Cell2{12, 12}, Cell2{10, 12}, Cell2{8, 10}}) {
         ASSERT_TRUE(sim.moveToCell(cam).success);
         const sim::RgbdFrame f = sim.render();
-        const auto pts = targetPoints(cloudOf(f), f.camera_pose, ColourClasses());
+        const auto pts = targetPoints(cloudOf(f), f.camera_pose, f.K, ideal);
         observed.insert(observed.end(), pts.begin(), pts.end());
       }
       ASSERT_GT(observed.size(), 500u);
@@ -646,6 +716,39 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
     }
   }
   std::printf("[ measured ] worst ICP residual %.3f mm, %.3f deg\n", worst.first, worst.second);
+}
+
+TEST(Perception, FlyingPixelsAreLeftOutOfTheFittedPoints) {
+  // A stereo camera (d405) beside an upright T: its mixed depths at the letter's outline
+  // float between the letter and the table, up to 10 cm below its top. Without the filter
+  // some target points lie far off every face of the letter; with it none do, and most
+  // points stay.
+  const ObjectLibrary lib = library();
+  const PlacedObject truth{"T", 4, Cell2{8, 8}};
+  const Scene scene = sceneWith(truth);
+  sim::SimOptions so;
+  so.start = Cell2{10, 6};
+  so.sensor = sim::loadSensorProfileFile(sim::sensorProfilePath("d405", kSource));
+  so.sensor.depth.flying_pixel_probability = 1.0;  // every edge pixel mixed
+  sim::Simulator sim(kUrdf, so);
+  sim.setWorld(sim::worldFromScene(scene, lib));
+  const sim::RgbdFrame f = sim.render();
+  const auto model = modelCloud(truth.voxels(lib), scene.grid.cell_size_m, 20);
+  auto offFaces = [&](const std::vector<Eigen::Vector3d>& pts) {
+    return fitQuality(pts, model, 0.002).inlier_fraction;
+  };
+  PerceptionOptions off;
+  off.flying_pixel_max_incidence_deg = 0.0;
+  const auto all = targetPoints(cloudOf(f), f.camera_pose, f.K, off);
+  const auto kept = targetPoints(cloudOf(f), f.camera_pose, f.K, PerceptionOptions());
+  std::printf("[ measured ] target points within 2 mm of the letter: %.3f of %zu unfiltered, "
+              "%.3f of %zu filtered\n",
+              offFaces(all), all.size(), offFaces(kept), kept.size());
+  EXPECT_LT(offFaces(all), 0.95);
+  EXPECT_GE(offFaces(kept), 0.99);
+  EXPECT_GT(kept.size(), all.size() / 2);
+  // An unorganised cloud has no neighbours: nothing is flagged.
+  EXPECT_TRUE(flyingPixels(CloudView{f.points.data(), f.point_rgb.data(), 10}, f.K, 80.0).empty());
 }
 
 // The reference: every point, nearest first, then the lowest index; none beyond the radius.
@@ -790,7 +893,7 @@ TEST(Perception, BadImagesAreRefusedAndNanPointsSkipped) {
                        on(scene.grid), opt);
   EXPECT_TRUE(none.voxels.empty());
   EXPECT_TRUE(targetPoints(CloudView{nan.data(), f.point_rgb.data(), nan.size()}, f.camera_pose,
-                           opt.colours)
+                           f.K, opt)
                   .empty());
   // Every tenth point lost: no crash, no voxel called object that the clean frame did not call
   // object, and what the other nine tenths show is still seen (within the tolerances above).

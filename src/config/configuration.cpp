@@ -154,12 +154,15 @@ void readPerception(const YAML::Node& root, const std::string& origin,
   if (const YAML::Node n = root["colours"]) {
     const std::string path = "perception.colours";
     checkKeys(
-        n, {"target_hue_deg", "target_hue_tolerance_deg", "min_saturation", "max_table_value_drop"},
+        n, {"target_hue_deg", "target_hue_tolerance_deg", "min_saturation", "max_table_value_drop",
+            "normalise_illumination", "min_reference_value"},
         path, origin);
     readField(n, "target_hue_deg", path, origin, &o->colours.target_hue_deg);
     readField(n, "target_hue_tolerance_deg", path, origin, &o->colours.target_hue_tolerance_deg);
     readField(n, "min_saturation", path, origin, &o->colours.min_saturation);
     readField(n, "max_table_value_drop", path, origin, &o->colours.max_table_value_drop);
+    readField(n, "normalise_illumination", path, origin, &o->colours.normalise_illumination);
+    readField(n, "min_reference_value", path, origin, &o->colours.min_reference_value);
   }
   if (const YAML::Node n = root["grid"]) {
     const std::string path = "perception.grid";
@@ -190,7 +193,7 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     checkKeys(n,
               {"max_iterations", "max_correspondence_m", "downsample_leaf_m",
                "model_samples_per_edge", "max_correction_m", "max_correction_deg",
-               "inlier_distance_m"},
+               "inlier_distance_m", "flying_pixel_max_incidence_deg"},
               path, origin);
     readField(n, "max_iterations", path, origin, &o->icp.max_iterations);
     readField(n, "max_correspondence_m", path, origin, &o->icp.max_correspondence_m);
@@ -199,6 +202,8 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "max_correction_m", path, origin, &o->icp.max_correction_m);
     readField(n, "max_correction_deg", path, origin, &o->icp.max_correction_deg);
     readField(n, "inlier_distance_m", path, origin, &o->icp.inlier_distance_m);
+    readField(n, "flying_pixel_max_incidence_deg", path, origin,
+              &o->flying_pixel_max_incidence_deg);
 
   }
 }

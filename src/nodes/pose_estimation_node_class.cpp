@@ -117,7 +117,8 @@ void PoseEstimationNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) 
                                                    config_.shared.camera.intrinsics,
                                                    config_.shared, config_.perception);
           const auto points =
-              ape::perception::targetPoints(cv, view.camera_pose, config_.perception.colours);
+              ape::perception::targetPoints(cv, view.camera_pose, config_.shared.camera.intrinsics,
+                                            config_.perception);
           target_points_.insert(target_points_.end(), points.begin(), points.end());
           return true;
         } catch (const std::exception& e) {

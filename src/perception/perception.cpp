@@ -31,6 +31,36 @@ PixelClass classifyHsv(float h_deg, float s, float v, const ColourClasses& c) {
   return v < c.max_table_value_drop ? PixelClass::kOther : PixelClass::kTable;
 }
 
+// Divides *rgbf (one row, float RGB in [0, 1]) by its reference white (ColourClasses);
+// false when there is no usable reference and nothing changed.
+bool normaliseIllumination(const cv::Mat& hsv, const ColourClasses& c, cv::Mat* rgbf) {
+  const int n = rgbf->cols;
+  const cv::Vec3f* h = hsv.ptr<cv::Vec3f>(0);
+  std::vector<std::pair<float, int>> grey;  // (value, pixel) of the unsaturated, lit pixels
+  grey.reserve(n);
+  for (int i = 0; i < n; ++i)
+    if (h[i][1] < c.min_saturation && h[i][2] > 0.0f) grey.emplace_back(h[i][2], i);
+  const size_t top = grey.size() / 10;
+  if (top == 0 || grey.size() * 100 < static_cast<size_t>(n)) return false;
+  std::nth_element(grey.begin(), grey.begin() + (top - 1), grey.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  cv::Vec3d reference(0, 0, 0);
+  cv::Vec3f* px = rgbf->ptr<cv::Vec3f>(0);
+  for (size_t k = 0; k < top; ++k) {
+    const cv::Vec3f& q = px[grey[k].second];
+    reference += cv::Vec3d(q[0], q[1], q[2]);
+  }
+  reference /= static_cast<double>(top);
+  const double value = std::max({reference[0], reference[1], reference[2]});
+  if (!(value >= c.min_reference_value) || !(std::min({reference[0], reference[1], reference[2]}) > 0.0))
+    return false;
+  const cv::Vec3f gain(static_cast<float>(1.0 / reference[0]), static_cast<float>(1.0 / reference[1]),
+                       static_cast<float>(1.0 / reference[2]));
+  for (int i = 0; i < n; ++i)
+    for (int ch = 0; ch < 3; ++ch) px[i][ch] = std::min(1.0f, px[i][ch] * gain[ch]);
+  return true;
+}
+
 }  // namespace
 
 std::vector<PixelClass> classifyPixels(const uint8_t* rgb, size_t n, const ColourClasses& c) {
@@ -42,6 +72,8 @@ std::vector<PixelClass> classifyPixels(const uint8_t* rgb, size_t n, const Colou
   cv::Mat rgbf, hsv;
   rgb8.convertTo(rgbf, CV_32FC3, 1.0 / 255.0);
   cv::cvtColor(rgbf, hsv, cv::COLOR_RGB2HSV);
+  if (c.normalise_illumination && normaliseIllumination(hsv, c, &rgbf))
+    cv::cvtColor(rgbf, hsv, cv::COLOR_RGB2HSV);
   const cv::Vec3f* p = hsv.ptr<cv::Vec3f>(0);
   for (size_t i = 0; i < n; ++i) out[i] = classifyHsv(p[i][0], p[i][1], p[i][2], c);
   return out;
@@ -65,10 +97,14 @@ void PerceptionOptions::validate() const {
     fail("colours.min_saturation", "must be in (0, 1]");
   if (!(colours.max_table_value_drop >= 0 && colours.max_table_value_drop <= 1))
     fail("colours.max_table_value_drop", "must be in [0, 1]");
+  if (!(colours.min_reference_value > 0 && colours.min_reference_value <= 1))
+    fail("colours.min_reference_value", "must be in (0, 1]");
   if (min_points_per_quadrant < 1) fail("voxels.min_points_per_quadrant", "must be >= 1");
   if (min_points_per_voxel < 1) fail("voxels.min_points_per_voxel", "must be >= 1");
   if (!(edge_margin_m >= 0) || !std::isfinite(edge_margin_m))
     fail("voxels.edge_margin_m", "must be a finite number >= 0");
+  if (!(flying_pixel_max_incidence_deg >= 0 && flying_pixel_max_incidence_deg < 90))
+    fail("icp.flying_pixel_max_incidence_deg", "must be in [0, 90) (0: off)");
   if (icp.max_iterations < 1) fail("icp.max_iterations", "must be >= 1");
   if (!(icp.max_correspondence_m > 0) || !std::isfinite(icp.max_correspondence_m))
     fail("icp.max_correspondence_m", "must be a finite number > 0");
@@ -153,6 +189,35 @@ SearchObservation gridObservation(const RgbImageView& image, const Eigen::Isomet
 }
 
 // ---------------------------------------------------------------- voxel observation
+
+std::vector<bool> flyingPixels(const CloudView& cloud, const Intrinsics& K,
+                               double max_incidence_deg) {
+  const size_t n = static_cast<size_t>(K.width) * K.height;
+  if (!(max_incidence_deg > 0.0) || cloud.size != n || n == 0 || !cloud.points) return {};
+  const double slope = std::tan(std::min(max_incidence_deg, 89.9) * M_PI / 180.0) / K.fx;
+  std::vector<bool> out(n, false);
+  auto depth = [&](int u, int v) {
+    const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(v) * K.width + u];
+    return p.allFinite() && p.z() > 0 ? static_cast<double>(p.z())
+                                      : std::numeric_limits<double>::quiet_NaN();
+  };
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const double z = depth(u, v);
+      if (!std::isfinite(z)) continue;
+      const double limit = slope * z;  // the steepest depth step of one pixel
+      const int nb[4][2] = {{u - 1, v}, {u + 1, v}, {u, v - 1}, {u, v + 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= K.width || q[1] >= K.height) continue;
+        const double zq = depth(q[0], q[1]);
+        if (std::isfinite(zq) && std::abs(zq - z) > limit) {
+          out[static_cast<size_t>(v) * K.width + u] = true;
+          break;
+        }
+      }
+    }
+  return out;
+}
 
 namespace {
 
@@ -335,12 +400,14 @@ PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d
 
 std::vector<Eigen::Vector3d> targetPoints(const CloudView& cloud,
                                           const Eigen::Isometry3d& camera_pose,
-                                          const ColourClasses& colours) {
+                                          const Intrinsics& K, const PerceptionOptions& options) {
   checkCloud(cloud, "targetPoints");
-  const std::vector<PixelClass> cls = cloudClasses(cloud, colours);
+  const std::vector<PixelClass> cls = cloudClasses(cloud, options.colours);
+  const std::vector<bool> flying = flyingPixels(cloud, K, options.flying_pixel_max_incidence_deg);
   std::vector<Eigen::Vector3d> out;
   for (size_t i = 0; i < cloud.size; ++i) {
     if (cls[i] != PixelClass::kTarget || !cloud.points[i].allFinite()) continue;
+    if (!flying.empty() && flying[i]) continue;
     out.push_back(camera_pose * cloud.points[i].cast<double>());
   }
   return out;

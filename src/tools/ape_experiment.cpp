@@ -164,6 +164,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--urdf", cfg.urdf_path,
                  "bullet world: the Panda URDF (default: the package's urdf/panda.urdf)");
+  std::string sensor;
+  app.add_option("--sensor", sensor,
+                 "bullet world: the camera's sensor profile, a name of config/sensors/ (ideal, "
+                 "d405, d435) or a profile file (default: ideal)");
   app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
   app.add_option("--observation", over.observation, "grid | binary (default: the config's)");
   app.add_option("--objects", objects_file,
@@ -223,6 +227,14 @@ int main(int argc, char** argv) {
     if (objects_file.empty()) objects_file = ape::packageFile("config/objects.yaml", "--objects");
     if (cfg.world == "bullet" && cfg.urdf_path.empty())
       cfg.urdf_path = ape::packageFile("urdf/panda.urdf", "--urdf");
+    if (!sensor.empty()) {
+      try {
+        cfg.sensor = ape::sim::loadSensorProfileFile(
+            ape::sim::sensorProfilePath(sensor, ape::packageDirectory()));
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(std::string("--sensor: ") + e.what());
+      }
+    }
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);
     if (!config_file.empty()) cfg.config = ape::loadConfigurationFile(config_file);
     over.applyTo(&cfg.config, "--");

@@ -79,7 +79,7 @@ void BM_PerceptionIcpRefinement(benchmark::State& state) {
     sim.moveToCell(cell);
     const ape::sim::RgbdFrame f = sim.render();
     const ape::perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
-    const auto p = ape::perception::targetPoints(cloud, f.camera_pose, options.colours);
+    const auto p = ape::perception::targetPoints(cloud, f.camera_pose, f.K, options);
     points.insert(points.end(), p.begin(), p.end());
   }
   for (auto _ : state) {

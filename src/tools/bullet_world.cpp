@@ -28,8 +28,9 @@ class AddElapsed {
 
 }  // namespace
 
-BulletEpisodeSim::BulletEpisodeSim(std::string urdf_path, CameraSpec camera)
-    : urdf_path_(std::move(urdf_path)), camera_(std::move(camera)) {}
+BulletEpisodeSim::BulletEpisodeSim(std::string urdf_path, CameraSpec camera,
+                                   sim::SensorProfile sensor)
+    : urdf_path_(std::move(urdf_path)), camera_(std::move(camera)), sensor_(std::move(sensor)) {}
 
 void BulletEpisodeSim::begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed) {
   times = EpisodeTimes();
@@ -40,6 +41,7 @@ void BulletEpisodeSim::begin(const Scene& scene, const ObjectLibrary& lib, uint6
   }
   sim::SimOptions options;
   options.camera = camera_;
+  options.sensor = sensor_;
   sim_ = sim::makeSceneSimulator(urdf_path_, options, scene, lib, noise_seed);
 }
 
@@ -100,7 +102,7 @@ PoseObservation BulletPoseWorld::observe() {
   const sim::RgbdFrame f = episode_->render();
   AddElapsed timer(&episode_->times.perception_s);
   const perception::CloudView cloud{f.points.data(), f.point_rgb.data(), f.points.size()};
-  const auto pts = perception::targetPoints(cloud, f.camera_pose, perception_.colours);
+  const auto pts = perception::targetPoints(cloud, f.camera_pose, f.K, perception_);
   target_points_.insert(target_points_.end(), pts.begin(), pts.end());
   return perception::voxelObservation(cloud, f.camera_pose, f.K, shared_, perception_);
 }

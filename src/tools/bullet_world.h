@@ -28,7 +28,7 @@ namespace ape {
 // std::runtime_error when the URDF does not load or the start cell is out of reach.
 class BulletEpisodeSim {
  public:
-  BulletEpisodeSim(std::string urdf_path, CameraSpec camera);
+  BulletEpisodeSim(std::string urdf_path, CameraSpec camera, sim::SensorProfile sensor);
   void begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed);
   // A move (bulletMove) and a render of the current episode, timed into `times`.
   bool move(int action, std::string* error);
@@ -42,6 +42,7 @@ class BulletEpisodeSim {
  private:
   std::string urdf_path_;
   CameraSpec camera_;
+  sim::SensorProfile sensor_;
   std::unique_ptr<sim::Simulator> sim_;
 };
 

@@ -18,6 +18,9 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
     throw std::invalid_argument("--world: '" + cfg.world + "' (grid, bullet)");
   if (cfg.world == "bullet" && cfg.urdf_path.empty())
     throw std::invalid_argument("--urdf: needed by the bullet world");
+  if (cfg.world != "bullet" && cfg.sensor.name != "ideal")
+    throw std::invalid_argument("--sensor: '" + cfg.sensor.name +
+                                "' needs --world bullet (the grid world has no camera)");
   if (cfg.phase != "search" && cfg.phase != "search+pose")
     throw std::invalid_argument("--phase: '" + cfg.phase + "' (search, search+pose)");
   try {
@@ -112,7 +115,7 @@ std::vector<EpisodeRecord> runExperiment(
   // The bullet world's simulator, shared by the run's episodes (reset for each one).
   std::unique_ptr<BulletEpisodeSim> bullet;
   if (cfg.world == "bullet")
-    bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, config.shared.camera);
+    bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, config.shared.camera, cfg.sensor);
   std::vector<EpisodeRecord> out;
   int index = 0;
   for (const std::string& object : objects) {
@@ -327,6 +330,7 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   }
   j["per_object"] = po;
   j["world"] = cfg.world;
+  if (cfg.world == "bullet") j["sensor"] = cfg.sensor.name;
   j["phase"] = cfg.phase;
   j["observation"] = toString(cfg.config.search.observation);
   j["policy"] = toString(cfg.config.search.policy);

@@ -12,12 +12,14 @@
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/hierarchy/hierarchy.h"
+#include "active_pose_estimation/sim/sensor_profile.h"
 
 namespace ape {
 
 struct ExperimentConfig {
   std::string world = "grid";     // grid | bullet
   std::string urdf_path;          // bullet: the Panda URDF
+  sim::SensorProfile sensor;      // bullet: the camera's profile (--sensor; default ideal)
   std::string phase = "search";   // search | search+pose
   std::vector<std::string> objects;  // in turn; empty = every object of the library
   std::string scene_file;         // instead of random scenes

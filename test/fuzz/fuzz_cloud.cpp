@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                            arrays.points.size()};
     obs = ape::perception::voxelObservation(cloud, view.camera_pose, view.K, config.shared,
                                             config.perception);
-    target = ape::perception::targetPoints(cloud, view.camera_pose, config.perception.colours);
+    target = ape::perception::targetPoints(cloud, view.camera_pose, view.K, config.perception);
   } catch (const std::invalid_argument&) {
     return 0;
   }

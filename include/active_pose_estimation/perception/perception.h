@@ -22,11 +22,21 @@ namespace perception {
 
 // Colour classes (HSV): the target's hue band; any other saturated colour, or a dark
 // surface, is another object; the light, unsaturated rest is the table.
+//
+// With normalise_illumination, an image's (or a cloud's) colours are first divided, per
+// channel, by its reference white: the mean of the brightest tenth of its unsaturated pixels,
+// which is the lit table in any view that shows some. That undoes the light's level, the
+// exposure and the white balance, so that a table in a cast shadow stays brighter than
+// max_table_value_drop and hues keep their band. A reference darker than
+// min_reference_value (no lit table in view: a dark obstacle would become white) or from
+// fewer than 1 % of the pixels leaves the colours as they are.
 struct ColourClasses {
   double target_hue_deg = 0.0;           // red
   double target_hue_tolerance_deg = 20.0;
   double min_saturation = 0.45;          // below: table or grey
   double max_table_value_drop = 0.5;     // grey darker than this share of white: an obstacle
+  bool normalise_illumination = true;
+  double min_reference_value = 0.5;      // of white
 };
 
 enum class PixelClass : uint8_t { kTable = 0, kTarget = 1, kOther = 2 };
@@ -58,6 +68,12 @@ struct PerceptionOptions {
   int min_points_per_voxel = 3;     // fewer: stray points (edges, noise), the voxel is unseen
   double edge_margin_m = 0.003;     // points this near (along the ray) to two face planes are
                                     // edge points, dropped (about 3 sigma of the depth noise)
+  // Flying pixels (flyingPixels()): the target points that ICP fits (targetPoints()) leave
+  // out, in an organised cloud, a point whose depth differs from a 4-neighbour's as a surface
+  // seen more obliquely than this would; 0: off. (The voxel observation keeps them: its
+  // quadrant and edge rules already ignore stray points, and a face seen nearly edge-on
+  // needs every pixel it has.)
+  double flying_pixel_max_incidence_deg = 80.0;
   IcpOptions icp;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -101,10 +117,23 @@ PoseObservation voxelObservation(const CloudView& cloud, const Eigen::Isometry3d
                                  const Intrinsics& K, const SharedOptions& shared,
                                  const PerceptionOptions& options);
 
-// The target's points of a cloud in the table frame (for ICP).
+// The target's points of a cloud in the table frame (for ICP), without flying pixels when the
+// cloud is organised (K.width * K.height points).
 std::vector<Eigen::Vector3d> targetPoints(const CloudView& cloud,
                                           const Eigen::Isometry3d& camera_pose,
-                                          const ColourClasses& colours);
+                                          const Intrinsics& K, const PerceptionOptions& options);
+
+// The flying pixels of an organised cloud (K.width * K.height points, row-major; any other
+// size: none): points at a depth edge whose depth lies off the surfaces on either side, as
+// a stereo matcher mixes the two. A point is flagged when the depth step to a 4-neighbour,
+// over the lateral spacing of one pixel at that depth (z / fx), is steeper than a surface
+// seen at max_incidence_deg from its normal: tan(max_incidence_deg). A real surface that
+// steep gives no return on a stereo camera, so what is left there is mixed depth. The near
+// side's border pixel of a depth edge is flagged too (its neighbour is the mixed one or the
+// far side), one pixel of the outline, and so are the pixels of a face seen more obliquely
+// than max_incidence_deg. max_incidence_deg <= 0: none are flagged.
+std::vector<bool> flyingPixels(const CloudView& cloud, const Intrinsics& K,
+                               double max_incidence_deg);
 
 // The object frame of a pose: glyph column u along x, glyph row v (from the bottom) along
 // y (flat) or z (upright), then the yaw; the origin where the glyph's cell (0, 0) corner lands.
