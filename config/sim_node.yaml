@@ -5,6 +5,7 @@ image_height_px: 64
 fov_x_deg: 0.0              # horizontal field of view; 0: the view is 5 cells wide at 0.20 m
                             # at any resolution (doc/design.md section 1)
 sensor: ideal               # config/sensors/<name>.yaml (ideal, d405, d435) or a profile's path
+arm_error: false            # the profile's arm errors: TF reports the camera off its true pose
 # depth_noise_sigma_m: 0.001  # replaces the profile's constant depth noise, metres (not
                               # for a stereo profile, whose noise grows with the range)
 # colour_noise_sigma: 0.02    # replaces the profile's colour pixel noise on [0, 1] channels

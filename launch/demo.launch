@@ -27,6 +27,7 @@
   <arg name="image_height_px" default="64" doc="the simulated camera's image height"/>
   <arg name="fov_x_deg" default="0.0" doc="its field of view; 0: 5 cells wide at 0.20 m"/>
   <arg name="sensor" default="ideal" doc="the simulated camera's sensor profile (config/sensors/)"/>
+  <arg name="arm_error" default="false" doc="the profile's arm errors (hand-eye, repeatability)"/>
   <arg name="sim_respawn" default="false" doc="restart sim_node when it dies"/>
 
   <include file="$(find active_pose_estimation)/launch/sim.launch">
@@ -38,6 +39,7 @@
     <arg name="image_height_px" value="$(arg image_height_px)"/>
     <arg name="fov_x_deg" value="$(arg fov_x_deg)"/>
     <arg name="sensor" value="$(arg sensor)"/>
+    <arg name="arm_error" value="$(arg arm_error)"/>
     <arg name="respawn" value="$(arg sim_respawn)"/>
   </include>
   <include file="$(find active_pose_estimation)/launch/estimators.launch">

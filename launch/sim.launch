@@ -16,6 +16,7 @@
   <arg name="image_height_px" default="64" doc="camera image height"/>
   <arg name="fov_x_deg" default="0.0" doc="horizontal field of view; 0: 5 cells wide at 0.20 m"/>
   <arg name="sensor" default="ideal" doc="sensor profile: ideal, d405, d435 (config/sensors/) or a file"/>
+  <arg name="arm_error" default="false" doc="the profile's arm errors: TF reports the camera off its true pose"/>
   <arg name="respawn" default="false" doc="restart sim_node when it dies (the camera is back at the start cell)"/>
 
   <param name="robot_description" textfile="$(find active_pose_estimation)/urdf/panda.urdf"/>
@@ -32,6 +33,7 @@
     <param name="image_height_px" value="$(arg image_height_px)"/>
     <param name="fov_x_deg" value="$(arg fov_x_deg)"/>
     <param name="sensor" value="$(arg sensor)"/>
+    <param name="arm_error" value="$(arg arm_error)"/>
   </node>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">

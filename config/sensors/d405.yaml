@@ -31,3 +31,8 @@ colour:
   exposure_sigma: 0.15          # assumed: per-episode gain, exp(N(0, 0.15))
   cube_value_sigma: 0.06        # assumed: toy blocks of one colour differ in brightness
   cube_saturation_sigma: 0.08   # and in saturation, within their hue
+arm:                            # used only where switched on (ape_experiment --arm-error, sim_node ~arm_error)
+  hand_eye_sigma_m: 0.002       # assumed: a hand-eye calibration's residual, per axis, per episode
+  hand_eye_sigma_deg: 0.5       # assumed
+  repeatability_sigma_m: 0.0001 # Franka Emika Panda data sheet: pose repeatability +/-0.1 mm
+  repeatability_sigma_deg: 0.05 # assumed

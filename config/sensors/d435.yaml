@@ -32,3 +32,8 @@ colour:
   exposure_sigma: 0.15          # assumed
   cube_value_sigma: 0.06        # assumed
   cube_saturation_sigma: 0.08   # assumed
+arm:                            # used only where switched on (ape_experiment --arm-error, sim_node ~arm_error)
+  hand_eye_sigma_m: 0.002       # assumed: a hand-eye calibration's residual, per axis, per episode
+  hand_eye_sigma_deg: 0.5       # assumed
+  repeatability_sigma_m: 0.0001 # Franka Emika Panda data sheet: pose repeatability +/-0.1 mm
+  repeatability_sigma_deg: 0.05 # assumed

@@ -51,7 +51,7 @@ std::vector<std::string> splitList(const std::string& list) {
 SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   // A private parameter read below by no one (a typo, another node's) stops the node naming it.
   refuseUnknownParams(nh, {"scene", "objects", "urdf", "seed", "image_width_px", "image_height_px",
-                           "fov_x_deg", "sensor", "depth_noise_sigma_m", "colour_noise_sigma",
+                           "fov_x_deg", "sensor", "arm_error", "depth_noise_sigma_m", "colour_noise_sigma",
                            "publish_rate_hz", "world_frame", "table_frame", "base_frame",
                            "camera_frame", "scene_folders"});
   SimNodeOptions o;
@@ -63,6 +63,7 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "image_height_px", &o.image_height_px);
   readParam(nh, "fov_x_deg", &o.fov_x_deg);
   readParam(nh, "sensor", &o.sensor);
+  readParam(nh, "arm_error", &o.arm_error);
   readParam(nh, "depth_noise_sigma_m", &o.depth_noise_sigma_m);
   readParam(nh, "colour_noise_sigma", &o.colour_noise_sigma);
   readParam(nh, "publish_rate_hz", &o.publish_rate_hz);
@@ -104,6 +105,8 @@ void SimNodeOptions::validate() const {
                                       "' has a stereo depth model; its noise grows with the "
                                       "range (edit the profile instead)");
   }
+  if (arm_error && !sensor_profile.arm.any())
+    fail("arm_error", "the sensor '" + sensor_profile.name + "' has no arm errors");
   if (!std::isnan(colour_noise_sigma) &&
       (!(colour_noise_sigma >= 0.0) || !std::isfinite(colour_noise_sigma)))
     fail("colour_noise_sigma", "must be a finite value >= 0");
@@ -208,6 +211,7 @@ ape::sim::SimOptions SimNode::simOptions() const {
                                               5.0 * scene_.grid.cell_size_m,
                                               so.camera.height_m);
   so.sensor = options_.sensor_profile;
+  so.arm_error = options_.arm_error;
   if (!std::isnan(options_.depth_noise_sigma_m))
     so.sensor.depth.constant_sigma_m = options_.depth_noise_sigma_m;
   if (!std::isnan(options_.colour_noise_sigma))

@@ -72,6 +72,15 @@ void SensorProfile::validate() const {
     if (!std::isfinite(o) || std::abs(o) > 16.0)
       fail("colour.registration_offset_px", "must be finite, at most 16 px each");
   finite_at_least(c.colour_focal_px, 0.0, "colour.mode");
+  const ArmProfile& a = arm;
+  finite_at_least(a.hand_eye_sigma_m, 0.0, "arm.hand_eye_sigma_m");
+  finite_at_least(a.hand_eye_sigma_deg, 0.0, "arm.hand_eye_sigma_deg");
+  finite_at_least(a.repeatability_sigma_m, 0.0, "arm.repeatability_sigma_m");
+  finite_at_least(a.repeatability_sigma_deg, 0.0, "arm.repeatability_sigma_deg");
+  if (a.hand_eye_sigma_m > 0.05 || a.repeatability_sigma_m > 0.05)
+    fail("arm", "a position error above 5 cm per axis is no calibration error");
+  if (a.hand_eye_sigma_deg > 10.0 || a.repeatability_sigma_deg > 10.0)
+    fail("arm", "a rotation error above 10 deg per axis is no calibration error");
   if ((c.registration_offset_px[0] != 0.0 || c.registration_offset_px[1] != 0.0) &&
       !(c.colour_focal_px > 0.0))
     fail("colour.registration_offset_px", "needs the colour mode (its focal length)");
@@ -124,7 +133,7 @@ void readRange(const YAML::Node& node, const std::string& key, const std::string
 }  // namespace
 
 SensorProfile parseSensorProfile(const YAML::Node& root, const std::string& origin) {
-  checkKeys(root, {"name", "depth", "colour"}, "", origin);
+  checkKeys(root, {"name", "depth", "colour", "arm"}, "", origin);
   SensorProfile p;
   readField(root, "name", "", origin, &p.name);
   if (const YAML::Node d = root["depth"]) {
@@ -168,6 +177,16 @@ SensorProfile parseSensorProfile(const YAML::Node& root, const std::string& orig
     readField(c, "cube_saturation_sigma", "colour", origin, &o.cube_saturation_sigma);
     readRange(c, "registration_offset_px", "colour", origin, &o.registration_offset_px[0],
               &o.registration_offset_px[1]);
+  }
+  if (const YAML::Node a = root["arm"]) {
+    checkKeys(a,
+              {"hand_eye_sigma_m", "hand_eye_sigma_deg", "repeatability_sigma_m",
+               "repeatability_sigma_deg"},
+              "arm", origin);
+    readField(a, "hand_eye_sigma_m", "arm", origin, &p.arm.hand_eye_sigma_m);
+    readField(a, "hand_eye_sigma_deg", "arm", origin, &p.arm.hand_eye_sigma_deg);
+    readField(a, "repeatability_sigma_m", "arm", origin, &p.arm.repeatability_sigma_m);
+    readField(a, "repeatability_sigma_deg", "arm", origin, &p.arm.repeatability_sigma_deg);
   }
   try {
     p.validate();

@@ -11,6 +11,22 @@ namespace {
 std::string cellText(Cell2 c) {
   return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
 }
+
+// The arm's errors draw from their own stream of the noise seed (the camera's frames use
+// the seed itself, RgbdCamera its streams 1 and 2).
+constexpr uint64_t kArmStream = 3;
+
+// A rigid motion with N(0, sigma_m) per axis of translation and N(0, sigma_deg) per axis of
+// a rotation vector.
+Eigen::Isometry3d smallMotion(double sigma_m, double sigma_deg, Rng& rng) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (sigma_m == 0.0 && sigma_deg == 0.0) return t;
+  Eigen::Vector3d w;
+  for (int k = 0; k < 3; ++k) t.translation()(k) = sigma_m * rng.normal();
+  for (int k = 0; k < 3; ++k) w(k) = sigma_deg * M_PI / 180.0 * rng.normal();
+  if (w.norm() > 0.0) t.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  return t;
+}
 }  // namespace
 
 void SimOptions::validate() const {
@@ -47,6 +63,7 @@ Simulator::Simulator(const std::string& urdf_path, const SimOptions& options)
   cell_joints_.resize(cells);
   cell_solved_.assign(cells, false);
   joints_ = kinematics_.homeJoints();
+  drawEpisodeArmError(options_.noise_seed);
   const MoveResult start = moveToCell(options_.start);
   if (!start.success) throw std::runtime_error("start: " + start.message);
 }
@@ -71,9 +88,17 @@ void Simulator::reset(const GridSpec& grid, const WorldDescription& description,
     cell_joints_[grid.index(start)] = std::move(q);
     cell_solved_[grid.index(start)] = true;
   }
-  // As the constructor's start; a refused move changes nothing.
+  // As the constructor's start; a refused move changes nothing (nor the arm's draws).
+  const Rng arm_rng = arm_rng_;
+  const Eigen::Isometry3d arm_error = arm_error_, move_error = move_error_;
+  drawEpisodeArmError(noise_seed);
   const MoveResult moved = moveToCell(start);
-  if (!moved.success) throw std::runtime_error("start: " + moved.message);
+  if (!moved.success) {
+    arm_rng_ = arm_rng;
+    arm_error_ = arm_error;
+    move_error_ = move_error;
+    throw std::runtime_error("start: " + moved.message);
+  }
   options_.start = start;
   world_ = std::move(world);
   camera_.reseed(noise_seed);
@@ -118,11 +143,27 @@ MoveResult Simulator::moveToCell(Cell2 to) {
   joints_ = *q;
   cell_ = to;
   camera_pose_ = kinematics_.forwardKinematics(joints_);
+  const ArmProfile& arm = options_.sensor.arm;
+  if (options_.arm_error)
+    move_error_ = smallMotion(arm.repeatability_sigma_m, arm.repeatability_sigma_deg, arm_rng_);
   msg << "moved to cell " << cellText(to) << ", joint-limit margin "
       << kinematics_.limitMargin(joints_) << " rad";
   return {true, msg.str()};
 }
 
-RgbdFrame Simulator::render() { return camera_.render(*world_, camera_pose_); }
+RgbdFrame Simulator::render() {
+  RgbdFrame frame = camera_.render(*world_, trueCameraPose());
+  frame.camera_pose = camera_pose_;
+  return frame;
+}
+
+void Simulator::drawEpisodeArmError(uint64_t noise_seed) {
+  arm_rng_.reseed(Rng::derive(noise_seed, kArmStream));
+  const ArmProfile& arm = options_.sensor.arm;
+  arm_error_ = options_.arm_error
+                   ? smallMotion(arm.hand_eye_sigma_m, arm.hand_eye_sigma_deg, arm_rng_)
+                   : Eigen::Isometry3d::Identity();
+  move_error_.setIdentity();
+}
 
 }  // namespace ape::sim

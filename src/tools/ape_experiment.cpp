@@ -168,6 +168,9 @@ int main(int argc, char** argv) {
   app.add_option("--sensor", sensor,
                  "bullet world: the camera's sensor profile, a name of config/sensors/ (ideal, "
                  "d405, d435) or a profile file (default: ideal)");
+  app.add_flag("--arm-error", cfg.arm_error,
+               "bullet world: the sensor profile's arm errors (hand-eye calibration per "
+               "episode, repeatability per move): TF reports a pose off the true one");
   app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
   app.add_option("--observation", over.observation, "grid | binary (default: the config's)");
   app.add_option("--objects", objects_file,

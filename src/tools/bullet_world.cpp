@@ -29,8 +29,11 @@ class AddElapsed {
 }  // namespace
 
 BulletEpisodeSim::BulletEpisodeSim(std::string urdf_path, CameraSpec camera,
-                                   sim::SensorProfile sensor)
-    : urdf_path_(std::move(urdf_path)), camera_(std::move(camera)), sensor_(std::move(sensor)) {}
+                                   sim::SensorProfile sensor, bool arm_error)
+    : urdf_path_(std::move(urdf_path)),
+      camera_(std::move(camera)),
+      sensor_(std::move(sensor)),
+      arm_error_(arm_error) {}
 
 void BulletEpisodeSim::begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed) {
   times = EpisodeTimes();
@@ -42,6 +45,7 @@ void BulletEpisodeSim::begin(const Scene& scene, const ObjectLibrary& lib, uint6
   sim::SimOptions options;
   options.camera = camera_;
   options.sensor = sensor_;
+  options.arm_error = arm_error_;
   sim_ = sim::makeSceneSimulator(urdf_path_, options, scene, lib, noise_seed);
 }
 

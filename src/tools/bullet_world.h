@@ -28,7 +28,8 @@ namespace ape {
 // std::runtime_error when the URDF does not load or the start cell is out of reach.
 class BulletEpisodeSim {
  public:
-  BulletEpisodeSim(std::string urdf_path, CameraSpec camera, sim::SensorProfile sensor);
+  BulletEpisodeSim(std::string urdf_path, CameraSpec camera, sim::SensorProfile sensor,
+                   bool arm_error = false);
   void begin(const Scene& scene, const ObjectLibrary& lib, uint64_t noise_seed);
   // A move (bulletMove) and a render of the current episode, timed into `times`.
   bool move(int action, std::string* error);
@@ -43,6 +44,7 @@ class BulletEpisodeSim {
   std::string urdf_path_;
   CameraSpec camera_;
   sim::SensorProfile sensor_;
+  bool arm_error_ = false;
   std::unique_ptr<sim::Simulator> sim_;
 };
 

@@ -21,6 +21,11 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
   if (cfg.world != "bullet" && cfg.sensor.name != "ideal")
     throw std::invalid_argument("--sensor: '" + cfg.sensor.name +
                                 "' needs --world bullet (the grid world has no camera)");
+  if (cfg.arm_error && cfg.world != "bullet")
+    throw std::invalid_argument("--arm-error: needs --world bullet");
+  if (cfg.arm_error && !cfg.sensor.arm.any())
+    throw std::invalid_argument("--arm-error: the sensor '" + cfg.sensor.name +
+                                "' has no arm errors (its arm section is zero or missing)");
   if (cfg.phase != "search" && cfg.phase != "search+pose")
     throw std::invalid_argument("--phase: '" + cfg.phase + "' (search, search+pose)");
   try {
@@ -115,7 +120,8 @@ std::vector<EpisodeRecord> runExperiment(
   // The bullet world's simulator, shared by the run's episodes (reset for each one).
   std::unique_ptr<BulletEpisodeSim> bullet;
   if (cfg.world == "bullet")
-    bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, config.shared.camera, cfg.sensor);
+    bullet = std::make_unique<BulletEpisodeSim>(cfg.urdf_path, config.shared.camera, cfg.sensor,
+                                                cfg.arm_error);
   std::vector<EpisodeRecord> out;
   int index = 0;
   for (const std::string& object : objects) {
@@ -156,6 +162,15 @@ std::vector<EpisodeRecord> runExperiment(
       if (r.result.cancelled()) return out;
       r.wall_s = secondsSince(start);
       fillTimes(&r, bullet ? &bullet->times : nullptr);
+      if (bullet && cfg.arm_error) {
+        // The true centroid of the target's cubes, mapped through the last view's error.
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        const std::vector<Cell3> cubes = r.scene.target.voxels(lib);
+        for (const Cell3& v : cubes) c += r.scene.grid.voxelCentre(v);
+        c /= static_cast<double>(cubes.size());
+        const sim::Simulator& s = bullet->sim();
+        r.arm_error_mm = 1e3 * (s.cameraPose() * s.trueCameraPose().inverse() * c - c).norm();
+      }
       if (on_episode) on_episode(r);
       out.push_back(std::move(r));
     }
@@ -196,7 +211,7 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
   Figures f;
   f.episodes = static_cast<int>(records.size());
   if (records.empty()) return f;
-  std::vector<double> plan_ms, pose_ms, error_mm, error_deg, confidence;
+  std::vector<double> plan_ms, pose_ms, error_mm, error_deg, confidence, arm_mm;
   int successes = 0, pose_successes = 0, end_to_end = 0, pose_runs = 0;
   double steps = 0, pose_steps = 0;
   for (const auto* r : records) {
@@ -213,6 +228,7 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
       pose_steps += h.pose.steps;
       pose_ms.insert(pose_ms.end(), h.pose.planning_ms.begin(), h.pose.planning_ms.end());
     }
+    if (std::isfinite(r->arm_error_mm)) arm_mm.push_back(r->arm_error_mm);
     if (h.refined) {
       error_mm.push_back(1e3 * h.check->translation_m);
       error_deg.push_back(h.check->rotation_rad * 180.0 / M_PI);
@@ -231,6 +247,8 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
   f.median_pose_error_mm = percentile(error_mm, 0.5);
   f.median_pose_error_deg = percentile(error_deg, 0.5);
   f.median_confidence = percentile(confidence, 0.5);
+  f.arm_errors = static_cast<int>(arm_mm.size());
+  f.median_arm_error_mm = percentile(arm_mm, 0.5);
   return f;
 }
 
@@ -240,7 +258,8 @@ void writeCsvHeader(std::ostream& out) {
          "truth_cells_seen,final_top_share,mean_planning_ms,p95_planning_ms,pose_ran,pose_prior,"
          "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
          "pose_estimate_orientation,pose_mean_planning_ms,pose_error_mm,pose_error_deg,wall_s,"
-         "error,search_stop,pose_stop,occluders,end_to_end,confidence,position_sd_mm,policy\n";
+         "error,search_stop,pose_stop,occluders,end_to_end,confidence,position_sd_mm,policy,"
+         "arm_error_mm\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -269,7 +288,9 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << ',' << cfg.occluders << ',' << h.success.end_to_end << ',';
   if (h.refined) out << h.estimate->confidence << ',' << 1e3 * h.estimate->positionSpreadM();
   else out << ',';  // empty: as the pose error
-  out << ',' << toString(cfg.config.search.policy) << '\n';
+  out << ',' << toString(cfg.config.search.policy) << ',';
+  if (std::isfinite(r.arm_error_mm)) out << r.arm_error_mm;  // empty: no arm error
+  out << '\n';
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
@@ -293,6 +314,9 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
             f.pose_refined ? nlohmann::json(f.median_pose_error_deg) : nlohmann::json(nullptr);
         j["median_confidence"] =
             f.pose_refined ? nlohmann::json(f.median_confidence) : nlohmann::json(nullptr);
+        if (cfg.arm_error)
+          j["median_arm_error_mm"] =
+              f.arm_errors ? nlohmann::json(f.median_arm_error_mm) : nlohmann::json(nullptr);
       }
     } else {
       j["pose_success_rate"] = nullptr;  // no pose phase in this run
@@ -331,6 +355,7 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["per_object"] = po;
   j["world"] = cfg.world;
   if (cfg.world == "bullet") j["sensor"] = cfg.sensor.name;
+  if (cfg.world == "bullet") j["arm_error"] = cfg.arm_error;
   j["phase"] = cfg.phase;
   j["observation"] = toString(cfg.config.search.observation);
   j["policy"] = toString(cfg.config.search.policy);

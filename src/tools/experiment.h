@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <ostream>
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@ struct ExperimentConfig {
   std::string world = "grid";     // grid | bullet
   std::string urdf_path;          // bullet: the Panda URDF
   sim::SensorProfile sensor;      // bullet: the camera's profile (--sensor; default ideal)
+  bool arm_error = false;         // bullet: the profile's arm errors (--arm-error)
   std::string phase = "search";   // search | search+pose
   std::vector<std::string> objects;  // in turn; empty = every object of the library
   std::string scene_file;         // instead of random scenes
@@ -70,6 +72,10 @@ struct EpisodeRecord {
   HierarchyResult result;
   double wall_s = 0.0;
   EpisodeTimes times;
+  // With the arm's errors on (--arm-error): how far the reported camera pose of the last
+  // view puts the true centroid of the target's cubes from where it is, mm (the error the
+  // calibration alone gives the estimate). NaN without.
+  double arm_error_mm = std::numeric_limits<double>::quiet_NaN();
 
   const SearchResult& search() const { return result.search; }
   const PoseResult& pose() const { return result.pose; }
@@ -87,6 +93,8 @@ struct Figures {
   double median_pose_error_mm = 0.0;
   double median_pose_error_deg = 0.0;
   double median_confidence = 0.0;  // over the refined episodes
+  int arm_errors = 0;               // episodes with an arm error (--arm-error)
+  double median_arm_error_mm = 0.0;
   double mean_planning_ms = 0.0;
   double p95_planning_ms = 0.0;
   double wall_s = 0.0;

@@ -105,6 +105,9 @@ TEST(SensorProfile, BadProfilesAreRefusedByField) {
   refused("name: x\ncolour: {registration_offset_px: [1, 0]}\n", "colour.registration_offset_px");
   refused("name: x\ncolour: {ambient: 0, diffuse: 0}\n", "colour.ambient");
   refused("name: x\ncolour: {shadows: true}\n", "colour.shadows");
+  refused("name: x\narm: {hand_eye_sigma_m: 0.1}\n", "arm");
+  refused("name: x\narm: {repeatability_sigma_deg: -1}\n", "arm.repeatability_sigma_deg");
+  refused("name: x\narm: {offset: 1}\n", "arm.offset");
   refused("name: ''\n", "name");
   refused("name: x\nlens: {}\n", "lens");
   refused("[1, 2]\n", "<root>");

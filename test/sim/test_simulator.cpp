@@ -306,5 +306,47 @@ TEST(Simulator, OneSimulatorPerThreadRendersTheSameFrames) {
   EXPECT_EQ(b, reference);
 }
 
+
+// With the arm's errors on, the camera renders from a true pose off the reported one (what TF
+// and a frame's camera_pose say) by the episode's hand-eye error and the move's
+// repeatability error; the reported pose is the kinematics' alone. The errors are seeded.
+TEST(Simulator, ArmErrorsMoveTheTrueCameraNotTheReportedOne) {
+  SimOptions plain;
+  plain.start = Cell2{10, 10};
+  SimOptions arm = plain;
+  arm.sensor.arm.hand_eye_sigma_m = 0.002;
+  arm.sensor.arm.hand_eye_sigma_deg = 0.5;
+  arm.sensor.arm.repeatability_sigma_m = 0.0002;
+  arm.arm_error = true;
+  Simulator exact(kUrdf, plain), off(kUrdf, arm), again(kUrdf, arm);
+  EXPECT_TRUE(exact.trueCameraPose().isApprox(exact.cameraPose()));
+  EXPECT_TRUE(off.cameraPose().isApprox(exact.cameraPose()));
+  const double shift = (off.trueCameraPose().translation() - off.cameraPose().translation()).norm();
+  EXPECT_GT(shift, 1e-5);
+  EXPECT_LT(shift, 0.02);  // about 2 mm per axis
+  EXPECT_TRUE(again.trueCameraPose().isApprox(off.trueCameraPose()));  // the same seed
+  const RgbdFrame f = off.render();
+  EXPECT_TRUE(f.camera_pose.isApprox(off.cameraPose()));
+  // A bare table seen from the true pose: its depth is the true height, not the reported one.
+  double z = 0.0;
+  int n = 0;
+  for (float d : f.depth)
+    if (std::isfinite(d)) z += d, ++n;
+  ASSERT_GT(n, 0);
+  const Eigen::Vector3d along = off.trueCameraPose().linear().col(2);
+  const double true_height = off.trueCameraPose().translation().z();
+  EXPECT_NEAR(z / n, true_height / -along.z(), 0.0005);
+  // A move draws a new repeatability error; a reset with another seed a new hand-eye error.
+  const Eigen::Isometry3d before = off.cameraPose().inverse() * off.trueCameraPose();
+  ASSERT_TRUE(off.moveToCell(Cell2{11, 10}).success);
+  ASSERT_TRUE(off.moveToCell(Cell2{10, 10}).success);
+  const Eigen::Isometry3d after = off.cameraPose().inverse() * off.trueCameraPose();
+  EXPECT_FALSE(after.isApprox(before, 1e-9));
+  EXPECT_LT((after.translation() - before.translation()).norm(), 0.003);
+  off.reset(off.grid(), WorldDescription(), 77, Cell2{10, 10});
+  const Eigen::Isometry3d reseeded = off.cameraPose().inverse() * off.trueCameraPose();
+  EXPECT_GT((reseeded.translation() - after.translation()).norm(), 1e-5);
+}
+
 }  // namespace
 }  // namespace ape::sim

@@ -40,6 +40,9 @@
 //                                    the camera height whatever the resolution
 //   ~sensor (string, "ideal")        sensor profile: a name of config/sensors/<name>.yaml
 //                                    (ideal, d405, d435) or a profile file's path
+//   ~arm_error (bool, false)         the profile's arm errors: TF reports the camera off its
+//                                    true pose by a hand-eye error per reset and a
+//                                    repeatability error per move
 //   ~depth_noise_sigma_m (double >= 0, the profile's)  replaces the constant Gaussian depth
 //                                    noise of a profile without a stereo model
 //   ~colour_noise_sigma (double >= 0, the profile's)   replaces the profile's colour pixel
@@ -78,6 +81,7 @@ struct SimNodeOptions {
   double fov_x_deg = 0.0;  ///< horizontal field of view; 0: a 5-cell wide view at the camera height
   std::string sensor = "ideal";
   ape::sim::SensorProfile sensor_profile;  ///< loaded from `sensor` by load()
+  bool arm_error = false;
   double depth_noise_sigma_m = std::nan("");  ///< NaN: the profile's
   double colour_noise_sigma = std::nan("");   ///< NaN: the profile's
   double publish_rate_hz = 2.0;

@@ -65,11 +65,26 @@ struct ColourProfile {
   double colour_focal_px = 0.0;  // the colour mode's focal length (needed for an offset)
 };
 
+// How far the camera pose that TF reports is from the true one (standard deviations per
+// axis): a hand-eye calibration error drawn per episode, and a repeatability error drawn per
+// move. Used only where the arm's errors are switched on (SimOptions::arm_error).
+struct ArmProfile {
+  double hand_eye_sigma_m = 0.0;
+  double hand_eye_sigma_deg = 0.0;
+  double repeatability_sigma_m = 0.0;
+  double repeatability_sigma_deg = 0.0;
+  bool any() const {
+    return hand_eye_sigma_m > 0 || hand_eye_sigma_deg > 0 || repeatability_sigma_m > 0 ||
+           repeatability_sigma_deg > 0;
+  }
+};
+
 struct SensorProfile {
   std::string name = "ideal";
   std::string depth_mode;  // e.g. "848x480": what the depth values stand for
   DepthProfile depth;
   ColourProfile colour;
+  ArmProfile arm;
   // Throws std::invalid_argument naming the field ("depth.subpixel_px: must be > 0").
   void validate() const;
 };

@@ -33,7 +33,11 @@ struct SimOptions {
   CameraSpec camera;  ///< intrinsics (default: 64 x 64, a 0.10 m footprint at 0.20 m) and
                       ///< the optical centre's height above the table top
   SensorProfile sensor;    ///< the camera's noise, range limits and light (default: ideal)
-  uint64_t noise_seed = 1; ///< the camera's generator (RgbdCamera)
+  uint64_t noise_seed = 1; ///< the camera's generator (RgbdCamera) and the arm's errors
+  /// The sensor profile's arm errors (ArmProfile): the camera renders from a true pose that
+  /// differs from the reported one (cameraPose(), what TF shows) by a hand-eye error drawn
+  /// per episode and a repeatability error drawn per move. Off: the two are the same.
+  bool arm_error = false;
   Eigen::Vector3d base_position_m{0.20, -0.35, 0.0};  ///< panda_link0 in the table frame
   double base_yaw_rad = M_PI / 2;                      ///< base x axis = table +y
   Cell2 start;                                         ///< the camera's first cell
@@ -80,9 +84,14 @@ class Simulator {
   const GridSpec& grid() const { return options_.grid; }
   Cell2 cell() const { return cell_; }
   const Joints& joints() const { return joints_; }
-  /// Optical frame in the table frame: forward kinematics of joints().
+  /// Optical frame in the table frame as the arm reports it: forward kinematics of joints()
+  /// (what TF shows, and a frame's camera_pose).
   Eigen::Isometry3d cameraPose() const { return camera_pose_; }
-  /// One RGB-D frame + organised cloud from the current pose.
+  /// Where the camera truly is: cameraPose() composed with the arm's errors (the same
+  /// without SimOptions::arm_error).
+  Eigen::Isometry3d trueCameraPose() const { return camera_pose_ * arm_error_ * move_error_; }
+  /// One RGB-D frame + organised cloud rendered from trueCameraPose(); its camera_pose is
+  /// cameraPose(), the pose perception is told.
   RgbdFrame render();
 
   const SimOptions& options() const { return options_; }
@@ -106,6 +115,12 @@ class Simulator {
   std::vector<std::optional<Joints>> cell_joints_;  ///< per cell (GridSpec::index)
   std::vector<bool> cell_solved_;
   Eigen::Isometry3d camera_pose_ = Eigen::Isometry3d::Identity();
+  /// The arm's errors (SimOptions::arm_error): the episode's hand-eye error, the latest
+  /// move's repeatability error, and their generator (reseeded with the noise seed).
+  Eigen::Isometry3d arm_error_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d move_error_ = Eigen::Isometry3d::Identity();
+  Rng arm_rng_;
+  void drawEpisodeArmError(uint64_t noise_seed);
 };
 
 }  // namespace ape::sim
