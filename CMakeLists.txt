@@ -140,6 +140,14 @@ target_link_libraries(ape_experiment ape_hierarchy ape_sim CLI11::CLI11
   nlohmann_json::nlohmann_json)
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
 
+# One view under each sensor profile (doc/sensor_profiles.png).
+add_executable(ape_sensor_views src/tools/sensor_views.cpp src/tools/package_files.cpp)
+target_include_directories(ape_sensor_views PRIVATE ${APE_INCLUDE})
+target_include_directories(ape_sensor_views SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ape_sensor_views ape_sim opencv_core opencv_imgproc opencv_imgcodecs
+  CLI11::CLI11)
+list(APPEND APE_INSTALL_TARGETS ape_sensor_views)
+
 if(benchmark_FOUND)
   add_executable(ape_bench ${APE_BENCH_SOURCES})
   target_include_directories(ape_bench PRIVATE ${APE_INCLUDE})

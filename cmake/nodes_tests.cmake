@@ -40,6 +40,7 @@ add_dependencies(test_pipeline ${PROJECT_NAME}_generate_messages_cpp sim_node se
 ape_add_rostest(test/ros/pipeline_upright_t.test DEPENDENCIES test_pipeline)
 ape_add_rostest(test/ros/pipeline_distractors.test DEPENDENCIES test_pipeline)
 ape_add_rostest(test/ros/pipeline_occluded.test DEPENDENCIES test_pipeline)
+ape_add_rostest(test/ros/pipeline_d405.test DEPENDENCIES test_pipeline)
 # A baseline (search_node ~policy sweep) through the same pipeline.
 ape_add_rostest(test/ros/pipeline_policy.test DEPENDENCIES test_pipeline)
 ape_add_rostest(test/ros/pipeline_goals.test DEPENDENCIES test_pipeline)

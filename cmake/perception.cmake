@@ -5,7 +5,7 @@
 # PCL is included by src/perception/icp.cpp only and linked PRIVATE: no public header of the
 # package includes PCL or OpenCV (perception.h uses Eigen only).
 
-find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PCL REQUIRED COMPONENTS common kdtree search registration)
 
 add_library(ape_perception

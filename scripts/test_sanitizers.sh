@@ -60,7 +60,7 @@ declare -A filters=(
   [test_perception]="-Perception.GridObservationMatchesTheTruthAtTheReferenceCamera:Perception.IcpRecoversAKnownOffsetOfTheModelCloud"
 )
 tests=(test_core test_pomcp test_search test_pose test_hierarchy test_sim test_perception test_camera_model)
-targets=(fuzz_objects fuzz_scene fuzz_config fuzz_belief fuzz_image fuzz_cloud)
+targets=(fuzz_objects fuzz_scene fuzz_config fuzz_sensor fuzz_belief fuzz_image fuzz_cloud)
 [ ${#only[@]} -gt 0 ] && targets=("${only[@]}")
 
 # -O1: a fifth of -O2's compile time here, and ASan's reports keep their lines. fuzzer-no-link:
@@ -180,6 +180,7 @@ fuzz_one() {
     objects) cp "$APE_ROOT/config/objects.yaml" "$APE_ROOT/test/data/"*.yaml "$seeds/" ;;
     scene) cp "$APE_ROOT/config/scenes/"*.yaml "$seeds/" ;;
     config) cp "$APE_ROOT/config/ape.yaml" "$seeds/" ;;
+    sensor) cp "$APE_ROOT/config/sensors/"*.yaml "$seeds/" ;;
     *) cp "$san/generated/$name/"* "$seeds/" ;;  # written once, below, before any target runs
   esac
   [ -d "$APE_ROOT/test/fuzz/corpus/$name" ] && cp "$APE_ROOT/test/fuzz/corpus/$name/"* "$seeds/"
