@@ -140,6 +140,13 @@ target_link_libraries(ape_experiment ape_hierarchy ape_sim CLI11::CLI11
   nlohmann_json::nlohmann_json)
 list(APPEND APE_INSTALL_TARGETS ape_experiment)
 
+# A sensor profile's perception error rates against the ground truth (src/tools/calibration.h).
+add_executable(ape_calibrate src/tools/ape_calibrate.cpp src/tools/calibration.cpp
+  src/tools/package_files.cpp)
+target_include_directories(ape_calibrate PRIVATE ${APE_INCLUDE})
+target_link_libraries(ape_calibrate ape_config ape_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+list(APPEND APE_INSTALL_TARGETS ape_calibrate)
+
 # One view under each sensor profile (doc/sensor_profiles.png).
 add_executable(ape_sensor_views src/tools/sensor_views.cpp src/tools/package_files.cpp)
 target_include_directories(ape_sensor_views PRIVATE ${APE_INCLUDE})

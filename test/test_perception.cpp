@@ -22,6 +22,7 @@
 #include "active_pose_estimation/sim/scene_world.h"
 #include "active_pose_estimation/sim/sensor_profile.h"
 #include "active_pose_estimation/sim/simulator.h"
+#include "calibration.h"
 
 
 namespace ape {
@@ -344,14 +345,10 @@ struct ViewStats {
 
 // Random scenes (any placement, two distractors, one obstacle) seen from random cells and
 // from cells near the target; grid and binary observations against the ground truth.
-// Each scene is a new episode of the camera: its light and colour shifts drawn anew.
-ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed,
-                               const sim::SensorProfile& sensor = sim::SensorProfile()) {
+ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed) {
   const ObjectLibrary lib = library();
   const PerceptionOptions opt;
-  sim::SimOptions so;
-  so.sensor = sensor;
-  sim::Simulator sim(kUrdf, so);
+  sim::Simulator sim(kUrdf);
   Rng rng(seed);
   ViewStats st;
   const auto names = lib.names();
@@ -364,7 +361,6 @@ ViewStats measureGridAndBinary(int scenes, int views_per_scene, uint64_t seed,
     spec.num_obstacles = 1;
     const Scene scene = randomScene(spec, lib, Rng::derive(seed, s));
     sim.setWorld(sim::worldFromScene(scene, lib));
-    if (sensor.name != "ideal") sim.camera().reseed(Rng::derive(seed, 1000 + s));
     const Grid2D truth = scene.groundTruth2D(lib);
     const auto fp = scene.target.footprint(lib);
     for (int k = 0; k < views_per_scene; ++k) {
@@ -442,27 +438,37 @@ TEST(Perception, GridObservationMatchesTheTruthAtTheReferenceCamera) {
   EXPECT_GE(recall, 0.95);
 }
 
-TEST(Perception, GridObservationHoldsTheAssumedErrorRateUnderTheRealSensorProfiles) {
-  // The search's error model assumes 3 % flipped cells: under the shipped wrist cameras (cast
-  // shadows, exposure and white balance, holes, flying pixels) perception must not flip more.
+TEST(Perception, TheRealSensorProfilesGiveAtMostTheErrorRateTheirModelAssumes) {
+  // ape_calibrate measured each shipped wrist camera's error rate (cast shadows, exposure and
+  // white balance, holes, flying pixels) and wrote what the beliefs assume into the profile:
+  // on other scenes (another seed) perception must not flip more cells or voxels than that,
+  // beyond this sample's own noise (its 95 % interval must reach down to the assumption).
+  const ObjectLibrary lib = library();
   for (const char* name : {"d405", "d435"}) {
     const sim::SensorProfile sensor =
         sim::loadSensorProfileFile(sim::sensorProfilePath(name, kSource));
-    ViewStats all;
-    for (uint64_t seed : {17, 29}) {
-      const ViewStats st = measureGridAndBinary(14, 12, seed, sensor);
-      all.cells += st.cells;
-      all.right += st.right;
-      all.tp += st.tp;
-      all.fp += st.fp;
-      all.fn += st.fn;
-    }
-    const double share = double(all.right) / std::max(1L, all.cells);
-    std::printf("[ measured ] %s: grid cells right %.4f of %ld; binary tp %d fp %d fn %d\n", name,
-                share, all.cells, all.tp, all.fp, all.fn);
-    EXPECT_GE(share, 0.97) << name;
-    EXPECT_GE(double(all.tp) / std::max(1, all.tp + all.fn), 0.95) << name;
-    EXPECT_GE(double(all.tp) / std::max(1, all.tp + all.fp), 0.95) << name;
+    ASSERT_GT(sensor.model.cell_flip_probability, 0.0) << name << ": not calibrated";
+    CalibrationSpec spec;
+    spec.scenes = 28;
+    spec.seed = 17;
+    const ErrorRates r =
+        measureErrorRates(sensor, on(GridSpec()), PerceptionOptions(), lib, kUrdf, spec);
+    std::printf("[ measured ] %s: cells wrong %.4f of %ld, voxels wrong %.5f of %ld (assumed "
+                "%.3f); binary tp %d fp %d fn %d\n",
+                name, r.cellErrorRate(), r.cells, r.voxelErrorRate(), r.voxels,
+                sensor.model.cell_flip_probability, r.binary_tp, r.binary_fp, r.binary_fn);
+    ASSERT_GT(r.cells, 5000);
+    ASSERT_GT(r.voxels, 10000);
+    EXPECT_LE(wilsonInterval(r.cells_wrong, r.cells).first, sensor.model.cell_flip_probability)
+        << name;
+    EXPECT_LE(wilsonInterval(r.voxels_wrong, r.voxels).first, sensor.model.cell_flip_probability)
+        << name;
+    // And the assumption is no wild overestimate either: within twice the measured rate.
+    EXPECT_LE(sensor.model.cell_flip_probability,
+              std::max(0.01, 2.0 * std::max(r.cellErrorRate(), r.voxelErrorRate())))
+        << name;
+    EXPECT_GE(double(r.binary_tp) / std::max(1, r.binary_tp + r.binary_fn), 0.95) << name;
+    EXPECT_GE(double(r.binary_tp) / std::max(1, r.binary_tp + r.binary_fp), 0.95) << name;
   }
 }
 

@@ -72,6 +72,8 @@ void SensorProfile::validate() const {
     if (!std::isfinite(o) || std::abs(o) > 16.0)
       fail("colour.registration_offset_px", "must be finite, at most 16 px each");
   finite_at_least(c.colour_focal_px, 0.0, "colour.mode");
+  if (!(model.cell_flip_probability >= 0.0 && model.cell_flip_probability < 0.5))
+    fail("model.cell_flip_probability", "must be in [0, 0.5) (0: not measured)");
   const ArmProfile& a = arm;
   finite_at_least(a.hand_eye_sigma_m, 0.0, "arm.hand_eye_sigma_m");
   finite_at_least(a.hand_eye_sigma_deg, 0.0, "arm.hand_eye_sigma_deg");
@@ -133,7 +135,7 @@ void readRange(const YAML::Node& node, const std::string& key, const std::string
 }  // namespace
 
 SensorProfile parseSensorProfile(const YAML::Node& root, const std::string& origin) {
-  checkKeys(root, {"name", "depth", "colour", "arm"}, "", origin);
+  checkKeys(root, {"name", "depth", "colour", "arm", "model"}, "", origin);
   SensorProfile p;
   readField(root, "name", "", origin, &p.name);
   if (const YAML::Node d = root["depth"]) {
@@ -187,6 +189,10 @@ SensorProfile parseSensorProfile(const YAML::Node& root, const std::string& orig
     readField(a, "hand_eye_sigma_deg", "arm", origin, &p.arm.hand_eye_sigma_deg);
     readField(a, "repeatability_sigma_m", "arm", origin, &p.arm.repeatability_sigma_m);
     readField(a, "repeatability_sigma_deg", "arm", origin, &p.arm.repeatability_sigma_deg);
+  }
+  if (const YAML::Node m = root["model"]) {
+    checkKeys(m, {"cell_flip_probability"}, "model", origin);
+    readField(m, "cell_flip_probability", "model", origin, &p.model.cell_flip_probability);
   }
   try {
     p.validate();

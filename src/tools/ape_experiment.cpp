@@ -167,7 +167,8 @@ int main(int argc, char** argv) {
   std::string sensor;
   app.add_option("--sensor", sensor,
                  "bullet world: the camera's sensor profile, a name of config/sensors/ (ideal, "
-                 "d405, d435) or a profile file (default: ideal)");
+                 "d405, d435) or a profile file (default: ideal); the beliefs assume its "
+                 "measured error rate (its model section) where it has one");
   app.add_flag("--arm-error", cfg.arm_error,
                "bullet world: the sensor profile's arm errors (hand-eye calibration per "
                "episode, repeatability per move): TF reports a pose off the true one");
@@ -241,6 +242,9 @@ int main(int argc, char** argv) {
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);
     if (!config_file.empty()) cfg.config = ape::loadConfigurationFile(config_file);
     over.applyTo(&cfg.config, "--");
+    // The error model the beliefs assume is the one measured for the sensor (ape_calibrate).
+    if (cfg.sensor.model.cell_flip_probability > 0.0)
+      cfg.config.shared.error.cell_flip_probability = cfg.sensor.model.cell_flip_probability;
     cfg.seed = seed ? *seed : cfg.config.search.planner.seed;
     if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
     else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;

@@ -356,6 +356,7 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["world"] = cfg.world;
   if (cfg.world == "bullet") j["sensor"] = cfg.sensor.name;
   if (cfg.world == "bullet") j["arm_error"] = cfg.arm_error;
+  j["cell_flip_probability"] = cfg.config.shared.error.cell_flip_probability;
   j["phase"] = cfg.phase;
   j["observation"] = toString(cfg.config.search.observation);
   j["policy"] = toString(cfg.config.search.policy);

@@ -79,12 +79,19 @@ struct ArmProfile {
   }
 };
 
+// What the estimators' models should assume of this sensor, measured by ape_calibrate on
+// rendered frames against the truth (0: not measured; the configuration's value stands).
+struct ModelProfile {
+  double cell_flip_probability = 0.0;  // the configuration's error.cell_flip_probability
+};
+
 struct SensorProfile {
   std::string name = "ideal";
   std::string depth_mode;  // e.g. "848x480": what the depth values stand for
   DepthProfile depth;
   ColourProfile colour;
   ArmProfile arm;
+  ModelProfile model;
   // Throws std::invalid_argument naming the field ("depth.subpixel_px: must be > 0").
   void validate() const;
 };
