@@ -472,6 +472,29 @@ TEST(Perception, TheRealSensorProfilesGiveAtMostTheErrorRateTheirModelAssumes) {
   }
 }
 
+TEST(Calibration, TheModelSectionIsReplacedAndEveryOtherLineKept) {
+  const std::string profile =
+      "# a comment\nname: x\nmodel:   # old\n  # measured before\n  cell_flip_probability: 0.3\n"
+      "colour:\n  noise_sigma: 0.01   # kept\n";
+  const std::string block = "model:\n  cell_flip_probability: 0.025\n";
+  const std::string out = withModelBlock(profile, block);
+  EXPECT_EQ(out,
+            "# a comment\nname: x\ncolour:\n  noise_sigma: 0.01   # kept\n" + block);
+  EXPECT_EQ(withModelBlock(out, block), out);  // once more: the same
+  const sim::SensorProfile p = sim::loadSensorProfileString(out, "test");
+  EXPECT_EQ(p.model.cell_flip_probability, 0.025);
+  EXPECT_EQ(p.colour.noise_sigma, 0.01);
+  // The rule: the upper 95 % bound of the larger rate, rounded up to 0.005, at least 0.01.
+  ErrorRates r;
+  r.cells = 50000;
+  r.cells_wrong = 1000;  // 2.0 %: the bound 2.12 % -> 0.025
+  r.voxels = 100000;
+  r.voxels_wrong = 10;
+  EXPECT_DOUBLE_EQ(assumedFlipProbability(r), 0.025);
+  r.cells_wrong = 10;  // both tiny: the floor
+  EXPECT_DOUBLE_EQ(assumedFlipProbability(r), 0.01);
+}
+
 TEST(Perception, GridObservationOfAKnownSceneIsExactOverIt) {
   const ObjectLibrary lib = library();
   // A flat L at (8, 8): from straight above its centre every footprint cell is right.

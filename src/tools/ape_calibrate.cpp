@@ -17,27 +17,6 @@
 #include "calibration.h"
 #include "package_files.h"
 
-namespace {
-
-// The profile's text with its `model:` section (a top-level key and its indented lines)
-// replaced by `block`, or `block` appended; every other line, comments included, is kept.
-std::string withModelBlock(const std::string& text, const std::string& block) {
-  std::istringstream in(text);
-  std::ostringstream out;
-  std::string line;
-  bool skipping = false;
-  while (std::getline(in, line)) {
-    const bool top_level = !line.empty() && line[0] != ' ' && line[0] != '#';
-    if (skipping && top_level) skipping = false;
-    if (line.rfind("model:", 0) == 0) skipping = true;
-    if (!skipping) out << line << '\n';
-  }
-  std::string s = out.str();
-  while (s.size() >= 2 && s[s.size() - 1] == '\n' && s[s.size() - 2] == '\n') s.pop_back();
-  return s + block;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Measure a sensor profile's perception error rates against the ground truth"};
@@ -100,7 +79,7 @@ int main(int argc, char** argv) {
       block.precision(3);
       block << "  cell_flip_probability: " << p
             << "        # the larger rate's upper 95 % bound, rounded up to 0.005, >= 0.01\n";
-      const std::string updated = withModelBlock(text.str(), block.str());
+      const std::string updated = ape::withModelBlock(text.str(), block.str());
       ape::sim::loadSensorProfileString(updated, path);  // still a valid profile
       std::ofstream out(path, std::ios::trunc);
       out << updated;

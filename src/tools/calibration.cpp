@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "active_pose_estimation/core/rng.h"
@@ -88,6 +89,22 @@ std::pair<double, double> wilsonInterval(long k, long n) {
   const double centre = (p + z * z / (2.0 * n)) / d;
   const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / d;
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::string withModelBlock(const std::string& text, const std::string& block) {
+  std::istringstream in(text);
+  std::ostringstream out;
+  std::string line;
+  bool skipping = false;
+  while (std::getline(in, line)) {
+    const bool top_level = !line.empty() && line[0] != ' ' && line[0] != '#';
+    if (skipping && top_level) skipping = false;
+    if (line.rfind("model:", 0) == 0) skipping = true;
+    if (!skipping) out << line << '\n';
+  }
+  std::string s = out.str();
+  while (s.size() >= 2 && s[s.size() - 1] == '\n' && s[s.size() - 2] == '\n') s.pop_back();
+  return s + block;
 }
 
 double assumedFlipProbability(const ErrorRates& rates) {

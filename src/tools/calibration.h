@@ -47,4 +47,9 @@ std::pair<double, double> wilsonInterval(long k, long n);
 // one outlier from a wrong pose).
 double assumedFlipProbability(const ErrorRates& rates);
 
+// A profile file's text with its `model:` section (the top-level key and the lines under it)
+// replaced by `block`, or `block` appended when it has none; every other line, comments
+// included, is kept (ape_calibrate --write).
+std::string withModelBlock(const std::string& text, const std::string& block);
+
 }  // namespace ape

@@ -24,3 +24,10 @@ colour:
   exposure_sigma: 100
   cube_value_sigma: 100
   cube_saturation_sigma: 100
+arm:
+  hand_eye_sigma_m: 0.05
+  hand_eye_sigma_deg: 10
+  repeatability_sigma_m: 0.05
+  repeatability_sigma_deg: 10
+model:
+  cell_flip_probability: 0.499
