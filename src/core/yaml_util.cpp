@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 
 namespace ape {
 
@@ -99,6 +100,22 @@ YAML::Node parseYamlFile(const std::string& path) {
     }
   }
   return parseYamlString(text, path);
+}
+
+std::string resolveShippedFile(const std::string& name_or_path, const std::string& package_dir,
+                               const std::string& folder, const std::string& what,
+                               const std::string& kind) {
+  auto readable = [](const std::string& path) { return std::ifstream(path).good(); };
+  if (name_or_path.empty()) throw std::invalid_argument(what + ": empty (give a path or a name)");
+  if (readable(name_or_path)) return name_or_path;
+  if (name_or_path.find('/') != std::string::npos)
+    throw std::invalid_argument(what + ": cannot read '" + name_or_path + "'");
+  std::string file = name_or_path;
+  if (file.size() < 5 || file.compare(file.size() - 5, 5, ".yaml") != 0) file += ".yaml";
+  const std::string dir = package_dir + "/config/" + folder + "/";
+  if (readable(dir + file)) return dir + file;
+  throw std::invalid_argument(what + ": '" + name_or_path + "' is neither a readable file nor " +
+                              kind + " in " + dir);
 }
 
 }  // namespace ape

@@ -12,6 +12,7 @@
 
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/core/rng.h"
+#include "active_pose_estimation/core/yaml_util.h"
 #include "active_pose_estimation/nodes/conversions.h"
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/sim/scene_world.h"
@@ -120,18 +121,7 @@ void SimNodeOptions::validate() const {
 }
 
 std::string resolveScenePath(const std::string& scene, const std::string& package_dir) {
-  if (scene.empty()) throw std::invalid_argument("scene: empty (give a path or a name)");
-  if (fileExists(scene)) return scene;
-  const bool looks_like_name = scene.find('/') == std::string::npos;
-  if (looks_like_name) {
-    std::string file = scene;
-    if (file.size() < 5 || file.compare(file.size() - 5, 5, ".yaml") != 0) file += ".yaml";
-    const std::string path = package_dir + "/config/scenes/" + file;
-    if (fileExists(path)) return path;
-    throw std::invalid_argument("scene: '" + scene + "' is neither a readable file nor a scene in " +
-                                package_dir + "/config/scenes/");
-  }
-  throw std::invalid_argument("scene: cannot read '" + scene + "'");
+  return ape::resolveShippedFile(scene, package_dir, "scenes", "scene", "a scene");
 }
 
 ape::Scene loadScene(const std::string& path, const ape::ObjectLibrary& library, uint64_t seed) {

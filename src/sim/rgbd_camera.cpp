@@ -128,11 +128,12 @@ RgbdFrame RgbdCamera::render(const World& world, const Eigen::Isometry3d& table_
         depth_ray.x() += lateral * rng_.normal();
         depth_ray.y() += lateral * rng_.normal();
       }
-      const auto hit = world.castRay(origin, R * depth_ray, max_range_m_);
+      const Eigen::Vector3d depth_dir = R * depth_ray;
+      const auto hit = world.castRay(origin, depth_dir, max_range_m_);
       if (hit) {
         bool returned = hit->t >= dp.min_range_m && hit->t <= dp.max_range_m;
         if (returned && incidence_limit)
-          returned = std::abs(hit->normal.dot((R * depth_ray).normalized())) >= min_cos_incidence;
+          returned = std::abs(hit->normal.dot(depth_dir.normalized())) >= min_cos_incidence;
         if (returned && dp.stereo_shadow) {
           // The second imager must see the point too: nothing on the way there.
           const Eigen::Vector3d to_point = hit->point_m - second_imager;

@@ -1,7 +1,6 @@
 #include "active_pose_estimation/sim/sensor_profile.h"
 
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 
 #include "active_pose_estimation/core/yaml_util.h"
@@ -211,18 +210,7 @@ SensorProfile loadSensorProfileFile(const std::string& path) {
 }
 
 std::string sensorProfilePath(const std::string& name_or_path, const std::string& package_dir) {
-  if (name_or_path.empty()) throw std::invalid_argument("sensor: empty (give a name or a path)");
-  if (std::ifstream(name_or_path).good()) return name_or_path;
-  if (name_or_path.find('/') == std::string::npos) {
-    std::string file = name_or_path;
-    if (file.size() < 5 || file.compare(file.size() - 5, 5, ".yaml") != 0) file += ".yaml";
-    const std::string path = package_dir + "/config/sensors/" + file;
-    if (std::ifstream(path).good()) return path;
-    throw std::invalid_argument("sensor: '" + name_or_path +
-                                "' is neither a readable file nor a profile in " + package_dir +
-                                "/config/sensors/");
-  }
-  throw std::invalid_argument("sensor: cannot read '" + name_or_path + "'");
+  return resolveShippedFile(name_or_path, package_dir, "sensors", "sensor", "a profile");
 }
 
 }  // namespace ape::sim

@@ -22,6 +22,7 @@
 
 #include "active_pose_estimation/core/object_library.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/core/yaml_util.h"
 #include "active_pose_estimation/sim/scene_world.h"
 #include "active_pose_estimation/sim/sensor_profile.h"
 #include "active_pose_estimation/sim/simulator.h"
@@ -71,10 +72,8 @@ int main(int argc, char** argv) {
   try {
     const std::string pkg = ape::packageDirectory();
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(pkg + "/config/objects.yaml");
-    std::string scene_path = scene_name;
-    if (scene_name.find('/') == std::string::npos)
-      scene_path = pkg + "/config/scenes/" + scene_name + ".yaml";
-    const ape::Scene scene = ape::loadSceneFile(scene_path, lib);
+    const ape::Scene scene = ape::loadSceneFile(
+        ape::resolveShippedFile(scene_name, pkg, "scenes", "--scene", "a scene"), lib);
     ape::Cell2 cell;
     if (std::sscanf(cell_text.c_str(), "%d,%d", &cell.x, &cell.y) != 2)
       throw std::invalid_argument("--cell: expected x,y, got '" + cell_text + "'");

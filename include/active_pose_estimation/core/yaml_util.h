@@ -58,4 +58,12 @@ constexpr int64_t kMaxYamlFileBytes = 1 << 20;
 YAML::Node parseYamlString(const std::string& text, const std::string& origin);
 YAML::Node parseYamlFile(const std::string& path);
 
+// A shipped file given by path or by name (scenes, sensor profiles): an existing file as
+// given, else a bare name (no '/') as <package_dir>/config/<folder>/<name>.yaml (".yaml"
+// appended unless present). Throws std::invalid_argument "<what>: ..." saying what it tried;
+// `kind` names one of the folder's files ("a scene in ...").
+std::string resolveShippedFile(const std::string& name_or_path, const std::string& package_dir,
+                               const std::string& folder, const std::string& what,
+                               const std::string& kind);
+
 }  // namespace ape
