@@ -27,7 +27,7 @@ target_include_directories(ape_nodes PUBLIC
   ${APE_INCLUDE}
   $<BUILD_INTERFACE:${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}>)
 target_include_directories(ape_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${roslib_INCLUDE_DIRS})
-target_link_libraries(ape_nodes PUBLIC ape_sim ape_pose ape_perception ${catkin_LIBRARIES}
+target_link_libraries(ape_nodes PUBLIC ape_sim ape_config ${catkin_LIBRARIES}
   ${roslib_LIBRARIES} yaml-cpp)
 add_dependencies(ape_nodes ${PROJECT_NAME}_generate_messages_cpp)
 

@@ -1,9 +1,12 @@
 # Parameters of sim_node (private, ~name), loaded by launch/sim.launch. Every key is optional;
 # a wrong type or value stops the node with one message naming it.
-image_width_px: 64          # RGB and depth images, pixels
-image_height_px: 64
-fov_x_deg: 0.0              # horizontal field of view; 0: the view is 5 cells wide at 0.20 m
-                            # at any resolution (doc/design.md section 1)
+# The camera is the `camera` section of ~config (default config/ape.yaml: 64 x 64 px, 5 cells
+# wide at 0.20 m, straight down), the estimators' own; these replace its values when set:
+# image_width_px: 64        # RGB and depth images, pixels
+# image_height_px: 64
+# fov_x_deg: 28.0725        # horizontal field of view, degrees
+# camera_tilt_deg: 20.0     # pitch towards the image's top, degrees (0..45)
+# camera_yaw_deg: 30.0      # turn about the vertical, degrees
 sensor: ideal               # config/sensors/<name>.yaml (ideal, d405, d435) or a profile's path
 arm_error: false            # the profile's arm errors: TF reports the camera off its true pose
 # depth_noise_sigma_m: 0.001  # replaces the profile's constant depth noise, metres (not

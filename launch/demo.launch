@@ -23,9 +23,11 @@
   <arg name="rviz" default="false" doc="start rviz with rviz/belief.rviz"/>
   <arg name="min_step_period_s" default="0.0" doc="> 0: slow the search down to watch it"/>
   <arg name="publish_rate_hz" default="2.0" doc="the sim's re-publication rate"/>
-  <arg name="image_width_px" default="64" doc="the simulated camera's image width"/>
-  <arg name="image_height_px" default="64" doc="the simulated camera's image height"/>
-  <arg name="fov_x_deg" default="0.0" doc="its field of view; 0: 5 cells wide at 0.20 m"/>
+  <arg name="image_width_px" default="" doc="the simulated camera's image width; empty: the configuration's"/>
+  <arg name="image_height_px" default="" doc="its image height; empty: the configuration's"/>
+  <arg name="fov_x_deg" default="" doc="its horizontal field of view, deg; empty: the configuration's"/>
+  <arg name="camera_tilt_deg" default="" doc="its tilt towards its image's top, deg (0..45); empty: the configuration's"/>
+  <arg name="camera_yaw_deg" default="" doc="its turn about the vertical, deg; empty: the configuration's"/>
   <arg name="sensor" default="ideal" doc="the simulated camera's sensor profile (config/sensors/)"/>
   <arg name="arm_error" default="false" doc="the profile's arm errors (hand-eye, repeatability)"/>
   <arg name="sim_respawn" default="false" doc="restart sim_node when it dies"/>
@@ -38,6 +40,9 @@
     <arg name="image_width_px" value="$(arg image_width_px)"/>
     <arg name="image_height_px" value="$(arg image_height_px)"/>
     <arg name="fov_x_deg" value="$(arg fov_x_deg)"/>
+    <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+    <arg name="camera_yaw_deg" value="$(arg camera_yaw_deg)"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="sensor" value="$(arg sensor)"/>
     <arg name="arm_error" value="$(arg arm_error)"/>
     <arg name="respawn" value="$(arg sim_respawn)"/>

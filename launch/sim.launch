@@ -1,6 +1,7 @@
 <!-- The simulated Panda with its down-looking RGB-D camera over the table (doc/design.md sections 1, 10).
 
-     roslaunch active_pose_estimation sim.launch [scene:=flat_l] [seed:=0] [sensor:=ideal] [rviz:=false]
+     roslaunch active_pose_estimation sim.launch [scene:=flat_l] [seed:=0] [sensor:=ideal]
+         [camera_tilt_deg:=20 camera_yaw_deg:=30] [rviz:=false]
      rosservice call /sim/move "direction: 1"        # NORTH=0 EAST=1 SOUTH=2 WEST=3
      rosservice call /sim/reset "{scene: upright_t, seed: 0}"
 
@@ -12,9 +13,12 @@
   <arg name="seed" default="0" doc="0: the scene's own seed; else redraws its random fields and the noise"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/sim.rviz"/>
   <arg name="publish_rate_hz" default="2.0" doc="re-publication rate of the latest view"/>
-  <arg name="image_width_px" default="64" doc="camera image width"/>
-  <arg name="image_height_px" default="64" doc="camera image height"/>
-  <arg name="fov_x_deg" default="0.0" doc="horizontal field of view; 0: 5 cells wide at 0.20 m"/>
+  <arg name="config" default="" doc="the configuration whose camera section the camera is; empty: config/ape.yaml"/>
+  <arg name="image_width_px" default="" doc="camera image width; empty: the configuration's"/>
+  <arg name="image_height_px" default="" doc="camera image height; empty: the configuration's"/>
+  <arg name="fov_x_deg" default="" doc="horizontal field of view, deg; empty: the configuration's"/>
+  <arg name="camera_tilt_deg" default="" doc="the camera's tilt towards its image's top, deg (0..45); empty: the configuration's"/>
+  <arg name="camera_yaw_deg" default="" doc="the camera's turn about the vertical, deg; empty: the configuration's"/>
   <arg name="sensor" default="ideal" doc="sensor profile: ideal, d405, d435 (config/sensors/) or a file"/>
   <arg name="arm_error" default="false" doc="the profile's arm errors: TF reports the camera off its true pose"/>
   <arg name="respawn" default="false" doc="restart sim_node when it dies (the camera is back at the start cell)"/>
@@ -29,9 +33,12 @@
     <param name="urdf" value="$(find active_pose_estimation)/urdf/panda.urdf"/>
     <rosparam command="load" file="$(find active_pose_estimation)/config/sim_node.yaml"/>
     <param name="publish_rate_hz" value="$(arg publish_rate_hz)"/>
-    <param name="image_width_px" value="$(arg image_width_px)"/>
-    <param name="image_height_px" value="$(arg image_height_px)"/>
-    <param name="fov_x_deg" value="$(arg fov_x_deg)"/>
+    <param name="config" value="$(arg config)"/>
+    <param if="$(eval image_width_px != '')" name="image_width_px" value="$(arg image_width_px)"/>
+    <param if="$(eval image_height_px != '')" name="image_height_px" value="$(arg image_height_px)"/>
+    <param if="$(eval fov_x_deg != '')" name="fov_x_deg" value="$(arg fov_x_deg)"/>
+    <param if="$(eval camera_tilt_deg != '')" name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+    <param if="$(eval camera_yaw_deg != '')" name="camera_yaw_deg" value="$(arg camera_yaw_deg)"/>
     <param name="sensor" value="$(arg sensor)"/>
     <param name="arm_error" value="$(arg arm_error)"/>
   </node>

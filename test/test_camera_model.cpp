@@ -3,11 +3,13 @@
 // independent reference is the ray-cast image and its colour classification.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/perception/perception.h"
+#include "active_pose_estimation/pose/pose_episode.h"
 #include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/search/search_model.h"
 #include "active_pose_estimation/sim/scene_world.h"
@@ -145,6 +147,101 @@ TEST(CameraModel, ATallObjectHidesTheCellsBehindItInBothWorlds) {
   open.obstacles.clear();
   const GridWorld open_world(open, lib, exact, ObservationKind::kGrid, 1);
   EXPECT_TRUE(objectCellsOf(open_world.exact(view)).test(hidden));
+}
+
+// What a camera at `tilt_deg` and `yaw_deg` sees of `target` from the cells around it:
+// the search model's apparent cells and the pose grid world's voxels (both predicted) against
+// perception on the rendered frame. Counts the views, and those where the object cells
+// (voxels) are equal.
+struct Agreement {
+  int views = 0, cells_equal = 0, voxels_equal = 0, voxel_views = 0, empty_wrong = 0;
+  int margin_views = 0;  // views from beyond the table's edge
+};
+Agreement agreementAt(double tilt_deg, double yaw_deg, const PlacedObject& target) {
+  const ObjectLibrary lib = letters();
+  Configuration cfg;
+  cfg.shared.camera.tilt_deg = tilt_deg;
+  cfg.shared.camera.yaw_deg = yaw_deg;
+  Scene scene;
+  scene.target = target;
+  scene.validate(lib);
+  const Shape& shape = lib.get(target.object);
+  const PlacementSet set = target.orientation < 4 ? PlacementSet::kFlat : PlacementSet::kUpright;
+  const PoseSpace poses(shape, set, scene.grid, {});
+  const SearchModel model(cfg.shared, cfg.search, &poses, Cell2{0, 0});
+  const int h = find(poses, target, shape);
+  EXPECT_GE(h, 0);
+  SharedOptions exact = cfg.shared;
+  exact.error.cell_flip_probability = 0.0;
+  const Grid3D truth = scene.groundTruth3D(lib);
+  sim::SimOptions so;
+  so.camera = cfg.shared.camera;
+  so.start = target.anchor;
+  sim::Simulator sim(kSource + "/urdf/panda.urdf", so);
+  sim.setWorld(sim::worldFromScene(scene, lib));
+  Agreement a;
+  EXPECT_EQ(sim.cameraCells(), model.cameras());
+  for (int i = 0; i < model.cameras().size(); ++i) {  // the margin's cells too
+      const Cell2 at = model.cameras().cell(i);
+      const CellMask predicted = model.apparentCells(i, h);
+      if (!predicted.any()) continue;  // the object is not in this view
+      const sim::MoveResult moved = sim.moveToCell(at);
+      EXPECT_TRUE(moved.success) << moved.message;
+      const sim::RgbdFrame f = sim.render();
+      const SearchObservation seen =
+          perception::gridObservation({f.K.width, f.K.height, f.rgb.data()}, f.camera_pose, f.K,
+                                      cfg.shared, cfg.perception, ObservationKind::kGrid);
+      ++a.views;
+      a.margin_views += !model.cameras().onTable(i);
+      a.cells_equal += predicted == objectCellsOf(seen);
+      PoseGridWorld world(scene, lib, exact, at, 1);
+      const PoseObservation want = world.observe();
+      const PoseObservation got = perception::voxelObservation(
+          {f.points.data(), f.point_rgb.data(), f.points.size()}, f.camera_pose, f.K, cfg.shared,
+          cfg.perception);
+      std::vector<int> want_object, got_object;
+      for (size_t i = 0; i < want.voxels.size(); ++i)
+        if (want.values[i] == CellValue::kObject) want_object.push_back(want.voxels[i]);
+      for (size_t i = 0; i < got.voxels.size(); ++i) {
+        if (got.values[i] == CellValue::kObject) got_object.push_back(got.voxels[i]);
+        if (got.values[i] == CellValue::kEmpty && truth[got.voxels[i]] != CellValue::kEmpty)
+          ++a.empty_wrong;
+      }
+      if (want_object.empty() && got_object.empty()) continue;
+      ++a.voxel_views;
+      a.voxels_equal += want_object == got_object;
+  }
+  return a;
+}
+
+TEST(CameraModel, TiltedAndTurnedCamerasPredictWhatPerceptionReportsOnTheRenderedImage) {
+  // Straight down (the reference), and tilted and turned as a wrist camera mounted at an
+  // angle: the search model's cells and the pose model's voxels are perception's report on
+  // the rendered frame, from every view that sees the letter, a flat one and a tall upright
+  // one, and a flat one on the table's edge, which a tilted camera sees only from beyond the
+  // edge. Straight down sets the bar the tilted cameras must meet.
+  struct Case {
+    double tilt, yaw;
+  };
+  for (const PlacedObject& target : {PlacedObject{"L", 1, Cell2{9, 9}}, PlacedObject{"F", 5, Cell2{9, 9}},
+                                     PlacedObject{"L", 0, Cell2{9, 0}}}) {
+    const Agreement ref = agreementAt(0.0, 0.0, target);
+    for (const Case c : {Case{20.0, 30.0}, Case{30.0, -60.0}, Case{12.0, 160.0}}) {
+      const Agreement a = agreementAt(c.tilt, c.yaw, target);
+      std::printf("[ measured ] %s at (%d, %d) tilt %.0f yaw %.0f: cells equal in %d of %d views "
+                  "(%d from beyond the edge; straight down %d of %d), object voxels in %d of %d "
+                  "(%d of %d)\n",
+                  target.object.c_str(), target.anchor.x, target.anchor.y, c.tilt, c.yaw,
+                  a.cells_equal, a.views, a.margin_views, ref.cells_equal, ref.views,
+                  a.voxels_equal, a.voxel_views, ref.voxels_equal, ref.voxel_views);
+      EXPECT_GE(a.views, 10);
+      EXPECT_GE(a.cells_equal, 0.97 * a.views) << "tilt " << c.tilt << " yaw " << c.yaw;
+      EXPECT_GE(a.voxels_equal, 0.9 * a.voxel_views) << "tilt " << c.tilt << " yaw " << c.yaw;
+      EXPECT_EQ(a.empty_wrong, 0) << "a voxel of the letter reported empty";
+      if (target.anchor.y == 0 && c.tilt > 14.1)
+        EXPECT_GT(a.margin_views, 0) << "the edge's letter is seen from beyond the edge";
+    }
+  }
 }
 
 TEST(CameraModel, AnyCameraGivesACoherentRasterAndAnUnusableOneIsRefused) {

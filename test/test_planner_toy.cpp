@@ -85,14 +85,16 @@ class Tiger {
   }
   Cell2 agentCell() const { return Cell2{0, 0}; }
   int agentIndex() const { return 0; }
-  void setAgent(int) {}
+  void setAgentCell(Cell2) {}
   const GridSpec& grid() const { return grid_; }
+  const CameraCells& cameras() const { return cameras_; }
 
   int commits = 0;
   double terminal_share = 2.0;  // never, unless a test sets it
 
  private:
   GridSpec grid_{1, 1, 1, 1.0};
+  CameraCells cameras_{grid_};
 };
 
 static_assert(pomcp::IsModel<Tiger>::value, "the toy model satisfies the Model concept");

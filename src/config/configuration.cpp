@@ -53,13 +53,16 @@ void readGrid(const YAML::Node& g, const std::string& origin, GridSpec* grid) {
 }
 
 void readCamera(const YAML::Node& c, const std::string& origin, CameraSpec* camera) {
-  checkKeys(c, {"width_px", "height_px", "fov_x_deg", "height_m"}, "camera", origin);
+  checkKeys(c, {"width_px", "height_px", "fov_x_deg", "height_m", "tilt_deg", "yaw_deg"}, "camera",
+            origin);
   int w = camera->intrinsics.width, h = camera->intrinsics.height;
   double fov_deg = 2.0 * std::atan(0.5 * w / camera->intrinsics.fx) * 180.0 / M_PI;
   readField(c, "width_px", "camera", origin, &w);
   readField(c, "height_px", "camera", origin, &h);
   readField(c, "fov_x_deg", "camera", origin, &fov_deg);
   readField(c, "height_m", "camera", origin, &camera->height_m);
+  readField(c, "tilt_deg", "camera", origin, &camera->tilt_deg);
+  readField(c, "yaw_deg", "camera", origin, &camera->yaw_deg);
   if (!(fov_deg > 0 && fov_deg < 179))
     throw ConfigError(origin, "camera.fov_x_deg", "must be in (0, 179)");
   camera->intrinsics = Intrinsics::fromFieldOfView(w, h, fov_deg * M_PI / 180.0);

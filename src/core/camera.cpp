@@ -39,6 +39,44 @@ void VisibilityOptions::validate() const {
   check("min_border_px", min_border_px);
 }
 
+Eigen::Matrix3d CameraSpec::orientation() const {
+  Eigen::Matrix3d down;
+  down << 1, 0, 0,  //
+      0, -1, 0,     //
+      0, 0, -1;
+  if (tilt_deg == 0.0 && yaw_deg == 0.0) return down;  // exactly, as the reference study had it
+  const double d = M_PI / 180.0;
+  return Eigen::AngleAxisd(yaw_deg * d, Eigen::Vector3d::UnitZ()).toRotationMatrix() * down *
+         Eigen::AngleAxisd(tilt_deg * d, Eigen::Vector3d::UnitX()).toRotationMatrix();
+}
+
+void CameraSpec::validate() const {
+  intrinsics.validate();
+  if (!(height_m > 0) || !std::isfinite(height_m))
+    throw std::invalid_argument("camera.height_m: must be > 0");
+  if (!(tilt_deg >= 0.0 && tilt_deg <= kMaxTiltDeg))
+    throw std::invalid_argument("camera.tilt_deg: must be in [0, " +
+                                std::to_string(static_cast<int>(kMaxTiltDeg)) + "]");
+  if (!(std::abs(yaw_deg) < 360.0)) throw std::invalid_argument("camera.yaw_deg: must be in (-360, 360)");
+}
+
+CameraAngles cameraAngles(const Eigen::Matrix3d& R) {
+  CameraAngles a;
+  const Eigen::Vector3d z = R.col(2);
+  a.tilt_deg = std::acos(std::clamp(-z.z(), -1.0, 1.0)) * 180.0 / M_PI;
+  // Tilted, the optical axis leans towards Rz(yaw) (0, 1, 0); straight down (or nearly: the
+  // axis's lean is then noise), the optical x axis is Rz(yaw) (1, 0, 0).
+  const double lean = std::hypot(z.x(), z.y());
+  a.yaw_deg = (lean > 1e-3 ? std::atan2(-z.x(), z.y()) : std::atan2(R(1, 0), R(0, 0))) * 180.0 /
+              M_PI;
+  CameraSpec spec;
+  spec.tilt_deg = std::min(a.tilt_deg, CameraSpec::kMaxTiltDeg);
+  spec.yaw_deg = a.yaw_deg;
+  const Eigen::AngleAxisd rest(spec.orientation().transpose() * R);
+  a.residual_deg = std::abs(rest.angle()) * 180.0 / M_PI;
+  return a;
+}
+
 CameraSpec referenceCamera(const GridSpec& grid) {
   CameraSpec c;
   c.height_m = 0.20;
@@ -47,15 +85,16 @@ CameraSpec referenceCamera(const GridSpec& grid) {
   return c;
 }
 
-Eigen::Isometry3d cameraPoseOverCell(const GridSpec& grid, Cell2 cell, double height_m) {
+Eigen::Isometry3d cameraPoseAt(double x_m, double y_m, const CameraSpec& camera) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  Eigen::Matrix3d R;
-  R << 1, 0, 0,  //
-      0, -1, 0,  //
-      0, 0, -1;
-  T.linear() = R;
-  T.translation() = grid.cellCentre(cell) + Eigen::Vector3d(0, 0, height_m);
+  T.linear() = camera.orientation();
+  T.translation() = Eigen::Vector3d(x_m, y_m, camera.height_m);
   return T;
+}
+
+Eigen::Isometry3d cameraPoseOverCell(const GridSpec& grid, Cell2 cell, const CameraSpec& camera) {
+  const Eigen::Vector3d c = grid.cellCentre(cell);
+  return cameraPoseAt(c.x(), c.y(), camera);
 }
 
 bool projectToImage(const Eigen::Isometry3d& camera_pose, const Intrinsics& K,
@@ -66,6 +105,85 @@ bool projectToImage(const Eigen::Isometry3d& camera_pose, const Intrinsics& K,
   const double v = K.cy + K.fy * p.y() / p.z();
   if (uv) *uv = Eigen::Vector2d(u, v);
   return u >= 0.0 && v >= 0.0 && u < K.width && v < K.height;
+}
+
+std::vector<Cell2> viewOffsets(const CameraSpec& camera, double cell_size_m) {
+  const Intrinsics& K = camera.intrinsics;
+  const double H = camera.height_m, c = cell_size_m;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = camera.orientation();
+  pose.translation() = Eigen::Vector3d(0.0, 0.0, H);
+  // How far the view reaches: where the image's corner rays meet the table.
+  double reach_m = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d d =
+        pose.linear() * Eigen::Vector3d((((k & 1) ? K.width : 0) - K.cx) / K.fx,
+                                        (((k & 2) ? K.height : 0) - K.cy) / K.fy, 1.0);
+    const double t = d.z() < -1e-9 ? H / -d.z() : std::numeric_limits<double>::infinity();
+    const double x = t * d.x(), y = t * d.y();
+    if (!(std::hypot(x, y) <= 64.0 * c))
+      throw std::invalid_argument(
+          "camera: a corner of its image looks " +
+          std::string(std::isfinite(t) ? "more than 64 cells away" : "above the horizon") +
+          " (tilt plus the half field of view too large): no bounded view of the table");
+    reach_m = std::max({reach_m, std::abs(x), std::abs(y)});
+  }
+  const int span = static_cast<int>(std::ceil(reach_m / c)) + 2;
+  std::vector<Cell2> out;
+  for (int dy = -span; dy <= span; ++dy)
+    for (int dx = -span; dx <= span; ++dx)
+      if (projectToImage(pose, K, Eigen::Vector3d(dx * c, dy * c, 0.0)))
+        out.push_back(Cell2{dx, dy});
+  return out;
+}
+
+CameraCells cameraCells(const GridSpec& grid, const CameraSpec& camera) {
+  const std::vector<Cell2> view = viewOffsets(camera, grid.cell_size_m);
+  if (view.empty())
+    throw std::invalid_argument("camera: no table cell's centre is in the image");
+  // Margins west, east, south, north; grown one cell at a time on the side that brings the
+  // most uncovered table cells into some view, until none is left.
+  int m[4] = {0, 0, 0, 0};
+  auto uncovered = [&](const int* mm) {
+    int n = 0;
+    for (int y = 0; y < grid.height; ++y)
+      for (int x = 0; x < grid.width; ++x) {
+        bool seen = false;
+        for (const Cell2& r : view) {
+          const int ax = x - r.x, ay = y - r.y;  // the camera cell that sees (x, y) this way
+          if (ax >= -mm[0] && ax < grid.width + mm[1] && ay >= -mm[2] && ay < grid.height + mm[3]) {
+            seen = true;
+            break;
+          }
+        }
+        n += !seen;
+      }
+    return n;
+  };
+  for (int left = uncovered(m); left > 0;) {
+    int best = -1, best_left = left;
+    for (int side = 0; side < 4; ++side) {
+      int trial[4] = {m[0], m[1], m[2], m[3]};
+      ++trial[side];
+      const int n = uncovered(trial);
+      if (n < best_left) best = side, best_left = n;
+    }
+    if (best < 0) {  // no single side helps (the corners need two): widen every side
+      for (int side = 0; side < 4; ++side) ++m[side];
+    } else {
+      ++m[best];
+    }
+    left = uncovered(m);
+    if (*std::max_element(m, m + 4) > CameraCells::kMaxMargin)
+      throw std::invalid_argument(
+          "camera: some table cells come into no view from up to " +
+          std::to_string(CameraCells::kMaxMargin) + " cells beyond the table's edges");
+  }
+  double sx = 0.0, sy = 0.0;
+  for (const Cell2& r : view) sx += r.x, sy += r.y;
+  const Cell2 centre{static_cast<int>(std::lround(sx / view.size())),
+                     static_cast<int>(std::lround(sy / view.size()))};
+  return CameraCells(grid, m[0], m[1], m[2], m[3], centre);
 }
 
 std::vector<int> visibleCells(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
@@ -100,14 +218,66 @@ std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& cam
 
 std::vector<int> voxelCandidates(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
                                  const Intrinsics& K) {
-  std::vector<bool> column(grid.numCells(), false);
-  for (int cell : visibleCells(grid, camera_pose, K)) {
-    const Cell2 cc = grid.cell2(cell);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Cell2 n{cc.x + dx, cc.y + dy};
-        if (grid.contains(n)) column[grid.index(n)] = true;
+  // A column is a candidate when the image rectangle meets the projection of one of its
+  // voxels: the bounding box of its corners' images where all of them are in front of the
+  // camera, else (a box the image plane cuts) the column counts when a corner is in front.
+  const Eigen::Isometry3d T = camera_pose.inverse();
+  const double c = grid.cell_size_m;
+  // Only columns that meet the view's frustum between the table and the top level can: the
+  // bounding box of where the image's corner rays cross those two planes (all of the table
+  // when a corner ray does not come down through both).
+  const double top = grid.levels * c;
+  const Eigen::Vector3d o = camera_pose.translation();
+  int x0 = 0, x1 = grid.width - 1, y0 = 0, y1 = grid.height - 1;
+  {
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    bool bounded = o.z() > top;
+    for (int k = 0; k < 4 && bounded; ++k) {
+      const Eigen::Vector3d d =
+          camera_pose.linear() *
+          Eigen::Vector3d((((k & 1) ? K.width : 0) - K.cx) / K.fx,
+                          (((k & 2) ? K.height : 0) - K.cy) / K.fy, 1.0);
+      if (!(d.z() < -1e-9)) {
+        bounded = false;
+        break;
       }
+      for (double z : {0.0, top}) {
+        const double t = (z - o.z()) / d.z();
+        lo_x = std::min(lo_x, o.x() + t * d.x());
+        hi_x = std::max(hi_x, o.x() + t * d.x());
+        lo_y = std::min(lo_y, o.y() + t * d.y());
+        hi_y = std::max(hi_y, o.y() + t * d.y());
+      }
+    }
+    if (bounded) {
+      x0 = std::max(x0, static_cast<int>(std::floor(lo_x / c)) - 1);
+      x1 = std::min(x1, static_cast<int>(std::floor(hi_x / c)) + 1);
+      y0 = std::max(y0, static_cast<int>(std::floor(lo_y / c)) - 1);
+      y1 = std::min(y1, static_cast<int>(std::floor(hi_y / c)) + 1);
+    }
+  }
+  std::vector<bool> column(grid.numCells(), false);
+  for (int cell = 0; cell < grid.numCells(); ++cell) {
+    const Cell2 cc = grid.cell2(cell);
+    if (cc.x < x0 || cc.x > x1 || cc.y < y0 || cc.y > y1) continue;
+    for (int z = 0; z < grid.levels && !column[cell]; ++z) {
+      double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+      int in_front = 0;
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d p = T * Eigen::Vector3d((cc.x + (k & 1)) * c, (cc.y + ((k >> 1) & 1)) * c,
+                                                      (z + ((k >> 2) & 1)) * c);
+        if (!(p.z() > 1e-9)) continue;
+        ++in_front;
+        const double u = K.cx + K.fx * p.x() / p.z(), v = K.cy + K.fy * p.y() / p.z();
+        u0 = std::min(u0, u);
+        u1 = std::max(u1, u);
+        v0 = std::min(v0, v);
+        v1 = std::max(v1, v);
+      }
+      if (in_front == 0) continue;
+      if (in_front < 8 || (u1 >= 0.0 && u0 < K.width && v1 >= 0.0 && v0 < K.height))
+        column[cell] = true;
+    }
   }
   std::vector<int> out;
   for (int z = 0; z < grid.levels; ++z)

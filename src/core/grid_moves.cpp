@@ -1,6 +1,8 @@
 #include "active_pose_estimation/core/grid_moves.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace ape {
 
@@ -38,20 +40,43 @@ Cell2 moveCell(Cell2 c, int action) {
   return c;
 }
 
-bool gridMove(const GridSpec& grid, Cell2 from, int action, Cell2* to, std::string* error) {
+CameraCells::CameraCells(const GridSpec& grid, int west, int east, int south, int north,
+                         Cell2 view_centre)
+    : grid_(grid), layout_(grid), x0_(-west), y0_(-south), view_centre_(view_centre) {
+  for (int m : {west, east, south, north})
+    if (m < 0 || m > kMaxMargin)
+      throw std::invalid_argument("camera cells: a margin must be 0.." + std::to_string(kMaxMargin));
+  layout_.width = grid.width + west + east;
+  layout_.height = grid.height + south + north;
+  moves_ = GridMoves(layout_);
+}
+
+bool CameraCells::move(Cell2 from, int action, Cell2* to, std::string* error) const {
   if (action < 0 || action >= kNumMoves) {
     if (error) *error = "unknown action " + std::to_string(action);
     return false;
   }
   const Cell2 n = moveCell(from, action);
-  if (!grid.contains(n)) {
+  if (!contains(n)) {
     if (error)
       *error = std::string(actionName(action)) + " from (" + std::to_string(from.x) + ", " +
-               std::to_string(from.y) + ") leaves the grid";
+               std::to_string(from.y) + ") leaves the grid" +
+               (hasMargin() ? " and its margin (" + describe() + ")" : std::string());
     return false;
   }
   *to = n;
   return true;
+}
+
+int CameraCells::toSee(Cell2 table_cell) const {
+  const Cell2 c{std::clamp(table_cell.x - view_centre_.x, x0_, x0_ + layout_.width - 1),
+                std::clamp(table_cell.y - view_centre_.y, y0_, y0_ + layout_.height - 1)};
+  return index(c);
+}
+
+std::string CameraCells::describe() const {
+  return "x " + std::to_string(x0_) + ".." + std::to_string(x0_ + layout_.width - 1) + ", y " +
+         std::to_string(y0_) + ".." + std::to_string(y0_ + layout_.height - 1);
 }
 
 GridMoves::GridMoves(const GridSpec& grid)

@@ -8,9 +8,8 @@ namespace ape {
 
 void SharedOptions::validate() const {
   grid.validate();
-  camera.intrinsics.validate();
-  if (!(camera.height_m > 0) || !std::isfinite(camera.height_m))
-    throw std::invalid_argument("camera.height_m: must be > 0");
+  camera.validate();
+  (void)viewOffsets(camera, grid.cell_size_m);  // "camera: ... above the horizon"
   // Both phases' views need it: the grid observation's raster and the voxels' faces.
   if (!(camera.height_m > grid.levels * grid.cell_size_m))
     throw std::invalid_argument("camera.height_m: must be above the top voxel level");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -51,7 +52,7 @@ ViewRaster::ViewRaster(const CameraSpec& camera, double cell_size_m, int levels,
                        const GridDecisionRules& rules)
     : rules_(rules), levels_(levels) {
   const Intrinsics& K = camera.intrinsics;
-  K.validate();
+  camera.validate();
   rules_.validate();
   const double H = camera.height_m, c = cell_size_m;
   if (!(c > 0) || !std::isfinite(c)) throw std::invalid_argument("grid.cell_size_m: must be > 0");
@@ -60,35 +61,41 @@ ViewRaster::ViewRaster(const CameraSpec& camera, double cell_size_m, int levels,
     throw std::invalid_argument("camera.height_m: " + std::to_string(H) +
                                 " m is not above the top voxel level (" +
                                 std::to_string(levels * c) + " m)");
-  const double view_x_m = K.width * H / K.fx, view_y_m = K.height * H / K.fy;
+  // The camera relative to its cell's centre: at (0, 0, H) in its orientation.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = camera.orientation();
+  pose.translation() = Eigen::Vector3d(0.0, 0.0, H);
+  const Eigen::Matrix3d R = pose.linear();
+  // The table point of a ray through image point (u, v), relative to the centre of the camera's
+  // cell, or nothing when the ray does not come down to the table.
+  auto tablePointAt = [&](double u, double v) -> std::optional<Eigen::Vector2d> {
+    const Eigen::Vector3d d = R * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+    if (!(d.z() < -1e-9)) return std::nullopt;
+    const double t = H / -d.z();
+    return Eigen::Vector2d(t * d.x(), t * d.y());
+  };
+  // The cells in view: their centre lands in the image (viewOffsets(), as perception's
+  // visibleCells()); it refuses a view that reaches the horizon. Every pixel whose point lies
+  // in one counts.
+  std::vector<Cell2> visible = viewOffsets(camera, c);
+  // Its extent across the image's middle, either way: less than a cell makes no observation.
+  const double mu = 0.5 * K.width, mv = 0.5 * K.height;
+  const double view_x_m = (*tablePointAt(K.width, mv) - *tablePointAt(0.0, mv)).norm();
+  const double view_y_m = (*tablePointAt(mu, K.height) - *tablePointAt(mu, 0.0)).norm();
   if (!(view_x_m >= c && view_y_m >= c))
     throw std::invalid_argument("camera: its view of the table is " + std::to_string(view_x_m) +
                                 " m x " + std::to_string(view_y_m) +
                                 " m, less than one cell: no grid observation can be made");
-  // The table point of each pixel's centre ray, relative to the centre of the camera's cell
-  // (optical x = table x, optical y = table -y, looking down from height H).
-  auto tablePoint = [&](int u, int v) {
-    return Eigen::Vector2d(H * (u + 0.5 - K.cx) / K.fx, -H * (v + 0.5 - K.cy) / K.fy);
-  };
+  // The table point of each pixel's centre ray (all come down: the image is convex).
+  auto tablePoint = [&](int u, int v) { return *tablePointAt(u + 0.5, v + 0.5); };
   auto cellOf = [&](const Eigen::Vector2d& q) {
     return Cell2{static_cast<int>(std::floor(q.x() / c + 0.5)),
                  static_cast<int>(std::floor(q.y() / c + 0.5))};
   };
-  // Visible cells: the centre lands in the image. Every pixel whose point lies in one counts.
-  const double reach_x = 0.5 * std::max(K.width, K.height) * H / std::min(K.fx, K.fy) / c + 2;
-  const int span = static_cast<int>(std::ceil(reach_x));
-  std::vector<Cell2> visible;
-  for (int dy = span; dy >= -span; --dy)      // perception lists cells by ascending table y, x;
-    for (int dx = -span; dx <= span; ++dx) {  // sorted below
-      const double u = K.cx + K.fx * dx * c / H, v = K.cy - K.fy * dy * c / H;
-      if (u >= 0.0 && v >= 0.0 && u < K.width && v < K.height) visible.push_back(Cell2{dx, dy});
-    }
-  std::sort(visible.begin(), visible.end(),
-            [](Cell2 a, Cell2 b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
   if (visible.empty())
     throw std::invalid_argument(
-        "camera: no table cell's centre is in the image (field of view "
-        "below one cell at the camera height)");
+        "camera: no table cell's centre is in the image (field of view below one cell at the "
+        "camera height)");
   auto visibleIndex = [&](Cell2 cell) {
     const auto it = std::lower_bound(visible.begin(), visible.end(), cell, [](Cell2 a, Cell2 b) {
       return a.y != b.y ? a.y < b.y : a.x < b.x;
@@ -240,8 +247,8 @@ bool ViewRaster::targetSeen(const std::vector<Cell3>& rel) const {
 
 std::shared_ptr<const ViewRaster> sharedViewRaster(const CameraSpec& camera, double cell_size_m,
                                                    int levels, const GridDecisionRules& rules) {
-  using Key =
-      std::tuple<int, int, double, double, double, double, double, double, int, double, int, int>;
+  using Key = std::tuple<int, int, double, double, double, double, double, double, double, double,
+                         int, double, int, int>;
   static std::mutex mutex;
   static std::map<Key, std::shared_ptr<const ViewRaster>> cache;
   const Intrinsics& K = camera.intrinsics;
@@ -252,6 +259,8 @@ std::shared_ptr<const ViewRaster> sharedViewRaster(const CameraSpec& camera, dou
                 K.cx,
                 K.cy,
                 camera.height_m,
+                camera.tilt_deg,
+                camera.yaw_deg,
                 cell_size_m,
                 levels,
                 rules.min_cell_share,

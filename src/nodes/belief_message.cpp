@@ -66,8 +66,10 @@ ape::BeliefHandOff fromBeliefArray(const active_pose_estimation::BeliefArray& ms
     h.map[static_cast<int>(i)] = static_cast<ape::CellValue>(msg.map[i]);
   }
   h.agent = ape::Cell2{msg.agent_x, msg.agent_y};
-  require(h.grid.contains(h.agent), "agent cell (" + std::to_string(msg.agent_x) + ", " +
-                                        std::to_string(msg.agent_y) + ") is off the grid");
+  require(ape::CameraCells::nearGrid(h.grid, h.agent),
+          "agent cell (" + std::to_string(msg.agent_x) + ", " + std::to_string(msg.agent_y) +
+              ") is more than " + std::to_string(ape::CameraCells::kMaxMargin) +
+              " cells off the grid");
   double sum = 0.0;
   h.particles.reserve(msg.particles.size());
   for (size_t i = 0; i < msg.particles.size(); ++i) {

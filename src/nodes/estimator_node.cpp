@@ -209,16 +209,27 @@ bool EstimatorNode::gate(const std_msgs::Header& header, uint64_t hash, View* vi
 }
 
 bool EstimatorNode::adoptCamera(const View& view, std::string* why) {
-  const Eigen::Vector3d optical_z = view.camera_pose.linear().col(2);
-  const double tilt_deg = std::acos(std::clamp(-optical_z.z(), -1.0, 1.0)) * 180.0 / M_PI;
-  if (!(tilt_deg <= 2.0)) {
-    *why = "the camera's optical axis is " + std::to_string(tilt_deg) +
-           " deg from straight down; the models assume a camera looking down";
+  // The models take the camera's orientation over a cell as its tilt and yaw (CameraSpec); a
+  // camera rolled about its optical axis as well is one they cannot describe.
+  const ape::CameraAngles angles = ape::cameraAngles(view.camera_pose.linear());
+  if (!(angles.tilt_deg <= ape::CameraSpec::kMaxTiltDeg)) {
+    *why = "the camera's optical axis is " + std::to_string(angles.tilt_deg) +
+           " deg from straight down; the models take at most " +
+           std::to_string(ape::CameraSpec::kMaxTiltDeg) + " deg";
+    return false;
+  }
+  if (!(angles.residual_deg <= kCameraToleranceDeg)) {
+    *why = "the camera is rolled " + std::to_string(angles.residual_deg) +
+           " deg about its optical axis away from a pure tilt about its x axis (tilt " +
+           std::to_string(angles.tilt_deg) + " deg); the models tilt a camera towards the "
+           "top of its image only";
     return false;
   }
   ape::CameraSpec camera;
   camera.intrinsics = intrinsics_;
   camera.height_m = view.camera_pose.translation().z();
+  camera.tilt_deg = angles.tilt_deg;
+  camera.yaw_deg = angles.yaw_deg;
   ape::Configuration trial = config_;
   trial.shared.camera = camera;
   try {
@@ -230,11 +241,35 @@ bool EstimatorNode::adoptCamera(const View& view, std::string* why) {
     *why = std::string("the camera cannot be used: ") + e.what();
     return false;
   }
+  const ape::CameraCells cells = ape::cameraCells(trial.shared.grid, camera);
+  if (!cells.contains(view.cell)) {
+    *why = "the camera is over (" + std::to_string(view.cell.x) + ", " +
+           std::to_string(view.cell.y) + "), off the grid and the cells beyond it from which "
+           "this camera sees the table (" + cells.describe() + ")";
+    return false;
+  }
   config_ = trial;
-  ROS_INFO("%s: start over cell (%d, %d); camera %d x %d px, fx %.1f, %.3f m up", who_.c_str(),
-           view.cell.x, view.cell.y, intrinsics_.width, intrinsics_.height, intrinsics_.fx,
-           camera.height_m);
+  ROS_INFO("%s: start over cell (%d, %d); camera %d x %d px, fx %.1f, %.3f m up, tilt %.1f deg, "
+           "yaw %.1f deg",
+           who_.c_str(), view.cell.x, view.cell.y, intrinsics_.width, intrinsics_.height,
+           intrinsics_.fx, camera.height_m, camera.tilt_deg, camera.yaw_deg);
   return true;
+}
+
+bool EstimatorNode::sameCamera(const View& view, std::string* why) const {
+  const ape::CameraSpec& adopted = config_.shared.camera;
+  const Eigen::AngleAxisd turn(adopted.orientation().transpose() * view.camera_pose.linear());
+  const double turn_deg = std::abs(turn.angle()) * 180.0 / M_PI;
+  const double dz = view.camera_pose.translation().z() - adopted.height_m;
+  if (turn_deg <= kCameraToleranceDeg && std::abs(dz) <= 0.25 * config_.shared.grid.cell_size_m)
+    return true;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "the camera is turned %.1f deg and %.1f mm higher than over the episode's first "
+                "cell; the models assume one camera orientation and height at every cell",
+                turn_deg, 1e3 * dz);
+  *why = text;
+  return false;
 }
 
 bool EstimatorNode::reconcile(const View& view, ape::Cell2 model_cell, int pending,

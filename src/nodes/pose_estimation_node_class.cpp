@@ -148,7 +148,7 @@ void PoseEstimationNode::publishMarkers(const std_msgs::Header& header) {
   markers.markers.push_back(
       voxelMarker(seen_object, g, header, "seen_object_voxels", 2, {0.95f, 0.1f, 0.1f, 0.35f}));
   const ape::CameraSpec& camera = config_.shared.camera;
-  const auto fp = ape::visibleCells(g, ape::cameraPoseOverCell(g, c, camera.height_m),
+  const auto fp = ape::visibleCells(g, ape::cameraPoseOverCell(g, c, camera),
                                     camera.intrinsics);
   markers.markers.push_back(footprintMarker(fp, g, header, 3));
   markers_pub_.publish(markers);

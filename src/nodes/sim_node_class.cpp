@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "active_pose_estimation/config/configuration.h"
 #include "active_pose_estimation/core/grid_moves.h"
 #include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/core/yaml_util.h"
@@ -51,8 +52,8 @@ std::vector<std::string> splitList(const std::string& list) {
 
 SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   // A private parameter read below by no one (a typo, another node's) stops the node naming it.
-  refuseUnknownParams(nh, {"scene", "objects", "urdf", "seed", "image_width_px", "image_height_px",
-                           "fov_x_deg", "sensor", "arm_error", "depth_noise_sigma_m", "colour_noise_sigma",
+  refuseUnknownParams(nh, {"scene", "objects", "urdf", "seed", "config", "image_width_px",
+                           "image_height_px", "fov_x_deg", "camera_tilt_deg", "camera_yaw_deg", "sensor", "arm_error", "depth_noise_sigma_m", "colour_noise_sigma",
                            "publish_rate_hz", "world_frame", "table_frame", "base_frame",
                            "camera_frame", "scene_folders"});
   SimNodeOptions o;
@@ -60,9 +61,12 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "objects", &o.objects_path);
   readParam(nh, "urdf", &o.urdf_path);
   readParam(nh, "seed", &o.seed);
+  readParam(nh, "config", &o.config_path);
   readParam(nh, "image_width_px", &o.image_width_px);
   readParam(nh, "image_height_px", &o.image_height_px);
   readParam(nh, "fov_x_deg", &o.fov_x_deg);
+  readParam(nh, "camera_tilt_deg", &o.camera_tilt_deg);
+  readParam(nh, "camera_yaw_deg", &o.camera_yaw_deg);
   readParam(nh, "sensor", &o.sensor);
   readParam(nh, "arm_error", &o.arm_error);
   readParam(nh, "depth_noise_sigma_m", &o.depth_noise_sigma_m);
@@ -75,6 +79,12 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   readParam(nh, "scene_folders", &o.scene_folders);
   if (o.objects_path.empty()) o.objects_path = packageDirectory() + "/config/objects.yaml";
   if (o.urdf_path.empty()) o.urdf_path = packageDirectory() + "/urdf/panda.urdf";
+  o.config_path = resolveConfigPath("config", o.config_path, "config/ape.yaml");
+  try {
+    o.camera = ape::loadConfigurationFile(o.config_path).shared.camera;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("~config: ") + e.what());
+  }
   try {
     o.sensor_profile = ape::sim::loadSensorProfileFile(
         ape::sim::sensorProfilePath(o.sensor, packageDirectory()));
@@ -82,6 +92,20 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
     throw std::invalid_argument(std::string("~sensor: ") + e.what());
   }
   o.validate();
+  // The overrides, on the configuration's camera.
+  ape::Intrinsics& K = o.camera.intrinsics;
+  const double fov_rad = o.fov_x_deg > 0.0 ? o.fov_x_deg * M_PI / 180.0
+                                           : 2.0 * std::atan(0.5 * K.width / K.fx);
+  K = ape::Intrinsics::fromFieldOfView(o.image_width_px > 0 ? o.image_width_px : K.width,
+                                       o.image_height_px > 0 ? o.image_height_px : K.height,
+                                       fov_rad);
+  if (!std::isnan(o.camera_tilt_deg)) o.camera.tilt_deg = o.camera_tilt_deg;
+  if (!std::isnan(o.camera_yaw_deg)) o.camera.yaw_deg = o.camera_yaw_deg;
+  try {
+    o.camera.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~config / the camera parameters: ") + e.what());
+  }
   return o;
 }
 
@@ -93,10 +117,18 @@ void SimNodeOptions::validate() const {
   if (!fileExists(objects_path)) fail("objects", "cannot read '" + objects_path + "'");
   if (!fileExists(urdf_path)) fail("urdf", "cannot read '" + urdf_path + "'");
   if (seed < 0) fail("seed", "must be >= 0 (0: the scene's own seed)");
-  if (image_width_px < 1 || image_width_px > 4096) fail("image_width_px", "must be 1..4096");
-  if (image_height_px < 1 || image_height_px > 4096) fail("image_height_px", "must be 1..4096");
+  if (image_width_px < 0 || image_width_px > 4096)
+    fail("image_width_px", "must be 1..4096 (0: the configuration's)");
+  if (image_height_px < 0 || image_height_px > 4096)
+    fail("image_height_px", "must be 1..4096 (0: the configuration's)");
   if (!(fov_x_deg >= 0.0 && fov_x_deg < 179.0))
-    fail("fov_x_deg", "must be in [0, 179) (0: a 5-cell wide view at the camera height)");
+    fail("fov_x_deg", "must be in [0, 179) (0: the configuration's)");
+  if (!std::isnan(camera_tilt_deg) &&
+      !(camera_tilt_deg >= 0.0 && camera_tilt_deg <= ape::CameraSpec::kMaxTiltDeg))
+    fail("camera_tilt_deg", "must be in [0, " +
+                                std::to_string(static_cast<int>(ape::CameraSpec::kMaxTiltDeg)) + "]");
+  if (!std::isnan(camera_yaw_deg) && !(std::abs(camera_yaw_deg) < 360.0))
+    fail("camera_yaw_deg", "must be in (-360, 360)");
   // NaN: not given, the profile's value.
   if (!std::isnan(depth_noise_sigma_m)) {
     if (!(depth_noise_sigma_m >= 0.0) || !std::isfinite(depth_noise_sigma_m))
@@ -181,25 +213,20 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / options_.publish_rate_hz),
                                  &SimNode::onTimer, this);
   const ape::sim::SensorProfile& sensor = options_.sensor_profile;
-  ROS_INFO("sim_node: scene '%s' (target %s), camera over cell (%d, %d), %d x %d px, sensor %s%s%s",
+  const ape::CameraSpec& camera = options_.camera;
+  ROS_INFO("sim_node: scene '%s' (target %s), camera over cell (%d, %d), %d x %d px, %.3f m up, "
+           "tilt %.1f deg, yaw %.1f deg, sensor %s%s%s",
            scene_path_.c_str(), scene_.target.object.c_str(), sim_->cell().x, sim_->cell().y,
-           options_.image_width_px, options_.image_height_px, sensor.name.c_str(),
-           sensor.depth_mode.empty() ? "" : " depth mode ", sensor.depth_mode.c_str());
+           camera.intrinsics.width, camera.intrinsics.height, camera.height_m, camera.tilt_deg,
+           camera.yaw_deg, sensor.name.c_str(), sensor.depth_mode.empty() ? "" : " depth mode ",
+           sensor.depth_mode.c_str());
 }
 
 SimNode::~SimNode() = default;
 
 ape::sim::SimOptions SimNode::simOptions() const {
   ape::sim::SimOptions so;
-  // The reference camera's footprint (5 cells wide at the camera height) at any resolution,
-  // or the horizontal field of view given.
-  so.camera.intrinsics =
-      options_.fov_x_deg > 0.0
-          ? ape::Intrinsics::fromFieldOfView(options_.image_width_px, options_.image_height_px,
-                                             options_.fov_x_deg * M_PI / 180.0)
-          : ape::sim::intrinsicsFromFootprint(options_.image_width_px, options_.image_height_px,
-                                              5.0 * scene_.grid.cell_size_m,
-                                              so.camera.height_m);
+  so.camera = options_.camera;
   so.sensor = options_.sensor_profile;
   so.arm_error = options_.arm_error;
   if (!std::isnan(options_.depth_noise_sigma_m))

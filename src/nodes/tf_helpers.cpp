@@ -1,5 +1,6 @@
 #include "active_pose_estimation/nodes/tf_helpers.h"
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -41,7 +42,7 @@ bool cameraViewAt(const tf2_ros::Buffer& buffer, const std::string& table_frame,
     return false;
   }
   if (!cameraCell(grid, *pose, cell)) {
-    ROS_WARN_THROTTLE(5.0, "%s: the camera is not over the grid, skipped", who);
+    ROS_WARN_THROTTLE(5.0, "%s: the camera is not over the grid or near it, skipped", who);
     return false;
   }
   return true;
@@ -49,9 +50,12 @@ bool cameraViewAt(const tf2_ros::Buffer& buffer, const std::string& table_frame,
 
 bool cameraCell(const ape::GridSpec& grid, const Eigen::Isometry3d& table_T_camera,
                 ape::Cell2* cell) {
-  const std::optional<ape::Cell2> c = grid.cellAt(table_T_camera.translation());
-  if (!c) return false;
-  *cell = *c;
+  const Eigen::Vector3d p = table_T_camera.translation();
+  const double fx = std::floor(p.x() / grid.cell_size_m), fy = std::floor(p.y() / grid.cell_size_m);
+  if (!(std::abs(fx) < 1e6 && std::abs(fy) < 1e6)) return false;  // NaN too
+  const ape::Cell2 c{static_cast<int>(fx), static_cast<int>(fy)};
+  if (!ape::CameraCells::nearGrid(grid, c)) return false;
+  *cell = c;
   return true;
 }
 

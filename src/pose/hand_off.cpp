@@ -32,7 +32,9 @@ void validateHandOff(const BeliefHandOff& h, const ObjectLibrary& lib, const Gri
                      std::to_string(grid.levels) + " of " + std::to_string(grid.cell_size_m));
   if (h.map.width() != grid.width || h.map.height() != grid.height)
     fail("map", "its size is not the grid's");
-  if (!grid.contains(h.agent)) fail("agent", "off the grid");
+  // The search may end with a tilted camera beyond the table's edge (CameraCells).
+  if (!CameraCells::nearGrid(grid, h.agent))
+    fail("agent", "more than " + std::to_string(CameraCells::kMaxMargin) + " cells off the grid");
   if (h.particles.empty()) fail("particles", "none");
   if (h.particles.size() > kMaxHandOffParticles)
     fail("particles", std::to_string(h.particles.size()) + " particles, at most " +

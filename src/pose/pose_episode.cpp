@@ -6,19 +6,23 @@ namespace ape {
 
 PoseGridWorld::PoseGridWorld(const Scene& scene, const ObjectLibrary& lib,
                              const SharedOptions& shared, Cell2 agent, uint64_t noise_seed)
-    : shared_(shared), truth_(scene.groundTruth3D(lib)), agent_(agent), rng_(noise_seed) {
+    : shared_(shared),
+      cameras_(cameraCells(shared.grid, shared.camera)),
+      truth_(scene.groundTruth3D(lib)),
+      agent_(agent),
+      rng_(noise_seed) {
   requireSameGrid(scene.grid, shared.grid, "PoseGridWorld");
   for (int i = 0; i < truth_.size(); ++i)
     if (truth_[i] != CellValue::kEmpty) occupied_.push_back(i);
 }
 
 bool PoseGridWorld::move(int action, std::string* error) {
-  return gridMove(shared_.grid, agent_, action, &agent_, error);
+  return cameras_.move(agent_, action, &agent_, error);
 }
 
 PoseObservation PoseGridWorld::observe() {
   const GridSpec& g = shared_.grid;
-  const auto pose = cameraPoseOverCell(g, agent_, shared_.camera.height_m);
+  const auto pose = cameraPoseOverCell(g, agent_, shared_.camera);
   const std::vector<int> candidates = voxelCandidates(g, pose, shared_.camera.intrinsics);
   PoseObservation o;
   o.voxels = visibleVoxels(g, pose, shared_.camera.intrinsics, candidates, occupied_,
@@ -43,7 +47,7 @@ PoseEpisode::PoseEpisode(const SharedOptions& shared, const PoseOptions& options
   episode_->setSettleViews(options.settle_views);
   if (handoff) {
     model_->setPrior(footprintLogPrior(*handoff, *poses_, shared.error));
-    episode_->startFrom(handOffBelief(*handoff, *poses_, shared.grid.index(start)));
+    episode_->startFrom(handOffBelief(*handoff, *poses_, model_->agentIndex()));
   } else {
     episode_->startFromPrior();
   }

@@ -57,10 +57,10 @@ void PoseOptions::validate() const {
 }
 
 namespace {
-const GridSpec& validatedGrid(const SharedOptions& shared, const PoseOptions& o) {
+CameraCells validatedCameras(const SharedOptions& shared, const PoseOptions& o) {
   shared.validate();
   o.validate();
-  return shared.grid;
+  return cameraCells(shared.grid, shared.camera);
 }
 PoseRollout makePoseRollout(RolloutPolicy p) {
   if (p == RolloutPolicy::kRandom) return RandomPoseRollout{};
@@ -70,7 +70,7 @@ PoseRollout makePoseRollout(RolloutPolicy p) {
 
 PoseModel::PoseModel(const SharedOptions& shared, const PoseOptions& options,
                      const PoseSpace3D* poses, Cell2 agent_start, const Grid2D& map2d)
-    : GridHypothesisModel(validatedGrid(shared, options), agent_start),
+    : GridHypothesisModel(shared.grid, validatedCameras(shared, options), agent_start),
       shared_(shared),
       options_(options),
       poses_(poses),
@@ -80,11 +80,12 @@ PoseModel::PoseModel(const SharedOptions& shared, const PoseOptions& options,
       rollout_(makePoseRollout(options.rollout_policy)) {
   if (!poses_ || poses_->size() == 0) throw std::invalid_argument("pose model: no pose space");
   const GridSpec& g = shared_.grid;
-  camera_pose_.resize(num_cells_);
-  in_view_.resize(num_cells_);
-  for (int i = 0; i < num_cells_; ++i) {
-    camera_pose_[i] = cameraPoseOverCell(g, g.cell2(i), shared_.camera.height_m);
-    // Candidates: the columns of the table footprint and one cell around it (shared with the
+  const int num_agents = cameras().size();
+  camera_pose_.resize(num_agents);
+  in_view_.resize(num_agents);
+  for (int i = 0; i < num_agents; ++i) {
+    camera_pose_[i] = cameraPoseOverCell(g, cameras().cell(i), shared_.camera);
+    // Candidates: the columns some voxel of which reaches into the image (shared with the
     // grid world and perception).
     in_view_[i] = voxelCandidates(g, camera_pose_[i], shared_.camera.intrinsics);
   }
@@ -105,8 +106,8 @@ PoseModel::PoseModel(const SharedOptions& shared, const PoseOptions& options,
   }
   occluders_.forEach([&](int v) { occluder_list_.push_back(v); });
   obstacle_list_ = occluder_list_;
-  candidate_columns_.resize(num_cells_);
-  for (int i = 0; i < num_cells_; ++i)
+  candidate_columns_.resize(num_agents);
+  for (int i = 0; i < num_agents; ++i)
     for (int v : in_view_[i]) {
       const Cell3 c = g.cell3(v);
       candidate_columns_[i].set(g.index(Cell2{c.x, c.y}));
@@ -172,7 +173,8 @@ pomcp::StepResult PoseModel::step(const State& s, int action, State* next, Rng&)
 
 int TowardsUnseenVoxelRollout::operator()(const PoseModel& m, const PoseState& s) const {
   const GridSpec& g = m.grid();
-  const Cell2 a = g.cell2(s.agent);
+  const Cell2 at = m.cameras().cell(s.agent), centre = m.cameras().viewCentre();
+  const Cell2 a{at.x + centre.x, at.y + centre.y};  // the middle of the view
   int best = -1, best_d = 1 << 30;
   const VoxelMask* observable = m.observableIfKnown(s.hypothesis);
   for (int v : m.poses()[s.hypothesis].voxel_list) {
@@ -187,7 +189,7 @@ int TowardsUnseenVoxelRollout::operator()(const PoseModel& m, const PoseState& s
   }
   if (best < 0 || best_d <= 2) return -1;
   const Cell3 t = g.cell3(best);
-  return m.moves().towards(g, s.agent, g.index(Cell2{t.x, t.y}));
+  return m.cameras().towards(s.agent, m.cameras().toSee(Cell2{t.x, t.y}));
 }
 
 int PoseModel::rolloutAction(const State& s, Rng& rng) const {
@@ -280,7 +282,7 @@ const VoxelMask& PoseModel::observable(int hypothesis) const {
   std::vector<int> occluders = h.voxel_list;
   occluders.insert(occluders.end(), occluder_list_.begin(), occluder_list_.end());
   VoxelMask seen;
-  for (int a = 0; a < num_cells_; ++a) {
+  for (int a = 0; a < cameras().size(); ++a) {
     if (!h.footprint.intersects(candidate_columns_[a])) continue;
     std::vector<int> candidates;
     for (int v : h.voxel_list)

@@ -12,6 +12,12 @@ namespace {
 
 int manhattan(Cell2 a, Cell2 b) { return std::abs(a.x - b.x) + std::abs(a.y - b.y); }
 
+// The middle of the view from camera cell `agent_index` (the cell itself, looking down).
+Cell2 viewMiddle(const SearchModel& m, int agent_index) {
+  const Cell2 a = m.cameras().cell(agent_index), c = m.cameras().viewCentre();
+  return {a.x + c.x, a.y + c.y};
+}
+
 // What is left to do when there is no route (any more): find the unknown, else confirm.
 int fallbackMove(const SearchModel& m, const pomcp::BeliefSummary& belief) {
   int a = towardsUnknownMove(m);
@@ -41,7 +47,7 @@ int moveTowards(const SearchModel& m, Cell2 target) {
   const int d = manhattan(here, target);
   for (int a : order)
     if (m.moves().isLegal(from, a) &&
-        manhattan(m.grid().cell2(m.moves().next(from, a)), target) < d)
+        manhattan(m.cameras().cell(m.moves().next(from, a)), target) < d)
       return a;
   for (int a = 0; a < kNumMoves; ++a)
     if (m.moves().isLegal(from, a)) return a;
@@ -75,7 +81,7 @@ int confirmingMove(const SearchModel& m, int hypothesis) {
     int n = 0, d = std::numeric_limits<int>::max();
     for (int c : open) {
       n += shown.test(c);
-      d = std::min(d, manhattan(grid.cell2(to), grid.cell2(c)));
+      d = std::min(d, manhattan(viewMiddle(m, to), grid.cell2(c)));
     }
     if (n > best_shown || (n == best_shown && n > 0 && d < best_d)) {
       best = a;
@@ -84,29 +90,41 @@ int confirmingMove(const SearchModel& m, int hypothesis) {
     }
   }
   if (best >= 0) return best;
+  const Cell2 here = viewMiddle(m, from);
   int nearest = open.front();
   for (int c : open)
-    if (manhattan(m.agentCell(), grid.cell2(c)) < manhattan(m.agentCell(), grid.cell2(nearest)))
-      nearest = c;
-  return moveTowards(m, grid.cell2(nearest));
+    if (manhattan(here, grid.cell2(c)) < manhattan(here, grid.cell2(nearest))) nearest = c;
+  return moveTowards(m, m.cameras().cell(m.cameras().toSee(grid.cell2(nearest))));
 }
 
 SweepPolicy::SweepPolicy(const SearchModel& m) {
   const GridSpec& grid = m.grid();
-  // The view's extent about its camera cell, from the view over the grid's centre.
+  // The view's extent about its camera cell, from the view over the grid's centre: it reaches
+  // lo_x cells west (negative: it starts east of the camera's cell, a tilted camera) .. hi_x
+  // east, and as much south .. north.
   const Cell2 centre{grid.width / 2, grid.height / 2};
   int lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
-  for (int c : m.footprintCells(grid.index(centre))) {
+  bool first = true;
+  for (int c : m.footprintCells(m.cameras().index(centre))) {
     const Cell2 q = grid.cell2(c);
-    lo_x = std::max(lo_x, centre.x - q.x);
-    hi_x = std::max(hi_x, q.x - centre.x);
-    lo_y = std::max(lo_y, centre.y - q.y);
-    hi_y = std::max(hi_y, q.y - centre.y);
+    lo_x = first ? centre.x - q.x : std::max(lo_x, centre.x - q.x);
+    hi_x = first ? q.x - centre.x : std::max(hi_x, q.x - centre.x);
+    lo_y = first ? centre.y - q.y : std::max(lo_y, centre.y - q.y);
+    hi_y = first ? q.y - centre.y : std::max(hi_y, q.y - centre.y);
+    first = false;
+  }
+  if (m.cameras().viewCentre() == Cell2{0, 0}) {  // looking down: the camera's cell is in view
+    lo_x = std::max(lo_x, 0), hi_x = std::max(hi_x, 0);
+    lo_y = std::max(lo_y, 0), hi_y = std::max(hi_y, 0);
   }
   const int view_h = lo_y + hi_y + 1;
-  // Camera cells from which the view stays on the grid (the whole grid where it is wider).
-  const int x0 = std::min(lo_x, grid.width - 1), x1 = std::max(x0, grid.width - 1 - hi_x);
-  const int y0 = std::min(lo_y, grid.height - 1), y1 = std::max(y0, grid.height - 1 - hi_y);
+  // Camera cells from which the view stays on the grid (the whole grid where it is wider),
+  // among those the camera may be over.
+  const Cell2 lo = m.cameras().lowest(), hi = m.cameras().highest();
+  const int x0 = std::clamp(std::min(lo_x, grid.width - 1), lo.x, hi.x);
+  const int x1 = std::clamp(std::max(x0, grid.width - 1 - hi_x), lo.x, hi.x);
+  const int y0 = std::clamp(std::min(lo_y, grid.height - 1), lo.y, hi.y);
+  const int y1 = std::clamp(std::max(y0, grid.height - 1 - hi_y), lo.y, hi.y);
   const Cell2 start = m.agentCell();
   const bool from_west = start.x - x0 <= x1 - start.x;
   const bool from_south = start.y - y0 <= y1 - start.y;

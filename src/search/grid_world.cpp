@@ -35,6 +35,7 @@ GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedO
                      ObservationKind kind, uint64_t noise_seed)
     : shared_(shared),
       grid_(shared.grid),
+      cameras_(cameraCells(shared.grid, shared.camera)),
       kind_(kind),
       truth_(scene.groundTruth2D(lib)),
       agent_(scene.agent_start),
@@ -56,12 +57,12 @@ GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedO
 }
 
 bool GridWorld::move(int action, std::string* error) {
-  return gridMove(grid_, agent_, action, &agent_, error);
+  return cameras_.move(agent_, action, &agent_, error);
 }
 
 SearchObservation GridWorld::exact(Cell2 agent) const {
   const Intrinsics& K = shared_.camera.intrinsics;
-  const Eigen::Isometry3d pose = cameraPoseOverCell(grid_, agent, shared_.camera.height_m);
+  const Eigen::Isometry3d pose = cameraPoseOverCell(grid_, agent, shared_.camera);
   const std::vector<int> cells = visibleCells(grid_, pose, K);
   std::vector<int> slot(grid_.numCells(), -1);
   for (size_t i = 0; i < cells.size(); ++i) slot[cells[i]] = static_cast<int>(i);

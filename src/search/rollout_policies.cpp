@@ -21,7 +21,8 @@ int GreedyExplorationRollout::operator()(const SearchModel& m, const SearchState
 int TowardsHypothesisRollout::operator()(const SearchModel& m, const SearchState& s, const int*,
                                          int, Rng&) const {
   const int target = m.unconfirmedObjectCell(s);
-  return target < 0 ? -1 : m.moves().towards(m.grid(), s.agent, target);
+  return target < 0 ? -1
+                    : m.cameras().towards(s.agent, m.cameras().toSee(m.grid().cell2(target)));
 }
 
 int CoverageRollout::operator()(const SearchModel& m, const SearchState& s, const int* legal, int n,

@@ -10,21 +10,22 @@
 
 namespace ape {
 namespace {
-const GridSpec& validatedGrid(const SharedOptions& shared, const SearchOptions& o) {
+CameraCells validatedCameras(const SharedOptions& shared, const SearchOptions& o) {
   shared.validate();
   o.validate(shared);
-  return shared.grid;
+  return cameraCells(shared.grid, shared.camera);
 }
 }  // namespace
 
 SearchModel::SearchModel(const SharedOptions& shared, const SearchOptions& options,
                          const PoseSpace* poses, Cell2 agent_start,
                          const std::vector<Cell2>& known_blocked)
-    : GridHypothesisModel(validatedGrid(shared, options), agent_start),
+    : GridHypothesisModel(shared.grid, validatedCameras(shared, options), agent_start),
       shared_(shared),
       options_(options),
       poses_(poses),
       num_cells_(shared.grid.numCells()),
+      cell_moves_(shared.grid),
       active_words_((num_cells_ + 63) / 64),
       log_ratios_(shared.error),
       rollout_(makeSearchRollout(options.rollout_policy, options.observation)) {
@@ -33,11 +34,12 @@ SearchModel::SearchModel(const SharedOptions& shared, const SearchOptions& optio
   raster_ = sharedViewRaster(shared_.camera, g.cell_size_m, g.levels, shared_.grid_rules);
   const ViewRaster& raster = *raster_;
   const int rc = raster.numCells();
-  footprint_.resize(num_cells_);
-  footprint_cells_.resize(num_cells_);
-  raster_cell_.assign(static_cast<size_t>(num_cells_) * rc, -1);
-  for (int i = 0; i < num_cells_; ++i) {
-    const Cell2 a = g.cell2(i);
+  const int num_agents = cameras().size();
+  footprint_.resize(num_agents);
+  footprint_cells_.resize(num_agents);
+  raster_cell_.assign(static_cast<size_t>(num_agents) * rc, -1);
+  for (int i = 0; i < num_agents; ++i) {
+    const Cell2 a = cameras().cell(i);
     for (int k = 0; k < rc; ++k) {
       const Cell2 c{a.x + raster.reportedCells()[k].x, a.y + raster.reportedCells()[k].y};
       if (!g.contains(c)) continue;
@@ -47,8 +49,8 @@ SearchModel::SearchModel(const SharedOptions& shared, const SearchOptions& optio
     }
     std::sort(footprint_cells_[i].begin(), footprint_cells_[i].end());
   }
-  strip_.resize(static_cast<size_t>(num_cells_) * kNumMoves);
-  for (int i = 0; i < num_cells_; ++i)
+  strip_.resize(static_cast<size_t>(num_agents) * kNumMoves);
+  for (int i = 0; i < num_agents; ++i)
     for (int a = 0; a < kNumMoves; ++a) {
       const int n = moves().next(i, a);
       if (n >= 0)
@@ -129,7 +131,7 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
       for (uint64_t w = fresh_words[k]; w; w &= w - 1) {
         const int c = k * 64 + __builtin_ctzll(w);
         for (int a = 0; a < kNumMoves; ++a) {
-          const int n = moves().next(c, a);
+          const int n = cell_moves_.next(c, a);  // the table cell beside it
           if (n < 0) continue;
           const uint64_t bit = uint64_t{1} << (n & 63);
           if ((known_.words[n >> 6] | s.seen.words[n >> 6]) & bit) --delta;
@@ -177,7 +179,7 @@ int SearchModel::unconfirmedObjectCell(const State& s) const {
 const SearchModel::Apparent& SearchModel::apparent(int agent_index, int hypothesis) const {
   static const Apparent kNothing{true, false, {}};
   const PoseHypothesis& h = (*poses_)[hypothesis];
-  const Cell2 a = grid().cell2(agent_index);
+  const Cell2 a = cameras().cell(agent_index);
   const int dx = h.pose.anchor.x - a.x - offset_lo_, dy = h.pose.anchor.y - a.y - offset_lo_;
   if (dx < 0 || dy < 0 || dx >= offset_side_ || dy >= offset_side_) return kNothing;
   Apparent& ap =
@@ -315,10 +317,10 @@ void SearchModel::commit(int action, const Observation& o) {
 
 void SearchModel::updateViewDistance() {
   if (options_.rollout_policy != RolloutPolicy::kCoverage) return;  // its only reader
-  view_distance_.assign(num_cells_, -1);
+  view_distance_.assign(cameras().size(), -1);
   std::vector<int> queue;
-  queue.reserve(num_cells_);
-  for (int i = 0; i < num_cells_; ++i) {
+  queue.reserve(cameras().size());
+  for (int i = 0; i < cameras().size(); ++i) {
     uint64_t unknown = 0;
     for (int k = 0; k < active_words_; ++k) unknown |= footprint_[i].words[k] & ~known_.words[k];
     if (unknown) {

@@ -1,5 +1,7 @@
 #include "active_pose_estimation/sim/panda.h"
 
+#include "active_pose_estimation/core/camera.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -132,13 +134,9 @@ Eigen::Isometry3d PandaKinematics::basePose(const Eigen::Vector3d& position_m, d
 }
 
 Eigen::Isometry3d PandaKinematics::cameraDownPose(double x_m, double y_m, double height_m) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  // Columns: optical x = table +x, optical y = table -y, optical z = table -z.
-  T.linear() << 1, 0, 0,  //
-      0, -1, 0,           //
-      0, 0, -1;
-  T.translation() = Eigen::Vector3d(x_m, y_m, height_m);
-  return T;
+  CameraSpec down;
+  down.height_m = height_m;
+  return cameraPoseAt(x_m, y_m, down);
 }
 
 Eigen::Isometry3d PandaKinematics::forwardKinematics(const Joints& q) const {

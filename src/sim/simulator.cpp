@@ -31,9 +31,7 @@ Eigen::Isometry3d smallMotion(double sigma_m, double sigma_deg, Rng& rng) {
 
 void SimOptions::validate() const {
   grid.validate();
-  camera.intrinsics.validate();  // "camera.<field>: ..."
-  if (!(camera.height_m > 0.0) || !std::isfinite(camera.height_m))
-    throw std::invalid_argument("camera.height_m: must be > 0");
+  camera.validate();  // "camera.<field>: ..."
   if (!base_position_m.allFinite()) throw std::invalid_argument("base_position_m: not finite");
   if (!std::isfinite(base_yaw_rad)) throw std::invalid_argument("base_yaw_rad: not finite");
   if (!grid.contains(start))
@@ -58,8 +56,9 @@ Simulator::Simulator(const std::string& urdf_path, const SimOptions& options)
                   PandaKinematics::basePose(options.base_position_m, options.base_yaw_rad),
                   options.ik),
       camera_(options.camera.intrinsics, options.sensor, options.noise_seed),
-      world_(std::make_unique<World>()) {
-  const size_t cells = static_cast<size_t>(options_.grid.numCells());
+      world_(std::make_unique<World>()),
+      cameras_(ape::cameraCells(options_.grid, options_.camera)) {
+  const size_t cells = static_cast<size_t>(cameras_.size());
   cell_joints_.resize(cells);
   cell_solved_.assign(cells, false);
   joints_ = kinematics_.homeJoints();
@@ -71,7 +70,8 @@ Simulator::Simulator(const std::string& urdf_path, const SimOptions& options)
 void Simulator::reset(const GridSpec& grid, const WorldDescription& description,
                       uint64_t noise_seed, Cell2 start) {
   grid.validate();
-  if (!grid.contains(start))
+  const CameraCells cameras = ape::cameraCells(grid, options_.camera);
+  if (!cameras.contains(start))
     throw std::invalid_argument("start: cell " + cellText(start) + " is off the grid");
   auto world = std::make_unique<World>(description);  // throws before anything changes
   if (grid != options_.grid) {
@@ -83,10 +83,11 @@ void Simulator::reset(const GridSpec& grid, const WorldDescription& description,
                                " is out of the arm's reach (no IK solution within the joint "
                                "limits)");
     options_.grid = grid;
-    cell_joints_.assign(static_cast<size_t>(grid.numCells()), std::nullopt);
-    cell_solved_.assign(static_cast<size_t>(grid.numCells()), false);
-    cell_joints_[grid.index(start)] = std::move(q);
-    cell_solved_[grid.index(start)] = true;
+    cameras_ = cameras;
+    cell_joints_.assign(static_cast<size_t>(cameras_.size()), std::nullopt);
+    cell_solved_.assign(static_cast<size_t>(cameras_.size()), false);
+    cell_joints_[cameras_.index(start)] = std::move(q);
+    cell_solved_[cameras_.index(start)] = true;
   }
   // As the constructor's start; a refused move changes nothing (nor the arm's draws).
   const Rng arm_rng = arm_rng_;
@@ -105,13 +106,12 @@ void Simulator::reset(const GridSpec& grid, const WorldDescription& description,
 }
 
 std::optional<Joints> Simulator::solveCell(const GridSpec& grid, Cell2 cell) const {
-  const Eigen::Vector3d c = grid.cellCentre(cell);
-  return kinematics_.solveCameraOver(c.x(), c.y(), options_.camera.height_m,
-                                     kinematics_.homeJoints());
+  return kinematics_.solve(cameraPoseOverCell(grid, cell, options_.camera),
+                           kinematics_.homeJoints());
 }
 
 const std::optional<Joints>& Simulator::cellJoints(Cell2 cell) {
-  const size_t k = static_cast<size_t>(options_.grid.index(cell));
+  const size_t k = static_cast<size_t>(cameras_.index(cell));
   if (!cell_solved_[k]) {
     cell_joints_[k] = solveCell(options_.grid, cell);
     cell_solved_[k] = true;
@@ -128,9 +128,11 @@ void Simulator::setWorld(const WorldDescription& description) {
 MoveResult Simulator::moveToCell(Cell2 to) {
   std::ostringstream msg;
   const GridSpec& g = options_.grid;
-  if (!g.contains(to)) {
-    msg << "cell " << cellText(to) << " is off the " << g.width << " x " << g.height
-        << " grid; staying at " << cellText(cell_);
+  if (!cameras_.contains(to)) {
+    msg << "cell " << cellText(to) << " is off the " << g.width << " x " << g.height << " grid"
+        << (cameras_.hasMargin() ? " and the camera's cells beyond it (" + cameras_.describe() + ")"
+                                 : std::string())
+        << "; staying at " << cellText(cell_);
     return {false, msg.str()};
   }
   const std::optional<Joints>& q = cellJoints(to);

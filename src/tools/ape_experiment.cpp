@@ -28,6 +28,8 @@
 #include <sstream>
 #include <type_traits>
 
+#include "active_pose_estimation/core/camera.h"
+
 #include "experiment.h"
 #include "package_files.h"
 
@@ -172,6 +174,12 @@ int main(int argc, char** argv) {
   app.add_flag("--arm-error", cfg.arm_error,
                "bullet world: the sensor profile's arm errors (hand-eye calibration per "
                "episode, repeatability per move): TF reports a pose off the true one");
+  std::optional<double> tilt_deg, yaw_deg;
+  app.add_option("--camera-tilt-deg", tilt_deg,
+                 "the camera's pitch towards its image's top, deg, 0..45 (default: the config's "
+                 "camera.tilt_deg, 0: straight down)");
+  app.add_option("--camera-yaw-deg", yaw_deg,
+                 "the camera's turn about the vertical, deg (default: the config's camera.yaw_deg)");
   app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
   app.add_option("--observation", over.observation, "grid | binary (default: the config's)");
   app.add_option("--objects", objects_file,
@@ -242,6 +250,17 @@ int main(int argc, char** argv) {
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);
     if (!config_file.empty()) cfg.config = ape::loadConfigurationFile(config_file);
     over.applyTo(&cfg.config, "--");
+    for (auto [value, field, option] :
+         {std::tuple{tilt_deg, &cfg.config.shared.camera.tilt_deg, "--camera-tilt-deg"},
+          std::tuple{yaw_deg, &cfg.config.shared.camera.yaw_deg, "--camera-yaw-deg"}}) {
+      if (!value) continue;
+      *field = *value;
+      try {
+        cfg.config.validate();
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string(option) + ": " + e.what());
+      }
+    }
     // The error model the beliefs assume is the one measured for the sensor (ape_calibrate).
     if (cfg.sensor.model.cell_flip_probability > 0.0)
       cfg.config.shared.error.cell_flip_probability = cfg.sensor.model.cell_flip_probability;
@@ -338,6 +357,13 @@ int main(int argc, char** argv) {
                      h.check->rotation_rad * 180.0 / M_PI, h.estimate->confidence,
                      1e3 * h.estimate->positionSpreadM(), h.success.end_to_end ? "right" : "WRONG");
     };
+    const ape::CameraSpec& camera = cfg.config.shared.camera;
+    if (camera.tilt_deg != 0.0 || camera.yaw_deg != 0.0)
+      std::fprintf(stderr,
+                   "ape_experiment: camera tilted %.1f deg, turned %.1f deg; it may be over the "
+                   "cells %s\n",
+                   camera.tilt_deg, camera.yaw_deg,
+                   ape::cameraCells(cfg.config.shared.grid, camera).describe().c_str());
     const auto records = ape::runExperiment(cfg, lib, on_episode, on_step, on_pose_step,
                                             [] { return g_signal != 0; });
     const double wall =

@@ -36,7 +36,7 @@ struct PoseFixture {
                                         prior == PosePrior::kHandOff ? h.map : Grid2D{});
     planner = std::make_unique<pomcp::Planner<PoseModel>>(model.get(), options.planner);
     if (prior == PosePrior::kHandOff) {
-      planner->setBelief(handOffBelief(h, *poses, shared.grid.index(start)));
+      planner->setBelief(handOffBelief(h, *poses, model->agentIndex()));
     } else {
       planner->initialiseBelief();
     }

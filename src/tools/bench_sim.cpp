@@ -73,9 +73,9 @@ void BM_SimIkFirstVisit(benchmark::State& state) {
   const ape::GridSpec& g = sim.grid();
   int k = 0;
   for (auto _ : state) {
-    const Eigen::Vector3d c = g.cellCentre(ape::Cell2{k % g.width, (7 * k) % g.height});
-    const auto q = kinematics.solveCameraOver(c.x(), c.y(), sim.options().camera.height_m,
-                                              kinematics.homeJoints());
+    const auto q = kinematics.solve(
+        ape::cameraPoseOverCell(g, ape::Cell2{k % g.width, (7 * k) % g.height}, sim.options().camera),
+        kinematics.homeJoints());
     if (!q) state.SkipWithError("unreachable cell");
     benchmark::DoNotOptimize(q);
     ++k;

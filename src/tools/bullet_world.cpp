@@ -61,7 +61,7 @@ sim::RgbdFrame BulletEpisodeSim::render() {
 
 bool bulletMove(sim::Simulator* sim, int action, std::string* error) {
   Cell2 to;
-  if (!gridMove(sim->grid(), sim->cell(), action, &to, error)) return false;
+  if (!sim->cameraCells().move(sim->cell(), action, &to, error)) return false;
   const sim::MoveResult r = sim->moveToCell(to);
   if (!r.success) {
     if (error) *error = std::string(actionName(action)) + " refused by the simulator: " + r.message;

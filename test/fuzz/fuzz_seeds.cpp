@@ -75,7 +75,9 @@ void view(const Scene& s, const ape::Intrinsics& K, int u, int v, Eigen::Vector3
           uint32_t* rgb) {
   const double c = s.grid.cell_size_m;
   const Eigen::Vector3d ray((u + 0.5 - K.cx) / K.fx, (v + 0.5 - K.cy) / K.fy, 1.0);
-  const Eigen::Isometry3d T = ape::cameraPoseOverCell(s.grid, s.cell, s.height_m);
+  ape::CameraSpec down;
+  down.height_m = s.height_m;
+  const Eigen::Isometry3d T = ape::cameraPoseOverCell(s.grid, s.cell, down);
   for (double depth : {s.height_m - c, s.height_m}) {  // the block tops, then the table
     const Eigen::Vector3d q = T * (depth * ray);
     const int l = s.label(static_cast<int>(std::floor(q.x() / c)),

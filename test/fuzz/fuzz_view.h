@@ -39,7 +39,9 @@ inline FuzzView decodeView(const uint8_t* h, const ape::GridSpec& grid, int max_
   const double fov_deg = 10.0 + h[2] % 150;
   v.K = ape::Intrinsics::fromFieldOfView(w, ht, fov_deg * M_PI / 180.0);
   const ape::Cell2 cell{h[3] % grid.width, h[4] % grid.height};
-  v.camera_pose = ape::cameraPoseOverCell(grid, cell, 0.05 + 0.002 * h[5]);
+  ape::CameraSpec down;
+  down.height_m = 0.05 + 0.002 * h[5];
+  v.camera_pose = ape::cameraPoseOverCell(grid, cell, down);
   const double rx = (h[6] - 128) * 90.0 / 128.0 * M_PI / 180.0;
   const double ry = ((h[7] >> 1) - 64) * 90.0 / 64.0 * M_PI / 180.0;
   v.camera_pose.linear() = (Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()) *

@@ -4,7 +4,8 @@
 //
 //   - its own renderer (ape::sim::RgbdCamera on the scene's boxes), no sim_node, no Panda, no
 //     robot_state_publisher, no sim/ground_truth, no sim/reset;
-//   - another camera (~width_px x ~height_px, ~fov_x_deg, ~height_m above the table);
+//   - another camera (~width_px x ~height_px, ~fov_x_deg, ~height_m above the table), mounted
+//     at an angle (~tilt_deg, ~yaw_deg) that the configuration does not know of;
 //   - another table frame (~table_frame) and a TF chain of its own: table -> arm_base
 //     (static) -> cam_link (moving, stamped with every frame) -> cam_optical (static);
 //   - another Move service name (~move_service) that answers only when the camera has come to
@@ -62,12 +63,14 @@ class StandInRobot {
         world_(ape::sim::worldFromScene(scene, library)),
         camera_(ape::Intrinsics::fromFieldOfView(param("width_px", 96), param("height_px", 72),
                                                  param("fov_x_deg", 36.0) * M_PI / 180.0)),
-        height_m_(param("height_m", 0.25)),
+        mount_(mount()),
         table_frame_(param<std::string>("table_frame", "work_table")),
         cell_(scene.agent_start) {
     camera_.reseed(param("camera_seed", 5));
-    // The optical frame as the contract wants it (x along the table's x, z straight down),
-    // reached through frames of the robot's own: a base off the table's corner, a camera link
+    mount_.intrinsics = camera_.intrinsics();
+    cells_ = ape::cameraCells(scene.grid, mount_);  // beyond the table where it is tilted
+    // The optical frame over the cell's centre at the same tilt and yaw everywhere, as the
+    // contract wants it, reached through frames of the robot's own: a base off the table's corner, a camera link
     // whose x axis looks down.
     table_T_base_ = translation(-0.35, 0.12, -0.02);
     link_T_optical_.setIdentity();
@@ -96,8 +99,15 @@ class StandInRobot {
   int moves() const { return moves_; }
 
  private:
+  static ape::CameraSpec mount() {
+    ape::CameraSpec m;
+    m.height_m = param("height_m", 0.25);
+    m.tilt_deg = param("tilt_deg", 0.0);
+    m.yaw_deg = param("yaw_deg", 0.0);
+    return m;
+  }
   Eigen::Isometry3d opticalPose(ape::Cell2 c) const {
-    return ape::cameraPoseOverCell(scene_.grid, c, height_m_);
+    return ape::cameraPoseOverCell(scene_.grid, c, mount_);
   }
 
   /// Frames at ~rate_hz: TF of the moving link at the frame's stamp, then image, camera_info
@@ -142,8 +152,8 @@ class StandInRobot {
       return true;
     }
     const ape::Cell2 next = ape::moveCell(cell_, req.direction);
-    if (!scene_.grid.contains(next)) {
-      res.message = "off the grid";
+    if (!cells_.contains(next)) {
+      res.message = "off the cells the camera may be over";
       return true;
     }
     lock.unlock();
@@ -169,7 +179,8 @@ class StandInRobot {
   ape::Scene scene_;
   ape::sim::World world_;
   ape::sim::RgbdCamera camera_;
-  double height_m_;
+  ape::CameraSpec mount_;  // where the camera is over its cell, and camera_'s intrinsics
+  ape::CameraCells cells_;
   std::string table_frame_;
   Eigen::Isometry3d table_T_base_, link_T_optical_;
   tf2_ros::TransformBroadcaster tf_;

@@ -117,8 +117,10 @@ TEST(BeliefConversions, MalformedMessagesAreRejected) {
   m.cell_size_m = std::numeric_limits<double>::infinity();
   EXPECT_NE(errorOf(m).find("cell_size_m"), std::string::npos) << errorOf(m);
 
-  m = good;
-  m.agent_x = 7;
+  m = good;  // beyond the widest margin a tilted camera may be over
+  m.agent_x = static_cast<int>(good.grid_width) + ape::CameraCells::kMaxMargin;
+  EXPECT_NE(errorOf(m).find("agent cell"), std::string::npos) << errorOf(m);
+  m.agent_x = -ape::CameraCells::kMaxMargin - 1;
   EXPECT_NE(errorOf(m).find("agent cell"), std::string::npos) << errorOf(m);
 
   m = good;
@@ -224,11 +226,16 @@ TEST(BeliefConversions, CloudFromSimFormat) {
 
 TEST(BeliefConversions, CameraCellAndMedian) {
   ape::GridSpec g;
-  Eigen::Isometry3d pose = ape::cameraPoseOverCell(g, {3, 17}, 0.2);
+  Eigen::Isometry3d pose = ape::cameraPoseOverCell(g, {3, 17}, ape::CameraSpec{});
   ape::Cell2 c;
   ASSERT_TRUE(ape_nodes::cameraCell(g, pose, &c));
   EXPECT_EQ(c, (ape::Cell2{3, 17}));
-  pose.translation().x() = -0.01;
+  pose.translation().x() = -0.01;  // beyond the edge: a tilted camera's cell
+  ASSERT_TRUE(ape_nodes::cameraCell(g, pose, &c));
+  EXPECT_EQ(c, (ape::Cell2{-1, 17}));
+  pose.translation().x() = -(ape::CameraCells::kMaxMargin + 0.5) * g.cell_size_m;
+  EXPECT_FALSE(ape_nodes::cameraCell(g, pose, &c));
+  pose.translation().x() = std::nan("");
   EXPECT_FALSE(ape_nodes::cameraCell(g, pose, &c));
   EXPECT_DOUBLE_EQ(ape_nodes::median({3.0, 1.0, 2.0}), 2.0);
   EXPECT_DOUBLE_EQ(ape_nodes::median({4.0, 1.0, 2.0, 3.0}), 2.5);

@@ -213,11 +213,11 @@ class StandIn {
   void publishTfLocked() {
     if (stamped_tf_) return;  // sent with each view
     tf_.sendTransform(ape_nodes::toTransform(
-        ape::cameraPoseOverCell(kGrid, cell_, kCamera.height_m), "table", frame_, ros::Time(0)));
+        ape::cameraPoseOverCell(kGrid, cell_, kCamera), "table", frame_, ros::Time(0)));
   }
   void sendTfLocked(const ros::Time& stamp) {
     stamped_tf_pub_.sendTransform(ape_nodes::toTransform(
-        ape::cameraPoseOverCell(kGrid, cell_, kCamera.height_m), "table", frame_, stamp));
+        ape::cameraPoseOverCell(kGrid, cell_, kCamera), "table", frame_, stamp));
   }
 
   ros::NodeHandle nh_;

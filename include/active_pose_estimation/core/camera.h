@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "active_pose_estimation/core/grid.h"
+#include "active_pose_estimation/core/grid_moves.h"
 
 namespace ape {
 
@@ -28,17 +29,56 @@ struct Intrinsics {
   void validate() const;
 };
 
+// A camera as the models see it: its intrinsics, and where it is relative to the cell it is
+// over. Its optical centre is always above the cell's centre at height_m; its orientation is
+// the same over every cell. With tilt_deg = yaw_deg = 0 it looks straight down with optical
+// x = table +x and optical y = table -y. yaw_deg turns it about the vertical (counter-clockwise
+// seen from above: at 90, optical x = table +y); tilt_deg then pitches its optical axis about
+// its own x axis towards the top of its image (table +y at yaw 0), so that the footprint moves
+// that way, tan(tilt) x height_m from the cell.
 struct CameraSpec {
   Intrinsics intrinsics;
   double height_m = 0.20;  // optical centre above the table top
+  double tilt_deg = 0.0;   // [0, kMaxTiltDeg]
+  double yaw_deg = 0.0;    // (-360, 360)
+
+  static constexpr double kMaxTiltDeg = 45.0;
+  // The optical frame's axes in the table frame (columns: x, y, z).
+  Eigen::Matrix3d orientation() const;
+  // Throws std::invalid_argument naming the field ("camera.tilt_deg: ...").
+  void validate() const;
 };
+
+// The tilt and yaw of a camera orientation (optical frame in the table frame, as
+// CameraSpec::orientation() gives it), and what is left over: the angle, in degrees, between
+// `R` and the orientation of that tilt and yaw (a roll about the optical axis, which a
+// CameraSpec cannot describe). Straight down, the yaw is read from the optical x axis.
+struct CameraAngles {
+  double tilt_deg = 0.0;
+  double yaw_deg = 0.0;
+  double residual_deg = 0.0;
+};
+CameraAngles cameraAngles(const Eigen::Matrix3d& R);
 
 // The reference camera (doc/design.md section 1): 64 x 64 px, a 5 x 5 cell footprint at 0.20 m.
 CameraSpec referenceCamera(const GridSpec& grid);
 
-// The pose of a camera above the centre of `cell` at `height_m`, looking straight down, with
-// optical x = table +x and optical y = table -y.
-Eigen::Isometry3d cameraPoseOverCell(const GridSpec& grid, Cell2 cell, double height_m);
+// The pose of `camera` over the table point (x_m, y_m): at its height, in its orientation.
+Eigen::Isometry3d cameraPoseAt(double x_m, double y_m, const CameraSpec& camera);
+// ... over the centre of `cell`.
+Eigen::Isometry3d cameraPoseOverCell(const GridSpec& grid, Cell2 cell, const CameraSpec& camera);
+
+// The cells whose centre lands in the image of `camera` over a cell, relative to that cell
+// ((dx, dy): dx cells along the table's x), ascending by y, then x. Throws
+// std::invalid_argument when a corner of the image does not look down onto the table within
+// 64 cells (a tilt plus half field of view near the horizon).
+std::vector<Cell2> viewOffsets(const CameraSpec& camera, double cell_size_m);
+
+// The cells `camera` may be over on `grid` (CameraCells): the table's, and the fewest cells
+// beyond its edges with which every table cell's centre is in some view. Looking straight
+// down, the table's own. Throws std::invalid_argument when no margin of up to
+// CameraCells::kMaxMargin cells does.
+CameraCells cameraCells(const GridSpec& grid, const CameraSpec& camera);
 
 // Projects a table-frame point; false when it is behind the camera or outside the image.
 bool projectToImage(const Eigen::Isometry3d& camera_pose, const Intrinsics& K,
@@ -52,10 +92,11 @@ std::vector<int> visibleCells(const GridSpec& grid, const Eigen::Isometry3d& cam
 std::vector<int> voxelsInView(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
                               const Intrinsics& K);
 
-// The voxels the camera may see (the candidates of visibleVoxels()): every level of the
-// columns of visibleCells() and of one cell around them (side faces of voxels just outside
-// the table footprint can still face the camera inside the image), ascending. The pose model,
-// the grid world and perception use this one set.
+// The voxels the camera may see (the candidates of visibleVoxels()): every level of each
+// column one of whose voxels (its box) reaches into the image, ascending. Looking straight
+// down these are the columns of visibleCells() and one cell around them; a tilted camera sees
+// the upper voxels of columns beyond its footprint's near edge. The pose model, the grid world
+// and perception use this one set.
 std::vector<int> voxelCandidates(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
                                  const Intrinsics& K);
 

@@ -1,16 +1,18 @@
-// What the camera's grid observation reports, predicted without rendering: the camera looks
-// straight down from its height over the centre of a cell, and perception puts every pixel in
-// the table cell where its ray meets the table plane z = 0 (perception/perception.h). A
-// cube standing on the table is seen in every cell whose pixels' rays pass through it before
-// they reach the table: its footprint, and, for a tall object, cells farther from the
-// optical axis (the top of a cube at height h lands H / (H - h) times as far out). The
-// ViewRaster holds, per cell of the view and per cube near the camera, which of the cell's
-// pixel rays meet the cube (bit masks over a regular sample of the pixels), so that the
-// object cells a view reports for any set of cubes are a few mask operations away.
+// What the camera's grid observation reports, predicted without rendering: the camera is over
+// the centre of a cell at its height, in its orientation (CameraSpec: straight down, or tilted
+// and turned), and perception puts every pixel in the table cell where its ray meets the table
+// plane z = 0 (perception/perception.h). A cube standing on the table is seen in every cell
+// whose pixels' rays pass through it before they reach the table: its footprint and, for a
+// tall object, cells beyond it as seen from the camera (straight down, the top of a cube at
+// height h lands H / (H - h) times as far from the optical axis). The ViewRaster holds, per
+// cell of the view and per cube near the camera, which of the cell's pixel rays meet the cube
+// (bit masks over a regular sample of the pixels), so that the object cells a view reports
+// for any set of cubes are a few mask operations away.
 //
 // Everything is relative to the camera's cell: a cube or cell (dx, dy) is dx cells along the
 // table's x and dy along y from the cell under the camera. The grid's own extent does not
-// enter: the caller drops cells and cubes off its grid.
+// enter: the caller drops cells and cubes off its grid. A tilted camera's view need not
+// contain the cell under it.
 #pragma once
 
 #include <array>

@@ -198,9 +198,14 @@ class EstimatorNode {
   void onTimer(const ros::WallTimerEvent&);
   /// The gate (see above): true and *view filled when the view is to be used.
   bool gate(const std_msgs::Header& header, uint64_t hash, View* view);
-  /// The models' camera for an episode that starts at `view` (camera_info's intrinsics, the
-  /// height from TF); false when it cannot serve (not looking down, too low, no cell in view).
+  /// The models' camera for an episode that starts at `view` (camera_info's intrinsics; the
+  /// height, tilt and yaw from TF); false when it cannot serve (rolled about its optical axis,
+  /// tilted too far, too low, no cell in view).
   bool adoptCamera(const View& view, std::string* why);
+  /// False (and *why) when `view`'s camera is not the adopted one: turned by more than
+  /// kCameraToleranceDeg, or at another height by more than a quarter of a cell.
+  bool sameCamera(const View& view, std::string* why) const;
+  static constexpr double kCameraToleranceDeg = 2.0;
   /// Active mode, before the update: reconciles the view with the last move. Returns false
   /// when the view is not to be used (waiting, or the failed move was retried instead).
   bool reconcile(const View& view, ape::Cell2 model_cell, int pending_action,
@@ -262,6 +267,12 @@ void EstimatorNode::handleView(std::unique_ptr<E>& ep, const std_msgs::Header& h
       endEpisode(ape::pomcp::StopReason::kError, e.what());
       return;
     }
+  } else if (std::string why; !sameCamera(view, &why)) {
+    // A camera on its way between cells, or re-mounted: the models know one camera pose per
+    // cell. Skipped (and named in the diagnostics) rather than used.
+    skip(why);
+    ROS_WARN_THROTTLE(5.0, "%s: view skipped: %s", who_.c_str(), why.c_str());
+    return;
   }
   auto& episode = ep->episode();
   if (active_) {

@@ -35,9 +35,13 @@
 //   ~urdf (string, <pkg>/urdf/panda.urdf)         plain URDF of the Panda with the camera
 //   ~seed (int >= 0, 0)               0: the scene's own seed; else redraws the scene's random
 //                                     fields and the camera noise from it
-//   ~image_width_px, ~image_height_px (int, 64, 64)
-//   ~fov_x_deg (double, 0)           horizontal field of view; 0: the view is 5 cells wide at
-//                                    the camera height whatever the resolution
+//   ~config (string, <pkg>/config/ape.yaml)  the configuration whose `camera` section the
+//                                    simulated camera is: resolution, field of view, height,
+//                                    tilt and yaw (the estimators' own file, so that both
+//                                    agree unless a parameter below says otherwise)
+//   ~image_width_px, ~image_height_px (int, 0)  override the section's resolution; 0: its own
+//   ~fov_x_deg (double, 0)           overrides its horizontal field of view; 0: its own
+//   ~camera_tilt_deg, ~camera_yaw_deg (double, unset)  override its tilt and yaw
 //   ~sensor (string, "ideal")        sensor profile: a name of config/sensors/<name>.yaml
 //                                    (ideal, d405, d435) or a profile file's path
 //   ~arm_error (bool, false)         the profile's arm errors: TF reports the camera off its
@@ -76,9 +80,13 @@ struct SimNodeOptions {
   std::string objects_path;  ///< empty: <package>/config/objects.yaml
   std::string urdf_path;     ///< empty: <package>/urdf/panda.urdf
   int seed = 0;
-  int image_width_px = 64;
-  int image_height_px = 64;
-  double fov_x_deg = 0.0;  ///< horizontal field of view; 0: a 5-cell wide view at the camera height
+  std::string config_path;   ///< empty: <package>/config/ape.yaml
+  int image_width_px = 0;    ///< 0: the configuration's camera.width_px
+  int image_height_px = 0;   ///< 0: its camera.height_px
+  double fov_x_deg = 0.0;    ///< 0: its camera.fov_x_deg
+  double camera_tilt_deg = std::nan("");  ///< NaN: its camera.tilt_deg
+  double camera_yaw_deg = std::nan("");   ///< NaN: its camera.yaw_deg
+  ape::CameraSpec camera;    ///< the configuration's camera with the overrides, by load()
   std::string sensor = "ideal";
   ape::sim::SensorProfile sensor_profile;  ///< loaded from `sensor` by load()
   bool arm_error = false;

@@ -14,6 +14,7 @@
 #include <tf2_ros/buffer.h>
 
 #include "active_pose_estimation/core/grid.h"
+#include "active_pose_estimation/core/grid_moves.h"
 
 namespace ape_nodes {
 
@@ -26,14 +27,15 @@ bool waitForPose(const tf2_ros::Buffer& buffer, const std::string& target,
                  Eigen::Isometry3d* pose, std::string* error);
 
 /// Where the camera was for a message from it: its pose in `table_frame` at the header's
-/// stamp and the grid cell under it. False, after a throttled warning naming `who`, when TF
-/// does not arrive within `timeout_s` or the camera is not over the grid.
+/// stamp and the cell under it (cameraCell()). False, after a throttled warning naming `who`,
+/// when TF does not arrive within `timeout_s` or the camera is not over the grid or near it.
 bool cameraViewAt(const tf2_ros::Buffer& buffer, const std::string& table_frame,
                   const std_msgs::Header& header, double timeout_s, const ape::GridSpec& grid,
                   const char* who, Eigen::Isometry3d* pose, ape::Cell2* cell);
 
-/// The camera's grid cell under a camera pose (table frame): the cell containing the optical
-/// centre's (x, y) (GridSpec::cellAt); false when off the grid or not finite.
+/// The camera's cell under a camera pose (table frame): the cell containing the optical
+/// centre's (x, y), on the grid or up to CameraCells::kMaxMargin cells beyond its edges (a
+/// tilted camera looks at the edge's cells from there); false when farther or not finite.
 bool cameraCell(const ape::GridSpec& grid, const Eigen::Isometry3d& table_T_camera,
                 ape::Cell2* cell);
 

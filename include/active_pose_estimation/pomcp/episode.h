@@ -18,8 +18,8 @@
 //
 // A Model here is a pomcp::Planner Model (planner.h) with, in addition:
 //   pomcp::BeliefSummary summarise(const Belief<State>&) const;  // its terminal rule
-//   int agentIndex() const;  Cell2 agentCell() const;  void setAgent(int cell);
-//   const GridSpec& grid() const;
+//   int agentIndex() const;  Cell2 agentCell() const;  void setAgentCell(Cell2 cell);
+//   const CameraCells& cameras() const;  // the cells the camera may be over
 #pragma once
 
 #include <chrono>
@@ -117,10 +117,10 @@ class Episode {
   // applies the stop rules and returns the next move, or done.
   Decision observe(const Observation& o, Cell2 agent) {
     if (done()) return Decision{true, -1};
-    const GridSpec& grid = model_->grid();
-    if (!grid.contains(agent)) {
+    if (!model_->cameras().contains(agent)) {
       stop(StopReason::kError, "a view from off the grid (" + std::to_string(agent.x) + ", " +
-                                   std::to_string(agent.y) + ")");
+                                   std::to_string(agent.y) + "; the camera's cells are " +
+                                   model_->cameras().describe() + ")");
       return Decision{true, -1};
     }
     StepRecord r;
@@ -133,7 +133,7 @@ class Episode {
     const Cell2 expected =
         action >= 0 ? moveCell(model_->agentCell(), action) : model_->agentCell();
     if (agent != expected) {
-      model_->setAgent(grid.index(agent));
+      model_->setAgentCell(agent);
       planner_.relocate();
       r.relocated = true;
       action = -1;

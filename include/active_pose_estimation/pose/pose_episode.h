@@ -32,6 +32,7 @@ class PoseGridWorld : public PoseWorld {
 
  private:
   const SharedOptions& shared_;
+  CameraCells cameras_;  // where the camera may go
   Grid3D truth_;
   std::vector<int> occupied_;
   Cell2 agent_;

@@ -46,6 +46,7 @@ class GridWorld : public pomcp::EpisodeWorld<SearchObservation> {
 
   const SharedOptions& shared_;
   const GridSpec& grid_;
+  CameraCells cameras_;  // where the camera may go
   ObservationKind kind_;
   Grid2D truth_;
   std::vector<Box> boxes_;

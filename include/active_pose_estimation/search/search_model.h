@@ -120,7 +120,8 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   const SharedOptions& shared_;
   SearchOptions options_;
   const PoseSpace* poses_;
-  int num_cells_;
+  int num_cells_;                    // the table's (per-agent arrays have cameras().size())
+  GridMoves cell_moves_;             // the table cells' neighbours
   int active_words_;                 // mask words that hold grid cells
   std::shared_ptr<const ViewRaster> raster_;
   std::vector<CellMask> footprint_;  // per agent cell: the cells its view reports

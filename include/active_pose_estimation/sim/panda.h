@@ -58,8 +58,8 @@ class PandaKinematics {
   /// by `yaw_rad` about table z (pi/2: base x axis = table +y, doc/design.md section 1).
   static Eigen::Isometry3d basePose(const Eigen::Vector3d& position_m, double yaw_rad);
 
-  /// The camera pose "over (x, y) at height h, looking straight down": optical z = table -z,
-  /// optical x = table +x, optical y = table -y, origin (x, y, h). Table frame.
+  /// The camera pose "over (x, y) at height h, looking straight down" (ape::cameraPoseAt() of
+  /// an untilted camera: optical z = table -z, optical x = table +x, optical y = table -y).
   static Eigen::Isometry3d cameraDownPose(double x_m, double y_m, double height_m);
 
   /// Camera optical frame in the table frame.

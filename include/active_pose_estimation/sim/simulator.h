@@ -72,7 +72,9 @@ class Simulator {
   void reset(const GridSpec& grid, const WorldDescription& description, uint64_t noise_seed,
              Cell2 start);
 
-  /// Moves the camera over `cell`. Refuses a cell off the grid or out of reach with a
+  /// Moves the camera over `cell`, one of cameraCells(): the grid's, and for a tilted camera
+  /// the margin beyond it from which the cells along its edges come into view (core
+  /// cameraCells()). Refuses a cell off those or out of reach with a
   /// message saying why, and then changes nothing. The joints over a cell are a function of
   /// the cell alone: the IK from the home posture (PandaKinematics::solve also tries its
   /// fixed extra seeds and walks the self-motion to the largest joint-limit margin), solved
@@ -82,6 +84,8 @@ class Simulator {
   MoveResult moveToCell(Cell2 cell);
 
   const GridSpec& grid() const { return options_.grid; }
+  /// The cells the camera may be over (cameraCells() of the grid and the camera).
+  const CameraCells& cameraCells() const { return cameras_; }
   Cell2 cell() const { return cell_; }
   const Joints& joints() const { return joints_; }
   /// Optical frame in the table frame as the arm reports it: forward kinematics of joints()
@@ -104,7 +108,8 @@ class Simulator {
   PandaKinematics kinematics_;
   RgbdCamera camera_;
   std::unique_ptr<World> world_;
-  /// The joints over `cell` (on the grid): solved on the first call, then remembered;
+  CameraCells cameras_;
+  /// The joints over `cell` (one of cameras_): solved on the first call, then remembered;
   /// nullopt if out of reach.
   const std::optional<Joints>& cellJoints(Cell2 cell);
   /// The IK over `cell` of `grid` from the home posture; nullopt if out of reach.
@@ -112,7 +117,7 @@ class Simulator {
 
   Cell2 cell_;
   Joints joints_;
-  std::vector<std::optional<Joints>> cell_joints_;  ///< per cell (GridSpec::index)
+  std::vector<std::optional<Joints>> cell_joints_;  ///< per camera cell (CameraCells::index)
   std::vector<bool> cell_solved_;
   Eigen::Isometry3d camera_pose_ = Eigen::Isometry3d::Identity();
   /// The arm's errors (SimOptions::arm_error): the episode's hand-eye error, the latest
