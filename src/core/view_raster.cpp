@@ -61,13 +61,10 @@ ViewRaster::ViewRaster(const CameraSpec& camera, double cell_size_m, int levels,
     throw std::invalid_argument("camera.height_m: " + std::to_string(H) +
                                 " m is not above the top voxel level (" +
                                 std::to_string(levels * c) + " m)");
-  // The camera relative to its cell's centre: at (0, 0, H) in its orientation.
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = camera.orientation();
-  pose.translation() = Eigen::Vector3d(0.0, 0.0, H);
-  const Eigen::Matrix3d R = pose.linear();
-  // The table point of a ray through image point (u, v), relative to the centre of the camera's
-  // cell, or nothing when the ray does not come down to the table.
+  // The camera is at (0, 0, H) relative to its cell's centre, in its orientation R. The table
+  // point of a ray through image point (u, v), relative to the centre of the camera's cell, or
+  // nothing when the ray does not come down to the table.
+  const Eigen::Matrix3d R = camera.orientation();
   auto tablePointAt = [&](double u, double v) -> std::optional<Eigen::Vector2d> {
     const Eigen::Vector3d d = R * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
     if (!(d.z() < -1e-9)) return std::nullopt;
@@ -77,7 +74,7 @@ ViewRaster::ViewRaster(const CameraSpec& camera, double cell_size_m, int levels,
   // The cells in view: their centre lands in the image (viewOffsets(), as perception's
   // visibleCells()); it refuses a view that reaches the horizon. Every pixel whose point lies
   // in one counts.
-  std::vector<Cell2> visible = viewOffsets(camera, c);
+  const std::vector<Cell2> visible = viewOffsets(camera, c);
   // Its extent across the image's middle, either way: less than a cell makes no observation.
   const double mu = 0.5 * K.width, mv = 0.5 * K.height;
   const double view_x_m = (*tablePointAt(K.width, mv) - *tablePointAt(0.0, mv)).norm();

@@ -357,6 +357,8 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   if (cfg.world == "bullet") j["sensor"] = cfg.sensor.name;
   if (cfg.world == "bullet") j["arm_error"] = cfg.arm_error;
   j["cell_flip_probability"] = cfg.config.shared.error.cell_flip_probability;
+  j["camera_tilt_deg"] = cfg.config.shared.camera.tilt_deg;
+  j["camera_yaw_deg"] = cfg.config.shared.camera.yaw_deg;
   j["phase"] = cfg.phase;
   j["observation"] = toString(cfg.config.search.observation);
   j["policy"] = toString(cfg.config.search.policy);

@@ -74,9 +74,10 @@ Eigen::Isometry3d cameraPoseOverCell(const GridSpec& grid, Cell2 cell, const Cam
 // 64 cells (a tilt plus half field of view near the horizon).
 std::vector<Cell2> viewOffsets(const CameraSpec& camera, double cell_size_m);
 
-// The cells `camera` may be over on `grid` (CameraCells): the table's, and the fewest cells
-// beyond its edges with which every table cell's centre is in some view. Looking straight
-// down, the table's own. Throws std::invalid_argument when no margin of up to
+// The cells `camera` may be over on `grid` (CameraCells): the table's, and a margin beyond
+// its edges with which every table cell's centre is in some view, grown one cell at a time
+// on the side that brings the most cells into view (so no side's margin can lose a cell).
+// Looking straight down (the cell under the camera in view), the table's own. Throws std::invalid_argument when no margin of up to
 // CameraCells::kMaxMargin cells does.
 CameraCells cameraCells(const GridSpec& grid, const CameraSpec& camera);
 
