@@ -41,6 +41,18 @@ const SharedOptions& oddGrid() {
   return s;
 }
 
+// The reference camera tilted 20 deg towards +y: it sees the table's two near rows only from
+// beyond the table (the camera cells y = -2 and -1).
+const SharedOptions& tilted() {
+  static const SharedOptions s = [] {
+    SharedOptions o = reference().shared;
+    o.camera.tilt_deg = 20.0;
+    o.validate();
+    return o;
+  }();
+  return s;
+}
+
 SearchOptions withPolicy(SearchPolicy p) {
   SearchOptions o = reference().search;
   o.policy = p;
@@ -51,9 +63,8 @@ SearchOptions withPolicy(SearchPolicy p) {
 // first, which on a free grid is a straight strip) lets the camera see.
 std::set<int> routeCoverage(const SearchModel& m, Cell2 from, const std::vector<Cell2>& route) {
   std::set<int> seen;
-  const GridSpec& g = m.grid();
   auto look = [&](Cell2 c) {
-    for (int k : m.footprintCells(g.index(c))) seen.insert(k);
+    for (int k : m.footprintCells(m.cameras().index(c))) seen.insert(k);
   };
   Cell2 at = from;
   look(at);
@@ -75,7 +86,7 @@ bool fits(const PlacedObject& p, const ObjectLibrary& lib, const GridSpec& g) {
 
 TEST(SweepPolicy, TheRouteStartsAtTheNearestCornerAndCoversEveryCell) {
   const ObjectLibrary lib = ObjectLibrary::loadFile(kTallLetters);
-  for (const SharedOptions* shared : {&reference().shared, &oddGrid()}) {
+  for (const SharedOptions* shared : {&reference().shared, &oddGrid(), &tilted()}) {
     const GridSpec& g = shared->grid;
     for (const Cell2 start : {Cell2{0, 0}, Cell2{g.width - 1, g.height - 1}, Cell2{g.width / 2, 1},
                               Cell2{1, g.height - 2}}) {
@@ -89,7 +100,11 @@ TEST(SweepPolicy, TheRouteStartsAtTheNearestCornerAndCoversEveryCell) {
       // The first strip begins in the start's quadrant: its corner is the nearest.
       EXPECT_EQ(route[0].x < g.width / 2.0, start.x < g.width / 2.0) << where;
       EXPECT_EQ(route[0].y < g.height / 2.0, start.y < g.height / 2.0) << where;
-      for (const Cell2 c : route) EXPECT_TRUE(g.contains(c)) << where;
+      for (const Cell2 c : route) EXPECT_TRUE(e.model().cameras().contains(c)) << where;
+      if (shared == &tilted()) {  // the near rows need the cells beyond the table
+        EXPECT_TRUE(std::any_of(route.begin(), route.end(), [](Cell2 c) { return c.y < 0; }))
+            << where;
+      }
       EXPECT_EQ(static_cast<int>(routeCoverage(e.model(), start, route).size()), g.numCells())
           << where << ": a cell no strip shows";
     }
@@ -101,14 +116,16 @@ TEST(BaselinePolicies, FindUnseenLettersOnTheSameBeliefAndTerminalRule) {
   const ObjectLibrary lib = ObjectLibrary::loadFile(kTallLetters);
   for (const SearchPolicy p :
        {SearchPolicy::kSweep, SearchPolicy::kGreedy, SearchPolicy::kOracle}) {
-    for (const SharedOptions* shared : {&reference().shared, &oddGrid()}) {
+    for (const SharedOptions* shared : {&reference().shared, &oddGrid(), &tilted()}) {
       const SearchOptions o = withPolicy(p);
       int found = 0, episodes = 0;
       for (const std::string& name : lib.names()) {
         for (int orientation : {0, 3, 6}) {
           Scene scene;
           scene.grid = shared->grid;
-          scene.target = PlacedObject{name, orientation, Cell2{shared->grid.width - 6, 3}};
+          // The tilted camera's letter on the table's near edge: seen only from beyond it.
+          scene.target = PlacedObject{name, orientation,
+                                      Cell2{shared->grid.width - 6, shared == &tilted() ? 0 : 3}};
           scene.agent_start = Cell2{0, shared->grid.height - 1};
           if (!fits(scene.target, lib, scene.grid)) continue;
           ASSERT_NO_THROW(scene.validate(lib));
@@ -120,10 +137,16 @@ TEST(BaselinePolicies, FindUnseenLettersOnTheSameBeliefAndTerminalRule) {
               [&](const pomcp::StepRecord& step) { simulations += step.simulations; });
           ++episodes;
           found += searchSucceeded(r);
-          EXPECT_TRUE(searchSucceeded(r))
-              << toString(p) << " " << name << " orientation " << orientation << " on "
-              << shared->grid.width << " x " << shared->grid.height << ": stop "
-              << pomcp::toString(r.stop) << " after " << r.steps << " steps";
+          // On the tilted camera's near edge an upright letter's overhung cells may never be
+          // confirmed (the budget ends it with the belief on it, doc/results.md (ix)): there
+          // the count below decides.
+          if (shared != &tilted())
+            EXPECT_TRUE(searchSucceeded(r))
+                << toString(p) << " " << name << " orientation " << orientation << " on "
+                << shared->grid.width << " x " << shared->grid.height << ": stop "
+                << pomcp::toString(r.stop) << " after " << r.steps << " steps";
+          else if (!searchSucceeded(r))
+            EXPECT_EQ(r.stop, pomcp::StopReason::kBudget) << "never a wrong footprint";
           if (r.concluded()) {
             EXPECT_GE(r.final_top_share, o.terminal_belief_share);
           }
@@ -131,8 +154,13 @@ TEST(BaselinePolicies, FindUnseenLettersOnTheSameBeliefAndTerminalRule) {
         }
       }
       EXPECT_GE(episodes, 10);
-      std::printf("[ measured ] %s on %d x %d: %d of %d found\n", toString(p),
-                  shared->grid.width, shared->grid.height, found, episodes);
+      // Tilted, the letters on the edge are seen from beyond it: without those cells none
+      // of the flat ones would be.
+      EXPECT_GE(found, shared == &tilted() ? 0.8 * episodes : episodes);
+      std::printf("[ measured ] %s on %d x %d%s: %d of %d found\n", toString(p),
+                  shared->grid.width, shared->grid.height,
+                  shared == &tilted() ? " tilted 20 deg, letters on the near edge" : "", found,
+                  episodes);
     }
   }
 }

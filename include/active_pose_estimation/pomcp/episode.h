@@ -156,7 +156,7 @@ class Episode {
       elapsed_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (next < 0 || next >= Model::kNumActions ||
-          !model_->grid().contains(moveCell(model_->agentCell(), next))) {
+          !model_->cameras().contains(moveCell(model_->agentCell(), next))) {
         stop(StopReason::kError, "the policy chose no legal move (" + std::to_string(next) + ")");
         return Decision{true, -1};
       }
