@@ -5,7 +5,7 @@
 ape_add_gtest(test_perception test/test_perception.cpp)
 target_sources(test_perception PRIVATE src/tools/calibration.cpp)
 target_include_directories(test_perception PRIVATE ${PROJECT_SOURCE_DIR}/src/tools)
-target_link_libraries(test_perception ape_perception ape_sim gtest_main)
+target_link_libraries(test_perception ape_perception ape_sim ape_search gtest_main)
 
 # The camera model (view raster, search model, grid world) against rendered frames.
 ape_add_gtest(test_camera_model test/test_camera_model.cpp)

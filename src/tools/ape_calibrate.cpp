@@ -5,6 +5,7 @@
 //
 //   ape_calibrate --sensor d405                 # prints the rates as JSON
 //   ape_calibrate --sensor d405 --write         # and writes model.cell_flip_probability
+//   ape_calibrate --sensor d405 --config tilted.yaml   # at another camera (its camera section)
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
     j["file"] = path;
     j["camera_px"] = {config.shared.camera.intrinsics.width, config.shared.camera.intrinsics.height};
     j["height_m"] = config.shared.camera.height_m;
+    j["tilt_deg"] = config.shared.camera.tilt_deg;
+    j["yaw_deg"] = config.shared.camera.yaw_deg;
     j["scenes"] = spec.scenes;
     j["views_per_scene"] = spec.views_per_scene;
     j["seed"] = spec.seed;
@@ -71,7 +74,11 @@ int main(int argc, char** argv) {
             << " --scenes " << spec.scenes << " --views " << spec.views_per_scene << " --seed "
             << spec.seed << " (" << config.shared.camera.intrinsics.width << " x "
             << config.shared.camera.intrinsics.height << " px at " << config.shared.camera.height_m
-            << " m)\n";
+            << " m";
+      if (config.shared.camera.tilt_deg != 0.0 || config.shared.camera.yaw_deg != 0.0)
+        block << ", tilt " << config.shared.camera.tilt_deg << " deg, yaw "
+              << config.shared.camera.yaw_deg << " deg";
+      block << ")\n";
       block.precision(4);
       block << "  # measured: " << r.cells_wrong << " of " << r.cells << " cells wrong ("
             << r.cellErrorRate() << "), " << r.voxels_wrong << " of " << r.voxels

@@ -7,6 +7,7 @@
 
 #include "active_pose_estimation/core/rng.h"
 #include "active_pose_estimation/core/scene.h"
+#include "active_pose_estimation/search/grid_world.h"
 #include "active_pose_estimation/sim/scene_world.h"
 #include "active_pose_estimation/sim/simulator.h"
 
@@ -26,6 +27,12 @@ ErrorRates measureErrorRates(const sim::SensorProfile& sensor, const SharedOptio
   sim::Simulator sim(urdf_path, so);
   Rng rng(spec.seed);
   ErrorRates st;
+  // The grid observations' reference: the grid world's noiseless ray cast of the same boxes
+  // from the same pose (every pixel's ray, the same cell rules), so that what is counted is
+  // what the sensor adds, not what the models predict anyway (a tall object's cells beyond
+  // its footprint, a cell behind a distractor, a tilted view's parallax).
+  SharedOptions exact = shared;
+  exact.error.cell_flip_probability = 0.0;
   const auto names = lib.names();
   for (int s = 0; s < spec.scenes; ++s) {
     RandomSceneSpec rs;
@@ -38,7 +45,8 @@ ErrorRates measureErrorRates(const sim::SensorProfile& sensor, const SharedOptio
     const Scene scene = randomScene(rs, lib, Rng::derive(spec.seed, s));
     sim.setWorld(sim::worldFromScene(scene, lib));
     sim.camera().reseed(Rng::derive(spec.seed, 1000 + static_cast<uint64_t>(s)));
-    const Grid2D truth2 = scene.groundTruth2D(lib);
+    const GridWorld reference(scene, lib, exact, ObservationKind::kGrid, 1);
+    const GridWorld binary_reference(scene, lib, exact, ObservationKind::kBinary, 1);
     const Grid3D truth3 = scene.groundTruth3D(lib);
     const auto fp = scene.target.footprint(lib);
     for (int k = 0; k < spec.views_per_scene; ++k) {
@@ -54,14 +62,16 @@ ErrorRates measureErrorRates(const sim::SensorProfile& sensor, const SharedOptio
       const perception::RgbImageView image{f.K.width, f.K.height, f.rgb.data()};
       const SearchObservation o = perception::gridObservation(image, f.camera_pose, f.K, shared,
                                                               perception, ObservationKind::kGrid);
-      bool seen = false;
+      const SearchObservation want = reference.exact(cell);
+      std::vector<int> slot(grid.numCells(), -1);
+      for (size_t i = 0; i < want.cells.size(); ++i) slot[want.cells[i]] = static_cast<int>(i);
       for (size_t i = 0; i < o.cells.size(); ++i) {
-        CellValue want = truth2[o.cells[i]];
-        if (want == CellValue::kBlocked) want = CellValue::kOtherObject;  // dark grey
-        seen |= want == CellValue::kObject;
+        const int s = slot[o.cells[i]];
+        if (s < 0) continue;  // the same cell rules: only a cell the reference leaves out
         ++st.cells;
-        st.cells_wrong += o.values[i] != want;
+        st.cells_wrong += o.values[i] != want.values[s];
       }
+      const bool seen = binary_reference.exact(cell).target_seen;
       const bool fired = perception::gridObservation(image, f.camera_pose, f.K, shared, perception,
                                                      ObservationKind::kBinary)
                              .target_seen;

@@ -31,8 +31,10 @@ struct CalibrationSpec {
 };
 
 // Renders `spec.scenes` random scenes on shared.grid with the camera of `shared` under
-// `sensor` (no arm errors) and compares every grid observation's cells (a blocked cell is
-// other_object: dark grey) and every voxel observation's voxels with the truth.
+// `sensor` (no arm errors) and compares every grid observation's cells with what the grid
+// world's noiseless camera reports from the same pose (GridWorld::exact: a pixel-exact ray
+// cast of the scene's boxes), the binary detector with its binary one, and every voxel
+// observation's voxels with the truth (a blocked voxel is other_object: dark grey).
 ErrorRates measureErrorRates(const sim::SensorProfile& sensor, const SharedOptions& shared,
                              const perception::PerceptionOptions& perception,
                              const ObjectLibrary& lib, const std::string& urdf_path,
