@@ -75,6 +75,12 @@ search:                # the 2D Active Visual Search (Hellwig et al. IV-A)
                                 # contradicted none of its unconfirmed cells: repeating views
                                 # cannot bring a confirmation that something hides; 0: off.
                                 # Grid observations only (a binary view decides no cell)
+  share_margin: 0.0             # a cell whose predicted object share is within this of
+                                # perception.grid.min_cell_share is no evidence either way
+                                # (a real camera's sub-pixel registration error moves it
+                                # across); 0: every cell decides. 0.05 cures the systematic
+                                # misreports a tilted D405 gave, without a measurable gain at
+                                # 50 episodes per letter (doc/results.md (ix))
   max_steps: 100                # budget of real steps
 
 pose:                  # the 3D Active Pose Estimation (Hellwig et al. IV-B), after the search

@@ -310,6 +310,48 @@ TEST(SearchModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted
   EXPECT_FALSE(s.model->summarise(sure).contradicted);
 }
 
+// A cell whose predicted share lies on the threshold (search.share_margin): what a view
+// reports there is no evidence either way, confirms nothing and contradicts nothing. Found on
+// a tilted camera, where such cells occur (an upright letter, views around it).
+TEST(SearchModel, ACellOnTheShareThresholdDecidesNothing) {
+  const ObjectLibrary shipped =
+      ObjectLibrary::loadFile(std::string(APE_SOURCE_DIR) + "/config/objects.yaml");
+  SharedOptions shared;
+  shared.camera.tilt_deg = 20.0;
+  shared.camera.yaw_deg = 30.0;
+  SearchOptions with, without;
+  with.share_margin = 0.05;
+  const PoseSpace poses(shipped.get("Z"), PlacementSet::kAny, shared.grid, {});
+  const SearchModel on(shared, with, &poses, Cell2{0, 0}), off(shared, without, &poses, Cell2{0, 0});
+  // The first (hypothesis, view) pair with a cell on the threshold that the view shows.
+  int h = -1, view = -1, cell = -1;
+  for (int i = 0; i < poses.size() && h < 0; i += 7)
+    for (int a = 0; a < on.cameras().size() && h < 0; ++a) {
+      const CellMask m = on.marginalCells(a, i) & on.footprint(a);
+      if (m.any()) {
+        m.forEach([&](int c) { cell = cell < 0 ? c : cell; });
+        h = i, view = a;
+      }
+    }
+  ASSERT_GE(h, 0) << "no cell on the threshold in any view";
+  EXPECT_FALSE(off.marginalCells(view, h).any()) << "share_margin 0: every cell decides";
+  // The noiseless report of that view for the hypothesis, and the same with the threshold
+  // cell reported the other way.
+  const CellMask shown = on.apparentCells(view, h);
+  SearchObservation o;
+  for (int c : on.footprintCells(view)) {
+    o.cells.push_back(c);
+    o.values.push_back(shown.test(c) ? CellValue::kObject : CellValue::kEmpty);
+  }
+  SearchObservation other = o;
+  for (size_t i = 0; i < other.cells.size(); ++i)
+    if (other.cells[i] == cell)
+      other.values[i] = shown.test(cell) ? CellValue::kEmpty : CellValue::kObject;
+  const SearchState s{h, view, {}, 0};
+  EXPECT_DOUBLE_EQ(on.observationLogLikelihood(s, -1, other), on.observationLogLikelihood(s, -1, o));
+  EXPECT_LT(off.observationLogLikelihood(s, -1, other), off.observationLogLikelihood(s, -1, o));
+}
+
 // The settle rule reads per-cell evidence: a grid search has it (search.settle_views), a
 // binary one, which decides no cell, does not.
 TEST(SearchEpisode, TheSettleRuleIsTheGridObservationsOnly) {

@@ -118,7 +118,9 @@ std::set<std::string> withPhaseKeys(std::set<std::string> own) {
 }
 
 void readSearch(const YAML::Node& s, const std::string& origin, SearchOptions* o) {
-  checkKeys(s, withPhaseKeys({"observation", "policy", "placement", "rewards"}), "search", origin);
+  checkKeys(s, withPhaseKeys({"observation", "policy", "placement", "rewards", "share_margin"}),
+            "search", origin);
+  readField(s, "share_margin", "search", origin, &o->share_margin);
   readEnum(s, "observation", "search", origin, observationKindFromString, &o->observation);
   readEnum(s, "policy", "search", origin, searchPolicyFromString, &o->policy);
   readEnum(s, "placement", "search", origin, placementSetFromString, &o->placement);

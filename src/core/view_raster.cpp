@@ -200,8 +200,10 @@ const ViewRaster::CellBits* ViewRaster::cubeBits(Cell3 rel, int i) const {
   return nullptr;
 }
 
-void ViewRaster::objectCells(const std::vector<Cell3>& rel, std::vector<int>* out) const {
+void ViewRaster::objectCells(const std::vector<Cell3>& rel, std::vector<int>* out,
+                             std::vector<int>* marginal, double margin) const {
   out->clear();
+  if (marginal) marginal->clear();
   // At most a few cubes and cells: accumulate the hits per touched cell in a small list.
   struct Acc {
     int cell;
@@ -222,10 +224,15 @@ void ViewRaster::objectCells(const std::vector<Cell3>& rel, std::vector<int>* ou
       for (size_t w = 0; w < cc.bits.size(); ++w) acc[k].bits[w] |= cc.bits[w];
     }
   }
-  for (int k = 0; k < n; ++k)
+  for (int k = 0; k < n; ++k) {
+    const double share = popcount(acc[k].bits) / double(cell_samples_[acc[k].cell]);
     if (popcount(acc[k].bits) >= rules_.min_cell_share * cell_samples_[acc[k].cell])
       out->push_back(acc[k].cell);
+    if (marginal && std::abs(share - rules_.min_cell_share) < margin)
+      marginal->push_back(acc[k].cell);
+  }
   std::sort(out->begin(), out->end());
+  if (marginal) std::sort(marginal->begin(), marginal->end());
 }
 
 bool ViewRaster::targetSeen(const std::vector<Cell3>& rel) const {

@@ -190,9 +190,10 @@ const SearchModel::Apparent& SearchModel::apparent(int agent_index, int hypothes
       c.x += dx + offset_lo_;
       c.y += dy + offset_lo_;
     }
-    std::vector<int> cells;
-    raster_->objectCells(rel, &cells);
+    std::vector<int> cells, marginal;
+    raster_->objectCells(rel, &cells, &marginal, options_.share_margin);
     ap.cells.assign(cells.begin(), cells.end());
+    ap.marginal.assign(marginal.begin(), marginal.end());
     const std::vector<Cell2>& fp = poses_->orientationFootprint(h.pose.orientation);
     for (size_t i = 0; i < fp.size(); ++i) {
       const int k = raster_->cellIndex(Cell2{fp[i].x + dx + offset_lo_, fp[i].y + dy + offset_lo_});
@@ -215,6 +216,14 @@ CellMask SearchModel::apparentCells(int agent_index, int hypothesis) const {
 
 bool SearchModel::apparentlySeen(int agent_index, int hypothesis) const {
   return apparent(agent_index, hypothesis).seen;
+}
+
+CellMask SearchModel::marginalCells(int agent_index, int hypothesis) const {
+  CellMask m;
+  const int* cell = &raster_cell_[static_cast<size_t>(agent_index) * raster_->numCells()];
+  for (int16_t k : apparent(agent_index, hypothesis).marginal)
+    if (cell[k] >= 0) m.set(cell[k]);
+  return m;
 }
 
 namespace {
@@ -246,11 +255,19 @@ double SearchModel::viewLogRatio(int agent_index, int hypothesis, const CellMask
   // not explain are false objects.
   const int* cell_of = &raster_cell_[static_cast<size_t>(agent_index) * raster_->numCells()];
   int missed = 0, explained = 0;
+  auto m = shown.marginal.begin();  // both ascending
   for (int16_t i : shown.cells) {
+    while (m != shown.marginal.end() && *m < i) ++m;
+    if (m != shown.marginal.end() && *m == i) continue;  // on the threshold: counted below
     const int c = cell_of[i];
     if (c < 0) continue;
     missed += empty.test(c);
     explained += object.test(c);
+  }
+  // A cell on the threshold reported as object is explained, and reported empty no miss.
+  for (int16_t i : shown.marginal) {
+    const int c = cell_of[i];
+    if (c >= 0) explained += object.test(c);
   }
   return log_ratios_.mismatch(missed, num_object - explained);
 }
@@ -351,8 +368,11 @@ bool SearchModel::footprintConfirmed(int hypothesis) const {
   const int need = options_.terminal_confirmations;
   CellMask todo = andNot(fp, blocked_), confirmed, hidden;
   std::vector<int> run(num_cells_, 0), covered(num_cells_, 0);
+  const bool margins = options_.share_margin > 0.0;
   for (auto it = views_.rbegin(); it != views_.rend() && todo.any(); ++it) {
-    const CellMask shown = apparentCells(it->agent, hypothesis) & todo;
+    // A cell on the threshold from this view neither confirms nor breaks a run.
+    CellMask shown = apparentCells(it->agent, hypothesis) & todo;
+    if (margins) shown = andNot(shown, marginalCells(it->agent, hypothesis));
     shown.forEach([&](int c) {
       if (it->object.test(c)) {
         if (++run[c] >= need) {
@@ -384,8 +404,12 @@ pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) 
     // speaks against the top footprint (a cell of the object is reported empty only by a
     // flip; cells that flips make look like an object are what the confirmations guard
     // against, and the settle rule must not pass them).
+    const bool margins = options_.share_margin > 0.0;
     andNot(andNot(top, blocked_), evidence_.confirmed()).forEach([&](int c) {
-      for (const RealView& v : views_) out.contradicted = out.contradicted || v.empty.test(c);
+      for (const RealView& v : views_)
+        out.contradicted =
+            out.contradicted ||
+            (v.empty.test(c) && !(margins && marginalCells(v.agent, out.top_hypothesis).test(c)));
     });
   } else {
     out.terminal = last_view_saw_target_ && top.subsetOf(footprint_[agent_]);

@@ -62,6 +62,8 @@ void PhaseOptions::validatePhase(const std::string& phase) const {
 
 void SearchOptions::validate(const SharedOptions& shared) const {
   validatePhase("search");
+  if (!(share_margin >= 0.0 && share_margin < 0.5))
+    throw std::invalid_argument("search.share_margin: must be in [0, 0.5)");
   if (shared.grid.numCells() > CellMask::kCapacity)
     throw std::invalid_argument("grid: width * height must be at most " +
                                 std::to_string(CellMask::kCapacity) + " cells");

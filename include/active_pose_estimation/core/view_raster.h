@@ -59,8 +59,10 @@ class ViewRaster {
 
   // The reported cells (indices into reportedCells(), ascending) in which the cubes `rel`
   // (relative offsets; z = level) are reported as object: the cubes' share of the cell's
-  // pixels is at least min_cell_share. No other object occludes them.
-  void objectCells(const std::vector<Cell3>& rel, std::vector<int>* out) const;
+  // pixels is at least min_cell_share. No other object occludes them. With `marginal`, also
+  // the cells (ascending) whose share lies within `margin` of min_cell_share, either side.
+  void objectCells(const std::vector<Cell3>& rel, std::vector<int>* out,
+                   std::vector<int>* marginal = nullptr, double margin = 0.0) const;
   // Binary observation: at least min_target_pixels of the view's pixels see the cubes.
   bool targetSeen(const std::vector<Cell3>& rel) const;
 

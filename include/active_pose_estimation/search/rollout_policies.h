@@ -20,7 +20,7 @@ class SearchModel;
 // A simulation state of the search (pomcp::HypothesisState and one mask more).
 struct SearchState {
   int32_t hypothesis = 0;  // index into the PoseSpace
-  int32_t agent = 0;       // the camera's cell, linear index
+  int32_t agent = 0;       // the camera's cell, an index of SearchModel::cameras()
   CellMask seen;           // cells this simulation's views observed (beyond the real map)
   uint32_t shown = 0;      // bit i: footprint cell i (PoseHypothesis::cells) a view of this
                            // simulation showed as object

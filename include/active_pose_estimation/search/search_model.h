@@ -76,6 +76,9 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   CellMask apparentCells(int agent_index, int hypothesis) const;
   // The binary detector's bit for that view and hypothesis.
   bool apparentlySeen(int agent_index, int hypothesis) const;
+  // The cells of that view whose predicted share lies on the threshold (within
+  // SearchOptions::share_margin): what the view reports there decides nothing.
+  CellMask marginalCells(int agent_index, int hypothesis) const;
   // Whether the real views confirm hypothesis h's footprint (the terminal rule's second half).
   bool footprintConfirmed(int hypothesis) const;
   // The cells the real views have confirmed as object (terminal_confirmations in a row).
@@ -106,6 +109,8 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
     uint32_t footprint_bits = 0;  // which of the orientation's footprint cells are among them
     std::vector<int16_t> cells;   // object cells: indices into raster().reportedCells(),
                                   // ascending (so are their linear indices)
+    std::vector<int16_t> marginal;  // cells on the share threshold (options().share_margin),
+                                    // object or not: no evidence either way; ascending
   };
   const Apparent& apparent(int agent_index, int hypothesis) const;
   // The log-likelihood ratio of the real observation `o` (masks of its object and empty

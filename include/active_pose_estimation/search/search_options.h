@@ -109,6 +109,13 @@ struct SearchOptions : PhaseOptions {
   // The terminal rule: one footprint holds terminal_belief_share and (grid) all its cells
   // are confirmed object, or (binary) it lies in a view that saw the target.
 
+  // Grid observations: a cell whose predicted object share lies within this much of
+  // perception.grid.min_cell_share (either side) may be reported either way by a real camera
+  // (a fraction of a pixel of registration or calibration error moves it across): such a
+  // report is no evidence for or against the hypothesis, and neither confirms nor breaks a
+  // confirmation. 0: every cell decides (the paper's).
+  double share_margin = 0.0;
+
   // Throws std::invalid_argument naming the bad field; also when the search model cannot
   // hold `shared`'s grid.
   void validate(const SharedOptions& shared) const;
