@@ -57,7 +57,8 @@ void CameraSpec::validate() const {
   if (!(tilt_deg >= 0.0 && tilt_deg <= kMaxTiltDeg))
     throw std::invalid_argument("camera.tilt_deg: must be in [0, " +
                                 std::to_string(static_cast<int>(kMaxTiltDeg)) + "]");
-  if (!(std::abs(yaw_deg) < 360.0)) throw std::invalid_argument("camera.yaw_deg: must be in (-360, 360)");
+  if (!(std::abs(yaw_deg) < 360.0))
+    throw std::invalid_argument("camera.yaw_deg: must be in (-360, 360)");
 }
 
 CameraAngles cameraAngles(const Eigen::Matrix3d& R) {
@@ -264,7 +265,8 @@ std::vector<int> voxelCandidates(const GridSpec& grid, const Eigen::Isometry3d& 
       double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
       int in_front = 0;
       for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d p = T * Eigen::Vector3d((cc.x + (k & 1)) * c, (cc.y + ((k >> 1) & 1)) * c,
+        const Eigen::Vector3d p = T * Eigen::Vector3d((cc.x + (k & 1)) * c,
+                                                      (cc.y + ((k >> 1) & 1)) * c,
                                                       (z + ((k >> 2) & 1)) * c);
         if (!(p.z() > 1e-9)) continue;
         ++in_front;

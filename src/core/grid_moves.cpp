@@ -45,7 +45,8 @@ CameraCells::CameraCells(const GridSpec& grid, int west, int east, int south, in
     : grid_(grid), layout_(grid), x0_(-west), y0_(-south), view_centre_(view_centre) {
   for (int m : {west, east, south, north})
     if (m < 0 || m > kMaxMargin)
-      throw std::invalid_argument("camera cells: a margin must be 0.." + std::to_string(kMaxMargin));
+      throw std::invalid_argument("camera cells: a margin must be 0.." +
+                                  std::to_string(kMaxMargin));
   layout_.width = grid.width + west + east;
   layout_.height = grid.height + south + north;
   moves_ = GridMoves(layout_);

@@ -53,7 +53,8 @@ std::vector<std::string> splitList(const std::string& list) {
 SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   // A private parameter read below by no one (a typo, another node's) stops the node naming it.
   refuseUnknownParams(nh, {"scene", "objects", "urdf", "seed", "config", "image_width_px",
-                           "image_height_px", "fov_x_deg", "camera_tilt_deg", "camera_yaw_deg", "sensor", "arm_error", "depth_noise_sigma_m", "colour_noise_sigma",
+                           "image_height_px", "fov_x_deg", "camera_tilt_deg", "camera_yaw_deg",
+                           "sensor", "arm_error", "depth_noise_sigma_m", "colour_noise_sigma",
                            "publish_rate_hz", "world_frame", "table_frame", "base_frame",
                            "camera_frame", "scene_folders"});
   SimNodeOptions o;
@@ -125,8 +126,8 @@ void SimNodeOptions::validate() const {
     fail("fov_x_deg", "must be in [0, 179) (0: the configuration's)");
   if (!std::isnan(camera_tilt_deg) &&
       !(camera_tilt_deg >= 0.0 && camera_tilt_deg <= ape::CameraSpec::kMaxTiltDeg))
-    fail("camera_tilt_deg", "must be in [0, " +
-                                std::to_string(static_cast<int>(ape::CameraSpec::kMaxTiltDeg)) + "]");
+    fail("camera_tilt_deg",
+         "must be in [0, " + std::to_string(static_cast<int>(ape::CameraSpec::kMaxTiltDeg)) + "]");
   if (!std::isnan(camera_yaw_deg) && !(std::abs(camera_yaw_deg) < 360.0))
     fail("camera_yaw_deg", "must be in (-360, 360)");
   // NaN: not given, the profile's value.

@@ -77,8 +77,8 @@ std::vector<Cell2> viewOffsets(const CameraSpec& camera, double cell_size_m);
 // The cells `camera` may be over on `grid` (CameraCells): the table's, and a margin beyond
 // its edges with which every table cell's centre is in some view, grown one cell at a time
 // on the side that brings the most cells into view (so no side's margin can lose a cell).
-// Looking straight down (the cell under the camera in view), the table's own. Throws std::invalid_argument when no margin of up to
-// CameraCells::kMaxMargin cells does.
+// Looking straight down (the cell under the camera in view), the table's own. Throws
+// std::invalid_argument when no margin of up to CameraCells::kMaxMargin cells does.
 CameraCells cameraCells(const GridSpec& grid, const CameraSpec& camera);
 
 // Projects a table-frame point; false when it is behind the camera or outside the image.
