@@ -14,7 +14,9 @@ camera:                # the camera the models assume when no camera_info says o
   width_px: 64
   height_px: 64
   fov_x_deg: 28.0725   # 2 atan(0.05 / 0.20): a 5 x 5 cell footprint on the table
-  height_m: 0.20       # optical centre above the table top, looking straight down
+  height_m: 0.20       # optical centre above the table top, over the cell's centre
+  tilt_deg: 0.0        # pitch about the camera's x axis towards its image's top, 0..45; 0 and
+  yaw_deg: 0.0         # no turn about the vertical: straight down (doc/design.md section 14)
 
 error:                 # the per-cell (per-voxel) error model the belief updates assume
   cell_flip_probability: 0.03   # a cell is reported as another class with this probability

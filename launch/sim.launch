@@ -1,4 +1,5 @@
-<!-- The simulated Panda with its down-looking RGB-D camera over the table (doc/design.md sections 1, 10).
+<!-- The simulated Panda with its RGB-D camera over the table, straight down or at the
+     configuration's or the arguments' tilt and yaw (doc/design.md sections 1, 10, 14).
 
      roslaunch active_pose_estimation sim.launch [scene:=flat_l] [seed:=0] [sensor:=ideal]
          [camera_tilt_deg:=20 camera_yaw_deg:=30] [rviz:=false]
