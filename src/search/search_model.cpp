@@ -206,12 +206,16 @@ const SearchModel::Apparent& SearchModel::apparent(int agent_index, int hypothes
   return ap;
 }
 
-CellMask SearchModel::apparentCells(int agent_index, int hypothesis) const {
+CellMask SearchModel::gridCells(int agent_index, const std::vector<int16_t>& raster_cells) const {
   CellMask m;
   const int* cell = &raster_cell_[static_cast<size_t>(agent_index) * raster_->numCells()];
-  for (int16_t k : apparent(agent_index, hypothesis).cells)
+  for (int16_t k : raster_cells)
     if (cell[k] >= 0) m.set(cell[k]);
   return m;
+}
+
+CellMask SearchModel::apparentCells(int agent_index, int hypothesis) const {
+  return gridCells(agent_index, apparent(agent_index, hypothesis).cells);
 }
 
 bool SearchModel::apparentlySeen(int agent_index, int hypothesis) const {
@@ -219,11 +223,7 @@ bool SearchModel::apparentlySeen(int agent_index, int hypothesis) const {
 }
 
 CellMask SearchModel::marginalCells(int agent_index, int hypothesis) const {
-  CellMask m;
-  const int* cell = &raster_cell_[static_cast<size_t>(agent_index) * raster_->numCells()];
-  for (int16_t k : apparent(agent_index, hypothesis).marginal)
-    if (cell[k] >= 0) m.set(cell[k]);
-  return m;
+  return gridCells(agent_index, apparent(agent_index, hypothesis).marginal);
 }
 
 namespace {

@@ -113,6 +113,9 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
                                     // object or not: no evidence either way; ascending
   };
   const Apparent& apparent(int agent_index, int hypothesis) const;
+  // The grid cells of raster cells (indices into raster().reportedCells()) of the view from
+  // `agent_index`; those off the grid are left out.
+  CellMask gridCells(int agent_index, const std::vector<int16_t>& raster_cells) const;
   // The log-likelihood ratio of the real observation `o` (masks of its object and empty
   // cells) from `agent_index` for hypothesis h.
   double viewLogRatio(int agent_index, int hypothesis, const CellMask& object, int num_object,
