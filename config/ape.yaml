@@ -147,6 +147,11 @@ perception:            # RGB image -> grid observation or the binary bit; point 
                                   # angle has too few pixel columns for points in both halves)
     min_border_px: 1.0            # a face quadrant's centre must land this far inside the image
                                   # (at the border it has no pixel, and no point, of its own)
+    min_depth_m: 0.0              # the depth sensor's range along the optical axis: nearer or
+    max_depth_m: 0.0              # farther points return nothing (0: no limit); ape_experiment
+                                  # --sensor and the estimators' ~sensor take the profile's
+    stereo_baseline_m: 0.0        # an active stereo camera: its second imager this far along the
+                                  # optical +x axis must see a face too (its stereo shadow; 0: none)
   icp:                            # point-to-point ICP (PCL) of the final estimate's model cloud
     max_iterations: 100           # point-to-point ICP converges slowly along flat faces
     max_correspondence_m: 0.01    # observed/model pairs farther apart are ignored
@@ -157,6 +162,9 @@ perception:            # RGB image -> grid observation or the binary bit; point 
     max_correction_deg: 10.0      # turns it more, is discarded (the discrete pose is kept)
     inlier_distance_m: 0.003      # the fit's inliers (the estimate's confidence): observed
                                   # points this near the model at the final pose
+    planar: true                  # the correction shifts the object along the table and turns
+                                  # it about the vertical only (x, y, yaw), its height, roll and
+                                  # pitch the hypothesis's: it rests on the table (false: 6 DoF)
     flying_pixel_max_incidence_deg: 80.0  # the fitted points leave out those whose depth step to a
                                   # neighbour pixel is steeper than a surface seen at 80 deg:
                                   # a stereo camera's mixed depths at edges (0: off)

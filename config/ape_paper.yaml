@@ -1,7 +1,8 @@
 # The paper's reference planner (Hellwig et al.; Silver & Veness 2010), for both phases:
 # uniformly random rollouts, discount 0.95, UCB c 10, R_exploration 1 and no coverage shaping,
 # two confirmations, no settle rule (a phase ends by its terminal rule or its budget), and
-# ICP fits every target point (no flying-pixel filter: the paper's camera is ideal).
+# ICP fits every target point (no flying-pixel filter: the paper's camera is ideal) with any
+# rigid correction.
 # config/ape.yaml differs in those keys, and its comments say why; every key not given here
 # is config/ape.yaml's.
 
@@ -28,3 +29,4 @@ pose:
 perception:
   icp:
     flying_pixel_max_incidence_deg: 0.0  # off: every target point is fitted
+    planar: false                 # any rigid correction (6 DoF)

@@ -165,10 +165,16 @@ TEST(BadInput, TheConfigurationRefusesMeaninglessNumbersNamingTheField) {
       {"perception: {voxels: {min_points_per_voxel: 0}}",
        "perception.voxels.min_points_per_voxel"},
       {"perception: {voxels: {min_face_area_px: -1}}", "perception.voxels.min_face_area_px"},
+      {"perception: {voxels: {min_depth_m: .nan}}", "perception.voxels.min_depth_m"},
+      {"perception: {voxels: {max_depth_m: -0.1}}", "perception.voxels.max_depth_m"},
+      {"perception: {voxels: {min_depth_m: 0.3, max_depth_m: 0.2}}",
+       "perception.voxels.max_depth_m"},
+      {"perception: {voxels: {stereo_baseline_m: .inf}}", "perception.voxels.stereo_baseline_m"},
       {"perception: {icp: {max_correspondence_m: .inf}}", "perception.icp.max_correspondence_m"},
       {"perception: {icp: {downsample_leaf_m: -0.001}}", "perception.icp.downsample_leaf_m"},
       {"perception: {icp: {max_iterations: 0}}", "perception.icp.max_iterations"},
       {"perception: {icp: {max_correction_deg: .nan}}", "perception.icp.max_correction_deg"},
+      {"perception: {icp: {planar: maybe}}", "perception.icp.planar"},
   };
   for (const auto& c : cases) {
     const std::string &yaml = c.first, &field = c.second;  // clang 14 captures no bindings

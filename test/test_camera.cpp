@@ -95,6 +95,66 @@ TEST(Camera, VoxelFootprintShrinksWithHeightAndOcclusionHidesBelow) {
   EXPECT_FALSE(visibleVoxels(g, pose, cam.intrinsics, {g.index(Cell3{10, 10, 1})}, under).empty());
 }
 
+TEST(Camera, TheDepthSensorsRangeAndItsSecondImagerLimitWhatIsSeen) {
+  // A 256 x 256 camera of the reference field of view over (10, 10) at 0.30 m (its sliver
+  // of a side face is wide enough there): its optical centre at x = 0.21 m, its optical x
+  // along the table's x. A tower of five cubes at (12, 10): its top face 0.20 m from the
+  // camera, its -x side (x = 0.24 m) turned to the camera, each level's side quadrant centres
+  // 0.005 m and 0.015 m below the level's top (level 4: 0.205 and 0.215 m away, level 0:
+  // 0.285 and 0.295 m).
+  GridSpec g;
+  CameraSpec cam = referenceCamera(g);
+  cam.height_m = 0.30;
+  cam.intrinsics.width = cam.intrinsics.height = 256;
+  cam.intrinsics.fx = cam.intrinsics.fy = 4 * cam.intrinsics.fx;
+  cam.intrinsics.cx = cam.intrinsics.cy = 128;
+  const auto pose = cameraPoseOverCell(g, Cell2{10, 10}, cam);
+  std::vector<int> tower;
+  for (int z = 0; z < 5; ++z) tower.push_back(g.index(Cell3{12, 10, z}));
+  auto visible = [&](Cell3 c, const std::vector<int>& occ, const VisibilityOptions& o) {
+    return !visibleVoxels(g, pose, cam.intrinsics, {g.index(c)}, occ, o).empty();
+  };
+  const VisibilityOptions ideal;
+  for (int z = 0; z < 5; ++z) EXPECT_TRUE(visible(Cell3{12, 10, z}, tower, ideal)) << z;
+  // Nothing nearer than 0.21 m: the top cube (its top at 0.20 m, its side's upper quadrants
+  // at 0.205 m) returns nothing. Nothing farther than 0.25 m: the lower three levels (level
+  // 2's lower quadrants at 0.255 m) return nothing. Level 3 (0.225, 0.235 m) is seen.
+  VisibilityOptions range = ideal;
+  range.min_depth_m = 0.21;
+  range.max_depth_m = 0.25;
+  EXPECT_FALSE(visible(Cell3{12, 10, 4}, tower, range));
+  EXPECT_TRUE(visible(Cell3{12, 10, 3}, tower, range));
+  for (int z = 0; z < 3; ++z) EXPECT_FALSE(visible(Cell3{12, 10, z}, tower, range)) << z;
+  // A second imager 0.05 m along +x, at x = 0.26 m: the tower's -x side is turned away from
+  // it, so only the top cube (by its top face) is seen; a tower west of the camera, at
+  // (8, 10), shows its +x side to both imagers.
+  VisibilityOptions stereo = ideal;
+  stereo.stereo_baseline_m = 0.05;
+  EXPECT_TRUE(visible(Cell3{12, 10, 4}, tower, stereo));
+  for (int z = 0; z < 4; ++z) EXPECT_FALSE(visible(Cell3{12, 10, z}, tower, stereo)) << z;
+  std::vector<int> west;
+  for (int z = 0; z < 5; ++z) west.push_back(g.index(Cell3{8, 10, z}));
+  for (int z = 0; z < 5; ++z) EXPECT_TRUE(visible(Cell3{8, 10, z}, west, stereo)) << z;
+  // The table beside the tower on the camera's side, at (11, 10): the camera sees it, the
+  // second imager looks at its east half past the tower's top, which hides it.
+  EXPECT_TRUE(visible(Cell3{11, 10, 0}, tower, ideal));
+  EXPECT_FALSE(visible(Cell3{11, 10, 0}, tower, stereo));
+  // Bad values are refused by name.
+  for (auto bad : {&VisibilityOptions::min_depth_m, &VisibilityOptions::max_depth_m,
+                   &VisibilityOptions::stereo_baseline_m}) {
+    for (double v : {-0.01, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+      VisibilityOptions o;
+      o.*bad = v;
+      EXPECT_THROW(o.validate(), std::invalid_argument) << v;
+    }
+  }
+  VisibilityOptions inverted;
+  inverted.min_depth_m = 0.3;
+  inverted.max_depth_m = 0.2;
+  EXPECT_THROW(inverted.validate(), std::invalid_argument);
+}
+
 TEST(Camera, TiltMovesTheFootprintTowardsTheImageTopAndYawTurnsIt) {
   GridSpec g;
   CameraSpec cam = referenceCamera(g);

@@ -114,6 +114,9 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.edge_margin_m, pd.edge_margin_m);
   EXPECT_EQ(f.shared.visibility.min_face_area_px, d.shared.visibility.min_face_area_px);
   EXPECT_EQ(f.shared.visibility.min_border_px, d.shared.visibility.min_border_px);
+  EXPECT_EQ(f.shared.visibility.min_depth_m, d.shared.visibility.min_depth_m);
+  EXPECT_EQ(f.shared.visibility.max_depth_m, d.shared.visibility.max_depth_m);
+  EXPECT_EQ(f.shared.visibility.stereo_baseline_m, d.shared.visibility.stereo_baseline_m);
   EXPECT_EQ(f.shared.visibility.min_face_width_px, d.shared.visibility.min_face_width_px);
   EXPECT_EQ(pf.icp.max_iterations, pd.icp.max_iterations);
   EXPECT_EQ(pf.icp.max_correspondence_m, pd.icp.max_correspondence_m);
@@ -121,6 +124,7 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.icp.model_samples_per_edge, pd.icp.model_samples_per_edge);
   EXPECT_EQ(pf.icp.max_correction_m, pd.icp.max_correction_m);
   EXPECT_EQ(pf.icp.max_correction_deg, pd.icp.max_correction_deg);
+  EXPECT_EQ(pf.icp.planar, pd.icp.planar);
   // The camera is the reference one: a 5 x 5 cell footprint at 0.20 m.
   EXPECT_NEAR(kf.fx, referenceCamera(f.shared.grid).intrinsics.fx, 1e-3);
 }

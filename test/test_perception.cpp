@@ -747,6 +747,121 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
   std::printf("[ measured ] worst ICP residual %.3f mm, %.3f deg\n", worst.first, worst.second);
 }
 
+// A shift along the table and a turn about the vertical, about `about`.
+Eigen::Isometry3d onTable(double dx_mm, double dy_mm, double yaw_deg, const Eigen::Vector3d& about) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = about - T.linear() * about + Eigen::Vector3d(dx_mm, dy_mm, 0.0) * 1e-3;
+  return T;
+}
+
+TEST(Perception, PlanarIcpMovesTheObjectAlongTheTableOnly) {
+  // The model off the truth by 2.4 mm, -3.2 mm and 3 deg of yaw: the planar ICP takes it out,
+  // and its correction never lifts or tilts the object. With the observed points lifted by
+  // 3 mm and tilted by a degree (what a hand-eye error does to them) the free ICP follows
+  // them off the table; the planar one keeps the object on it and still finds x, y and yaw.
+  const ObjectLibrary lib = library();
+  const double c = 0.02;
+  for (const PlacedObject& p : {PlacedObject{"L", 1, {9, 9}}, PlacedObject{"T", 4, {9, 9}}}) {
+    const auto voxels = p.voxels(lib);
+    const auto truth = modelCloud(voxels, c, 13);
+    Eigen::Vector3d mid = Eigen::Vector3d::Zero();
+    for (const auto& q : truth) mid += q;
+    mid /= truth.size();
+    const Eigen::Isometry3d T = onTable(2.4, -3.2, 3.0, mid);
+    std::vector<Eigen::Vector3d> model;
+    for (const auto& q : modelCloud(voxels, c, IcpOptions().model_samples_per_edge))
+      model.push_back(T * q);
+    Eigen::Isometry3d lift = Eigen::Isometry3d::Identity();
+    lift.linear() = Eigen::AngleAxisd(M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    lift.translation() = mid - lift.linear() * mid + Eigen::Vector3d(0, 0, 0.003);
+    std::vector<Eigen::Vector3d> lifted;
+    for (const auto& q : truth) lifted.push_back(lift * q);
+    for (const bool lifted_points : {false, true}) {
+      const std::string what = p.object + (lifted_points ? ", lifted points" : "");
+      const auto& observed = lifted_points ? lifted : truth;
+      const IcpResult planar = refineByIcp(observed, model, 200, 0.01, true);
+      ASSERT_TRUE(planar.converged) << what;
+      EXPECT_NEAR(planar.correction.translation().z(), 0.0, 1e-9) << what;
+      EXPECT_NEAR(planar.correction.linear()(2, 2), 1.0, 1e-9) << what;  // about the vertical
+      // What it recovers, at the object's middle (the lift moves that point 3 mm up only).
+      const Eigen::Isometry3d residual = planar.correction * T;
+      const double mm = 1e3 * (residual * mid - mid).norm();
+      const double deg = Eigen::AngleAxisd(residual.linear()).angle() * 180 / M_PI;
+      std::printf("[ measured ] %s: planar ICP residual %.3f mm, %.3f deg (%d iterations)\n",
+                  what.c_str(), mm, deg, planar.iterations);
+      EXPECT_LT(mm, lifted_points ? 1.0 : 0.3) << what;
+      EXPECT_LT(deg, lifted_points ? 0.5 : 0.2) << what;
+      const IcpResult free = refineByIcp(observed, model, 200, 0.01, false);
+      ASSERT_TRUE(free.converged) << what;
+      const double free_lift_mm = 1e3 * ((free.correction * T) * mid - mid).z();
+      if (lifted_points)
+        EXPECT_GT(free_lift_mm, 2.0) << what << ": the free ICP follows the points up";
+      else
+        EXPECT_NEAR(free_lift_mm, 0.0, 0.3) << what;
+    }
+  }
+}
+
+TEST(Perception, TheSensorsGeometryInTheVisibilityPredictsWhatAStereoCameraReturns) {
+  // An upright J of test/data/tall_letters.yaml (five cubes tall) under the D435 from the
+  // reference height: its top is inside the sensor's minimum range, and the faces turned away
+  // from its second imager (5 cm along +x) lie in the stereo shadow. Over views around it,
+  // the voxels the model holds visible with the sensor's geometry (adoptSensorModel) are
+  // those the camera returns as object far more often than without it, and the camera
+  // returns none that the model holds hidden.
+  const ObjectLibrary lib = ObjectLibrary::loadFile(kSource + "/test/data/tall_letters.yaml");
+  const sim::SensorProfile d435 = sim::loadSensorProfileFile(sim::sensorProfilePath("d435", kSource));
+  int missing_ideal = 0, missing_sensor = 0, unexpected = 0, returned = 0;
+  for (const int orientation : {4, 5, 6, 7}) {
+    const PlacedObject truth{"J", orientation, Cell2{9, 9}};
+    const Scene scene = sceneWith(truth);
+    SharedOptions ideal;
+    ideal.grid = scene.grid;
+    SharedOptions sensor = ideal;
+    sim::adoptSensorModel(d435, &sensor);
+    EXPECT_EQ(sensor.visibility.min_depth_m, d435.depth.min_range_m);
+    EXPECT_EQ(sensor.visibility.stereo_baseline_m, d435.depth.baseline_m);
+    std::vector<int> object;
+    for (const Cell3& c : truth.voxels(lib)) object.push_back(scene.grid.index(c));
+    std::sort(object.begin(), object.end());
+    sim::SimOptions so;
+    so.start = Cell2{9, 9};
+    so.sensor = d435;
+    so.noise_seed = static_cast<uint64_t>(100 + orientation);
+    sim::Simulator sim(kUrdf, so);
+    sim.setWorld(sim::worldFromScene(scene, lib));
+    for (int dx = -3; dx <= 3; dx += 2)
+      for (int dy = -3; dy <= 3; dy += 2) {
+        ASSERT_TRUE(sim.moveToCell(Cell2{10 + dx, 10 + dy}).success);
+        const sim::RgbdFrame f = sim.render();
+        const PoseObservation o =
+            voxelObservation(cloudOf(f), f.camera_pose, f.K, sensor, PerceptionOptions());
+        std::set<int> reported;
+        for (size_t i = 0; i < o.voxels.size(); ++i)
+          if (o.values[i] == CellValue::kObject) reported.insert(o.voxels[i]);
+        returned += static_cast<int>(reported.size());
+        for (const auto* shared : {&ideal, &sensor}) {
+          const auto predicted =
+              visibleVoxels(shared->grid, f.camera_pose, f.K, object, object, shared->visibility);
+          for (int v : predicted)
+            if (!reported.count(v)) ++(shared == &ideal ? missing_ideal : missing_sensor);
+          if (shared == &sensor)
+            for (int v : reported)
+              unexpected += !std::binary_search(predicted.begin(), predicted.end(), v);
+        }
+      }
+  }
+  std::printf("[ measured ] %d object voxels returned; predicted but not returned: %d without "
+              "the sensor's geometry, %d with it; returned but predicted hidden: %d\n",
+              returned, missing_ideal, missing_sensor, unexpected);
+  // Measured (noise seeds 4 to 7, and 104 to 107): 30 and 30 returned, 55 and 54 against 28
+  // and 27 predicted but not returned, 1 and 0 returned though predicted hidden.
+  EXPECT_GT(returned, 20);
+  EXPECT_LT(3 * missing_sensor, 2 * missing_ideal);
+  EXPECT_LE(unexpected, returned / 10);
+}
+
 TEST(Perception, FlyingPixelsAreLeftOutOfTheFittedPoints) {
   // A stereo camera (d405) beside an upright T: its mixed depths at the letter's outline
   // float between the letter and the table, up to 10 cm below its top. Without the filter

@@ -184,7 +184,8 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     const std::string path = "perception.voxels";
     checkKeys(n,
               {"min_points_per_quadrant", "min_points_per_voxel", "edge_margin_m",
-               "min_face_area_px", "min_face_width_px", "min_border_px"},
+               "min_face_area_px", "min_face_width_px", "min_border_px", "min_depth_m",
+               "max_depth_m", "stereo_baseline_m"},
               path, origin);
     readField(n, "edge_margin_m", path, origin, &o->edge_margin_m);
     readField(n, "min_points_per_quadrant", path, origin, &o->min_points_per_quadrant);
@@ -192,13 +193,16 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "min_face_area_px", path, origin, &shared->visibility.min_face_area_px);
     readField(n, "min_face_width_px", path, origin, &shared->visibility.min_face_width_px);
     readField(n, "min_border_px", path, origin, &shared->visibility.min_border_px);
+    readField(n, "min_depth_m", path, origin, &shared->visibility.min_depth_m);
+    readField(n, "max_depth_m", path, origin, &shared->visibility.max_depth_m);
+    readField(n, "stereo_baseline_m", path, origin, &shared->visibility.stereo_baseline_m);
   }
   if (const YAML::Node n = root["icp"]) {
     const std::string path = "perception.icp";
     checkKeys(n,
               {"max_iterations", "max_correspondence_m", "downsample_leaf_m",
                "model_samples_per_edge", "max_correction_m", "max_correction_deg",
-               "inlier_distance_m", "flying_pixel_max_incidence_deg"},
+               "inlier_distance_m", "flying_pixel_max_incidence_deg", "planar"},
               path, origin);
     readField(n, "max_iterations", path, origin, &o->icp.max_iterations);
     readField(n, "max_correspondence_m", path, origin, &o->icp.max_correspondence_m);
@@ -207,6 +211,7 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "max_correction_m", path, origin, &o->icp.max_correction_m);
     readField(n, "max_correction_deg", path, origin, &o->icp.max_correction_deg);
     readField(n, "inlier_distance_m", path, origin, &o->icp.inlier_distance_m);
+    readField(n, "planar", path, origin, &o->icp.planar);
     readField(n, "flying_pixel_max_incidence_deg", path, origin,
               &o->flying_pixel_max_incidence_deg);
 

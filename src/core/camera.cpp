@@ -37,6 +37,11 @@ void VisibilityOptions::validate() const {
   check("min_face_area_px", min_face_area_px);
   check("min_face_width_px", min_face_width_px);
   check("min_border_px", min_border_px);
+  check("min_depth_m", min_depth_m);
+  check("max_depth_m", max_depth_m);
+  check("stereo_baseline_m", stereo_baseline_m);
+  if (max_depth_m > 0.0 && !(max_depth_m > min_depth_m))
+    throw std::invalid_argument("voxels.max_depth_m: must be 0 (no limit) or > min_depth_m");
 }
 
 Eigen::Matrix3d CameraSpec::orientation() const {
@@ -321,6 +326,10 @@ std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& ca
   const Eigen::Isometry3d T_cam_table = camera_pose.inverse();
   const Eigen::Vector3d o = camera_pose.translation();
   const double c = grid.cell_size_m;
+  const bool stereo = options.stereo_baseline_m > 0.0;
+  const Eigen::Vector3d o2 = camera_pose * Eigen::Vector3d(options.stereo_baseline_m, 0.0, 0.0);
+  const double max_depth =
+      options.max_depth_m > 0.0 ? options.max_depth_m : std::numeric_limits<double>::infinity();
   struct Box {
     int index;
     Eigen::Vector3d lo, hi;
@@ -350,6 +359,7 @@ std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& ca
         if (k == 2 && side == 0) continue;
         const double plane = side ? hi[k] : lo[k];
         if (side ? o[k] <= plane : o[k] >= plane) continue;  // turned away from the camera
+        if (stereo && (side ? o2[k] <= plane : o2[k] >= plane)) continue;  // from the second
         const int a1 = (k + 1) % 3, a2 = (k + 2) % 3;
         Eigen::Vector3d corner[4];
         for (int q = 0; q < 4; ++q) {
@@ -389,9 +399,14 @@ std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& ca
             all = false;
             break;
           }
+          const double depth = (T_cam_table * p).z();
+          if (!(depth >= options.min_depth_m && depth <= max_depth)) {
+            all = false;
+            break;
+          }
           for (const Box& b : boxes) {
             if (b.index == idx) continue;
-            if (segmentHitsBox(o, p, b.lo, b.hi)) {
+            if (segmentHitsBox(o, p, b.lo, b.hi) || (stereo && segmentHitsBox(o2, p, b.lo, b.hi))) {
               all = false;
               break;
             }

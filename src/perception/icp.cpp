@@ -4,6 +4,7 @@
 #include <pcl/point_types.h>
 #include <pcl/registration/correspondence_estimation.h>
 #include <pcl/registration/icp.h>
+#include <pcl/registration/transformation_estimation_2D.h>
 
 #include <cmath>
 #include <limits>
@@ -96,7 +97,7 @@ Eigen::Vector3d finiteCentroid(const std::vector<Eigen::Vector3d>& points, int* 
 
 IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
                       const std::vector<Eigen::Vector3d>& model, int max_iterations,
-                      double max_correspondence_m) {
+                      double max_correspondence_m, bool planar) {
   if (max_iterations < 1) throw std::invalid_argument("refineByIcp: max_iterations must be >= 1");
   if (!(max_correspondence_m > 0))
     throw std::invalid_argument("refineByIcp: max_correspondence_m must be > 0");
@@ -113,6 +114,12 @@ IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
       points(*target), static_cast<float>(max_correspondence_m));
   CountingIcp icp;
   icp.setCorrespondenceEstimation(std::make_shared<GridCorrespondences>(nearest));
+  // The table frame's z is the vertical: PCL's 2D estimate turns about it and shifts along x
+  // and y only (it leaves the centroids' z out, so the z shift is 0).
+  if (planar)
+    icp.setTransformationEstimation(
+        std::make_shared<
+            pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ, double>>());
   // An empty tree, never filled (force_no_recompute): the correspondences come from
   // `nearest`, and the fitness below too.
   icp.setSearchMethodTarget(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(), true);
@@ -165,7 +172,8 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
   out.pose = out.discrete;
   const auto model = modelCloud(estimate.voxels(lib), cell_size_m, options.model_samples_per_edge);
   const auto observed = downsample(observed_target_points, options.downsample_leaf_m);
-  out.icp = refineByIcp(observed, model, options.max_iterations, options.max_correspondence_m);
+  out.icp = refineByIcp(observed, model, options.max_iterations, options.max_correspondence_m,
+                        options.planar);
   // How far the correction moves the object: its centroid's shift and the rotation angle.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : model) centroid += p;

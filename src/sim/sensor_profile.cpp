@@ -12,6 +12,16 @@ double DepthProfile::sigmaAt(double z_m) const {
   return z_m * z_m * subpixel_px / (focal_px * baseline_m);
 }
 
+void adoptSensorModel(const SensorProfile& profile, SharedOptions* shared) {
+  profile.validate();
+  if (profile.model.cell_flip_probability > 0.0)
+    shared->error.cell_flip_probability = profile.model.cell_flip_probability;
+  VisibilityOptions& v = shared->visibility;
+  v.min_depth_m = profile.depth.min_range_m;
+  v.max_depth_m = profile.depth.max_range_m;
+  v.stereo_baseline_m = profile.depth.stereo_shadow ? profile.depth.baseline_m : 0.0;
+}
+
 double focalFromFov(int width_px, double hfov_deg) {
   if (width_px < 1) throw std::invalid_argument("width_px: must be >= 1");
   if (!(hfov_deg > 0.0 && hfov_deg < 180.0))

@@ -38,8 +38,10 @@ int main(int argc, char** argv) {
   try {
     const std::string path = ape::sim::sensorProfilePath(sensor, ape::packageDirectory());
     const ape::sim::SensorProfile profile = ape::sim::loadSensorProfileFile(path);
-    const ape::Configuration config =
+    ape::Configuration config =
         config_file.empty() ? ape::Configuration() : ape::loadConfigurationFile(config_file);
+    // Perception decides the voxels by the visibility the models assume with this sensor.
+    ape::sim::adoptSensorModel(profile, &config.shared);
     if (objects_file.empty()) objects_file = ape::packageFile("config/objects.yaml", "--objects");
     if (urdf.empty()) urdf = ape::packageFile("urdf/panda.urdf", "--urdf");
     const ape::ObjectLibrary lib = ape::ObjectLibrary::loadFile(objects_file);

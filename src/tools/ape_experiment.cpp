@@ -261,9 +261,9 @@ int main(int argc, char** argv) {
         throw std::invalid_argument(std::string(option) + ": " + e.what());
       }
     }
-    // The error model the beliefs assume is the one measured for the sensor (ape_calibrate).
-    if (cfg.sensor.model.cell_flip_probability > 0.0)
-      cfg.config.shared.error.cell_flip_probability = cfg.sensor.model.cell_flip_probability;
+    // The models assume what the sensor gives: its measured error rate (ape_calibrate) and
+    // where its depth returns points.
+    ape::sim::adoptSensorModel(cfg.sensor, &cfg.config.shared);
     cfg.seed = seed ? *seed : cfg.config.search.planner.seed;
     if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
     else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;

@@ -109,17 +109,25 @@ struct VisibilityOptions {
   // A quadrant's centre must land this far inside the image: one at the very border has
   // (almost) no pixel of its own, and perception would find no point in it.
   double min_border_px = 1.0;
+  // The depth sensor's own geometry (0: none, an ideal camera). A point nearer than
+  // min_depth_m or farther than max_depth_m along the optical axis returns nothing; an active
+  // stereo camera returns a point only where its second imager, stereo_baseline_m along the
+  // optical +x axis, sees it too (the stereo shadow: a face turned away from it, or a point
+  // that something hides from it).
+  double min_depth_m = 0.0;
+  double max_depth_m = 0.0;
+  double stereo_baseline_m = 0.0;
   // Throws std::invalid_argument naming the field ("voxels.min_face_area_px: ...").
   void validate() const;
 };
 
 // The voxels of `candidates` that the camera sees: some face turned to the camera projects
 // to at least min_face_area_px pixels and min_face_width_px across, and the rays to the
-// centres of its four quadrants land
-// in the image, min_border_px inside its border, without passing through a voxel of
-// `occluders` (linear indices; a voxel does
-// not occlude itself). An empty candidate that is seen is seen empty; an occupied one is a
-// core cell. Ascending order is kept.
+// centres of its four quadrants land in the image, min_border_px inside its border, at a
+// depth the sensor returns, without passing through a voxel of `occluders` (linear indices;
+// a voxel does not occlude itself); with a stereo baseline the face is turned to the second
+// imager too and the rays from it pass no occluder either. An empty candidate that is seen is
+// seen empty; an occupied one is a core cell. Ascending order is kept.
 std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& camera_pose,
                                const Intrinsics& K, const std::vector<int>& candidates,
                                const std::vector<int>& occluders,

@@ -57,6 +57,11 @@ struct IcpOptions {
   double max_correction_deg = 10.0;
   // The fit's inliers: observed points within this distance of the model at the final pose.
   double inlier_distance_m = 0.003;
+  // On the table: the correction moves the object along the table and turns it about the
+  // vertical only (x, y, yaw); its height, roll and pitch stay the hypothesis's, which an
+  // object resting on the table's plane fixes. False: any rigid correction (6 DoF; the
+  // paper's configuration).
+  bool planar = true;
 };
 
 // Perception's own options. How a cell and a voxel are decided (the cell rules, the
@@ -166,9 +171,11 @@ struct IcpResult {
 // observed points are matched to the model (each observed point lies on some model face, while
 // most model faces are never seen), and the inverse is returned as the model's correction.
 // Fewer than 3 finite points on either side: returns the identity, converged = false.
+// planar: the correction is a shift along the table (x, y) and a turn about the vertical,
+// its z shift, roll and pitch exactly 0 (PCL's TransformationEstimation2D).
 IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
                       const std::vector<Eigen::Vector3d>& model, int max_iterations = 50,
-                      double max_correspondence_m = 0.01);
+                      double max_correspondence_m = 0.01, bool planar = false);
 
 // The ICP-refined pose of a discrete estimate: the model cloud of the estimated voxels
 // (options.model_samples_per_edge) onto the observed target points (table frame, thinned to

@@ -17,6 +17,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "active_pose_estimation/core/shared_options.h"
+
 namespace ape::sim {
 
 struct DepthProfile {
@@ -95,6 +97,13 @@ struct SensorProfile {
   // Throws std::invalid_argument naming the field ("depth.subpixel_px: must be > 0").
   void validate() const;
 };
+
+// What the estimators' models assume of `profile`, written into `shared`: its measured error
+// rate (model.cell_flip_probability, when measured) and where its depth returns points (the
+// visibility rule's min_depth_m / max_depth_m: the depth mode's range; stereo_baseline_m: the
+// baseline when the profile has a stereo shadow). The ideal profile's (no error rate, 0 to
+// 10 m, no second imager) changes nothing at a table's distances.
+void adoptSensorModel(const SensorProfile& profile, SharedOptions* shared);
 
 // The focal length in pixels of a mode `width_px` wide with a horizontal field of view.
 double focalFromFov(int width_px, double hfov_deg);
