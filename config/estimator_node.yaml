@@ -7,6 +7,9 @@
 # launch files set them only when their arguments are given.
 config: ""                 # the configuration; "": the package's config/ape.yaml
 objects: ""                # object library; "": the package's config/objects.yaml
+sensor: ""                 # a sensor profile (config/sensors/ name or file) whose model the
+                           # estimators assume: its error rate and depth range and stereo
+                           # baseline (perception.voxels); "": the configuration's values
 move_service: sim/move     # any node offering active_pose_estimation/Move
 table_frame: table         # frame of the grid (origin at the outer corner of cell (0, 0))
 active: true               # false: passive, never move the camera (a bag, or someone else's arm)

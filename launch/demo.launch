@@ -28,7 +28,7 @@
   <arg name="fov_x_deg" default="" doc="its horizontal field of view, deg; empty: the configuration's"/>
   <arg name="camera_tilt_deg" default="" doc="its tilt towards its image's top, deg (0..45); empty: the configuration's"/>
   <arg name="camera_yaw_deg" default="" doc="its turn about the vertical, deg; empty: the configuration's"/>
-  <arg name="sensor" default="ideal" doc="the simulated camera's sensor profile (config/sensors/)"/>
+  <arg name="sensor" default="ideal" doc="the simulated camera's sensor profile (config/sensors/), which the estimators assume too"/>
   <arg name="arm_error" default="false" doc="the profile's arm errors (hand-eye, repeatability)"/>
   <arg name="sim_respawn" default="false" doc="restart sim_node when it dies"/>
 
@@ -49,6 +49,7 @@
   </include>
   <include file="$(find active_pose_estimation)/launch/estimators.launch">
     <arg name="config" value="$(arg config)"/>
+    <arg name="sensor" value="$(arg sensor)"/>
     <arg name="active" value="$(arg active)"/>
     <arg name="observation" value="$(arg observation)"/>
     <arg name="policy" value="$(arg policy)"/>

@@ -8,6 +8,7 @@
 <launch>
   <arg name="config" default="" doc="the configuration of both phases; empty: config/ape.yaml"/>
   <arg name="objects" default="" doc="the object library; empty: config/objects.yaml"/>
+  <arg name="sensor" default="" doc="a sensor profile whose model both estimators assume (config/sensors/); empty: the configuration's"/>
   <arg name="move_service" default="sim/move" doc="the Move service that moves the camera"/>
   <arg name="table_frame" default="table" doc="the frame of the grid"/>
   <arg name="active" default="true" doc="false: passive, the estimators never move the camera"/>
@@ -21,6 +22,7 @@
   <include file="$(find active_pose_estimation)/launch/search.launch">
     <arg name="config" value="$(arg config)"/>
     <arg name="objects" value="$(arg objects)"/>
+    <arg name="sensor" value="$(arg sensor)"/>
     <arg name="move_service" value="$(arg move_service)"/>
     <arg name="table_frame" value="$(arg table_frame)"/>
     <arg name="active" value="$(arg active)"/>
@@ -34,6 +36,7 @@
   <include file="$(find active_pose_estimation)/launch/pose_estimation.launch">
     <arg name="config" value="$(arg config)"/>
     <arg name="objects" value="$(arg objects)"/>
+    <arg name="sensor" value="$(arg sensor)"/>
     <arg name="move_service" value="$(arg move_service)"/>
     <arg name="table_frame" value="$(arg table_frame)"/>
     <arg name="active" value="$(arg active)"/>

@@ -10,6 +10,7 @@
 <launch>
   <arg name="config" default="" doc="the configuration; empty: config/ape.yaml"/>
   <arg name="objects" default="" doc="the object library; empty: config/objects.yaml"/>
+  <arg name="sensor" default="" doc="a sensor profile whose model to assume (config/sensors/); empty: the configuration's"/>
   <arg name="move_service" default="sim/move" doc="the Move service that moves the camera"/>
   <arg name="table_frame" default="table" doc="the frame of the grid"/>
   <arg name="active" default="true" doc="false: passive, never move the camera"/>
@@ -26,6 +27,7 @@
     <rosparam command="load" file="$(find active_pose_estimation)/config/estimator_node.yaml"/>
     <param name="config" value="$(arg config)"/>
     <param name="objects" value="$(arg objects)"/>
+    <param name="sensor" value="$(arg sensor)"/>
     <param name="move_service" value="$(arg move_service)"/>
     <param name="table_frame" value="$(arg table_frame)"/>
     <param name="active" value="$(arg active)"/>

@@ -37,5 +37,5 @@ arm:                            # used only where switched on (ape_experiment --
   repeatability_sigma_m: 0.0001 # Franka Emika Panda data sheet: pose repeatability +/-0.1 mm
   repeatability_sigma_deg: 0.05 # assumed
 model:                          # ape_calibrate --sensor d405 --scenes 200 --views 12 --seed 1 (64 x 64 px at 0.20 m)
-  # measured: 36 of 53990 cells wrong (0.0007), 20 of 142882 voxels wrong (0.0001)
+  # measured: 36 of 53990 cells wrong (0.0007), 20 of 140312 voxels wrong (0.0001)
   cell_flip_probability: 0.010        # the larger rate's upper 95 % bound, rounded up to 0.005, >= 0.01

@@ -12,6 +12,7 @@
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/nodes/sensor_decoding.h"
 #include "active_pose_estimation/nodes/tf_helpers.h"
+#include "active_pose_estimation/sim/sensor_profile.h"
 
 namespace ape_nodes {
 namespace {
@@ -32,13 +33,14 @@ EstimatorNodeOptions EstimatorNodeOptions::load(const ros::NodeHandle& nh, Phase
       "config",        "objects",          "move_service",   "table_frame",    "active",
       "tf_timeout_s",  "move_timeout_s",   "move_give_up_s", "move_wait_s",    "resync_timeout_s",
       "view_timeout_s", "min_step_period_s", "n_sim",        "particles",      "seed",
-      "max_steps",     "placement"};
+      "max_steps",     "placement",        "sensor"};
   if (phase == Phase::kSearch) known.insert({"observation", "policy"});
   known.insert(own.begin(), own.end());
   refuseUnknownParams(nh, known);
   EstimatorNodeOptions o;
   readParam(nh, "config", &o.config_path);
   readParam(nh, "objects", &o.objects_path);
+  readParam(nh, "sensor", &o.sensor);
   readParam(nh, "move_service", &o.move_service);
   readParam(nh, "table_frame", &o.table_frame);
   readParam(nh, "active", &o.active);
@@ -95,6 +97,21 @@ EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh,
       tf_listener_(tf_buffer_) {
   config_ = ape::loadConfigurationFile(options_.config_path);
   options_.overrides.applyTo(&config_, "~");
+  if (!options_.sensor.empty()) {
+    ape::sim::SensorProfile profile;
+    try {
+      profile = ape::sim::loadSensorProfileFile(
+          ape::sim::sensorProfilePath(options_.sensor, packageDirectory()));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string("~sensor: ") + e.what());
+    }
+    ape::sim::adoptSensorModel(profile, &config_.shared);
+    const ape::VisibilityOptions& v = config_.shared.visibility;
+    ROS_INFO("%s: assumes the sensor %s: error.cell_flip_probability %.3f, depth %.3f to %.3f m, "
+             "stereo baseline %.3f m",
+             who_.c_str(), profile.name.c_str(), config_.shared.error.cell_flip_probability,
+             v.min_depth_m, v.max_depth_m, v.stereo_baseline_m);
+  }
   base_config_ = config_;
   const std::string changed = options_.overrides.describe();
   if (!changed.empty() || options_.seed)

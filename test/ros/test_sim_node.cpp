@@ -452,6 +452,16 @@ TEST(SimNodeParams, ABadSensorProfileStopsTheNodeNamingIt) {
       << out;
 }
 
+// An estimator told to assume a sensor profile it cannot load stops at start naming ~sensor
+// and what it tried, instead of planning on a model the camera does not have.
+TEST(SearchNodeParams, ABadSensorProfileStopsTheEstimatorNamingIt) {
+  const std::string out = expectRefusedAtStart(APE_SEARCH_NODE_BIN, "search_node_no_sensor",
+                                               {"_sensor:=no_such_sensor"});
+  EXPECT_NE(out.find("~sensor: sensor: 'no_such_sensor' is neither a readable file nor a profile"),
+            std::string::npos)
+      << out;
+}
+
 // The oracle policy walks to the true pose, which an estimator never sees: search_node
 // refuses it at start (exit 1, naming it) instead of failing at the first goal.
 TEST(SearchNodeParams, TheOraclePolicyIsRefusedAtStart) {

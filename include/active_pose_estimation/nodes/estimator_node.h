@@ -78,6 +78,10 @@ enum class Phase { kSearch, kPose };
 struct EstimatorNodeOptions {
   std::string config_path;   ///< ~config; empty: <package>/config/ape.yaml
   std::string objects_path;  ///< ~objects; empty: <package>/config/objects.yaml
+  /// ~sensor: a sensor profile (a name of config/sensors/ or a file) whose model the
+  /// estimators assume (ape::sim::adoptSensorModel: its measured error rate and where its
+  /// depth returns points); empty: the configuration's values as they are.
+  std::string sensor;
   std::string move_service = "sim/move";
   std::string table_frame = "table";
   bool active = true;
