@@ -168,4 +168,7 @@ perception:            # RGB image -> grid observation or the binary bit; point 
     flying_pixel_max_incidence_deg: 80.0  # the fitted points leave out those whose depth step to a
                                   # neighbour pixel is steeper than a surface seen at 80 deg:
                                   # a stereo camera's mixed depths at edges (0: off)
+    min_point_height_m: 0.003     # and those lower above the table: the table's (beside a tall
+                                  # letter's outline the colour's registration offset gives
+                                  # table pixels its colour; 0: off)
 

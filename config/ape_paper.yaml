@@ -29,4 +29,5 @@ pose:
 perception:
   icp:
     flying_pixel_max_incidence_deg: 0.0  # off: every target point is fitted
+    min_point_height_m: 0.0       # the table's target-coloured points too
     planar: false                 # any rigid correction (6 DoF)

@@ -175,6 +175,7 @@ TEST(BadInput, TheConfigurationRefusesMeaninglessNumbersNamingTheField) {
       {"perception: {icp: {max_iterations: 0}}", "perception.icp.max_iterations"},
       {"perception: {icp: {max_correction_deg: .nan}}", "perception.icp.max_correction_deg"},
       {"perception: {icp: {planar: maybe}}", "perception.icp.planar"},
+      {"perception: {icp: {min_point_height_m: -0.001}}", "perception.icp.min_point_height_m"},
   };
   for (const auto& c : cases) {
     const std::string &yaml = c.first, &field = c.second;  // clang 14 captures no bindings

@@ -106,6 +106,7 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.colours.normalise_illumination, pd.colours.normalise_illumination);
   EXPECT_EQ(pf.colours.min_reference_value, pd.colours.min_reference_value);
   EXPECT_EQ(pf.flying_pixel_max_incidence_deg, pd.flying_pixel_max_incidence_deg);
+  EXPECT_EQ(pf.min_point_height_m, pd.min_point_height_m);
   EXPECT_EQ(f.shared.grid_rules.min_cell_share, d.shared.grid_rules.min_cell_share);
   EXPECT_EQ(f.shared.grid_rules.min_pixels_per_cell, d.shared.grid_rules.min_pixels_per_cell);
   EXPECT_EQ(f.shared.grid_rules.min_target_pixels, d.shared.grid_rules.min_target_pixels);

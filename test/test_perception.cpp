@@ -862,6 +862,47 @@ TEST(Perception, TheSensorsGeometryInTheVisibilityPredictsWhatAStereoCameraRetur
   EXPECT_LE(unexpected, returned / 10);
 }
 
+TEST(Perception, TheTablesTargetColouredPointsAreLeftOutOfTheFit) {
+  // An upright J five cubes tall under the D435, whose colour image is registered 1.5 px off
+  // its depth: beside the letter's top edge some pixels take the letter's colour while their
+  // depth passed the edge and reached the table up to a centimetre beyond. Unfiltered, such
+  // points lie on the table and millimetres off every face of the letter; with
+  // min_point_height_m none is on the table, and the letter's own points stay.
+  const ObjectLibrary lib = ObjectLibrary::loadFile(kSource + "/test/data/tall_letters.yaml");
+  const PlacedObject truth{"J", 6, Cell2{8, 8}};
+  const Scene scene = sceneWith(truth);
+  sim::SimOptions so;
+  so.start = Cell2{9, 8};
+  so.sensor = sim::loadSensorProfileFile(sim::sensorProfilePath("d435", kSource));
+  sim::Simulator sim(kUrdf, so);
+  sim.setWorld(sim::worldFromScene(scene, lib));
+  const auto model = modelCloud(truth.voxels(lib), scene.grid.cell_size_m, 20);
+  PerceptionOptions off;
+  off.min_point_height_m = 0.0;
+  int table_off = 0, far_off = 0, kept_total = 0, all_total = 0, table_kept = 0;
+  // Over the letter's row: rays past its top edges reach the table about a centimetre away.
+  for (Cell2 cam : {Cell2{7, 8}, Cell2{8, 8}, Cell2{9, 8}, Cell2{10, 8}, Cell2{11, 8}}) {
+    ASSERT_TRUE(sim.moveToCell(cam).success);
+    const sim::RgbdFrame f = sim.render();
+    const auto all = targetPoints(cloudOf(f), f.camera_pose, f.K, off);
+    const auto kept = targetPoints(cloudOf(f), f.camera_pose, f.K, PerceptionOptions());
+    for (const auto& p : all)
+      if (p.z() < 0.003) {
+        ++table_off;
+        far_off += fitQuality({p}, model, 0.005).inlier_fraction == 0.0;
+      }
+    for (const auto& p : kept) table_kept += p.z() < 0.003;
+    all_total += static_cast<int>(all.size());
+    kept_total += static_cast<int>(kept.size());
+  }
+  std::printf("[ measured ] target points: %d unfiltered, %d on the table (%d of them more than "
+              "5 mm off the letter); %d kept\n",
+              all_total, table_off, far_off, kept_total);
+  EXPECT_GT(far_off, 0);
+  EXPECT_EQ(table_kept, 0);
+  EXPECT_GE(kept_total, all_total - table_off - all_total / 20);
+}
+
 TEST(Perception, FlyingPixelsAreLeftOutOfTheFittedPoints) {
   // A stereo camera (d405) beside an upright T: its mixed depths at the letter's outline
   // float between the letter and the table, up to 10 cm below its top. Without the filter

@@ -202,7 +202,8 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     checkKeys(n,
               {"max_iterations", "max_correspondence_m", "downsample_leaf_m",
                "model_samples_per_edge", "max_correction_m", "max_correction_deg",
-               "inlier_distance_m", "flying_pixel_max_incidence_deg", "planar"},
+               "inlier_distance_m", "flying_pixel_max_incidence_deg", "min_point_height_m",
+               "planar"},
               path, origin);
     readField(n, "max_iterations", path, origin, &o->icp.max_iterations);
     readField(n, "max_correspondence_m", path, origin, &o->icp.max_correspondence_m);
@@ -214,6 +215,7 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "planar", path, origin, &o->icp.planar);
     readField(n, "flying_pixel_max_incidence_deg", path, origin,
               &o->flying_pixel_max_incidence_deg);
+    readField(n, "min_point_height_m", path, origin, &o->min_point_height_m);
 
   }
 }

@@ -105,6 +105,8 @@ void PerceptionOptions::validate() const {
     fail("voxels.edge_margin_m", "must be a finite number >= 0");
   if (!(flying_pixel_max_incidence_deg >= 0 && flying_pixel_max_incidence_deg < 90))
     fail("icp.flying_pixel_max_incidence_deg", "must be in [0, 90) (0: off)");
+  if (!(min_point_height_m >= 0) || !std::isfinite(min_point_height_m))
+    fail("icp.min_point_height_m", "must be a finite number >= 0 (0: off)");
   if (icp.max_iterations < 1) fail("icp.max_iterations", "must be >= 1");
   if (!(icp.max_correspondence_m > 0) || !std::isfinite(icp.max_correspondence_m))
     fail("icp.max_correspondence_m", "must be a finite number > 0");
@@ -408,7 +410,9 @@ std::vector<Eigen::Vector3d> targetPoints(const CloudView& cloud,
   for (size_t i = 0; i < cloud.size; ++i) {
     if (cls[i] != PixelClass::kTarget || !cloud.points[i].allFinite()) continue;
     if (!flying.empty() && flying[i]) continue;
-    out.push_back(camera_pose * cloud.points[i].cast<double>());
+    const Eigen::Vector3d p = camera_pose * cloud.points[i].cast<double>();
+    if (p.z() < options.min_point_height_m) continue;  // on the table
+    out.push_back(p);
   }
   return out;
 }

@@ -79,6 +79,11 @@ struct PerceptionOptions {
   // quadrant and edge rules already ignore stray points, and a face seen nearly edge-on
   // needs every pixel it has.)
   double flying_pixel_max_incidence_deg = 80.0;
+  // The target points that ICP fits leave out those lower than this above the table (0:
+  // none): the table's. Beside a tall object's outline the colour image's registration
+  // offset gives the object's colour to pixels whose depth passed its top edge and reached
+  // the table a centimetre beyond it, near enough to the model for ICP to pull at them.
+  double min_point_height_m = 0.003;
   IcpOptions icp;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
