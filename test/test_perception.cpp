@@ -748,9 +748,11 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
 }
 
 // A shift along the table and a turn about the vertical, about `about`.
-Eigen::Isometry3d onTable(double dx_mm, double dy_mm, double yaw_deg, const Eigen::Vector3d& about) {
+Eigen::Isometry3d onTable(double dx_mm, double dy_mm, double yaw_deg,
+                          const Eigen::Vector3d& about) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.linear() =
+      Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T.translation() = about - T.linear() * about + Eigen::Vector3d(dx_mm, dy_mm, 0.0) * 1e-3;
   return T;
 }
@@ -811,7 +813,8 @@ TEST(Perception, TheSensorsGeometryInTheVisibilityPredictsWhatAStereoCameraRetur
   // those the camera returns as object far more often than without it, and the camera
   // returns none that the model holds hidden.
   const ObjectLibrary lib = ObjectLibrary::loadFile(kSource + "/test/data/tall_letters.yaml");
-  const sim::SensorProfile d435 = sim::loadSensorProfileFile(sim::sensorProfilePath("d435", kSource));
+  const sim::SensorProfile d435 =
+      sim::loadSensorProfileFile(sim::sensorProfilePath("d435", kSource));
   int missing_ideal = 0, missing_sensor = 0, unexpected = 0, returned = 0;
   for (const int orientation : {4, 5, 6, 7}) {
     const PlacedObject truth{"J", orientation, Cell2{9, 9}};
