@@ -844,15 +844,19 @@ TEST(Perception, TheSensorsGeometryInTheVisibilityPredictsWhatAStereoCameraRetur
         for (size_t i = 0; i < o.voxels.size(); ++i)
           if (o.values[i] == CellValue::kObject) reported.insert(o.voxels[i]);
         returned += static_cast<int>(reported.size());
-        for (const auto* shared : {&ideal, &sensor}) {
-          const auto predicted =
-              visibleVoxels(shared->grid, f.camera_pose, f.K, object, object, shared->visibility);
-          for (int v : predicted)
-            if (!reported.count(v)) ++(shared == &ideal ? missing_ideal : missing_sensor);
-          if (shared == &sensor)
-            for (int v : reported)
-              unexpected += !std::binary_search(predicted.begin(), predicted.end(), v);
-        }
+        auto predicted = [&](const SharedOptions& shared) {
+          return visibleVoxels(shared.grid, f.camera_pose, f.K, object, object,
+                               shared.visibility);
+        };
+        auto notReported = [&](const std::vector<int>& voxels) {
+          return static_cast<int>(std::count_if(voxels.begin(), voxels.end(),
+                                                [&](int v) { return !reported.count(v); }));
+        };
+        const std::vector<int> with_sensor = predicted(sensor);
+        missing_ideal += notReported(predicted(ideal));
+        missing_sensor += notReported(with_sensor);
+        for (int v : reported)
+          unexpected += !std::binary_search(with_sensor.begin(), with_sensor.end(), v);
       }
   }
   std::printf("[ measured ] %d object voxels returned; predicted but not returned: %d without "

@@ -341,10 +341,12 @@ std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& ca
     const Eigen::Vector3d lo(v.x * c, v.y * c, v.z * c);
     boxes.push_back({i, lo, lo + Eigen::Vector3d::Constant(c)});
   }
-  auto project = [&](const Eigen::Vector3d& p, Eigen::Vector2d* uv) {
+  // The image point of p, and (when asked) its depth along the optical axis.
+  auto project = [&](const Eigen::Vector3d& p, Eigen::Vector2d* uv, double* depth = nullptr) {
     const Eigen::Vector3d q = T_cam_table * p;
     if (!(q.z() > 1e-9)) return false;
     *uv = Eigen::Vector2d(K.cx + K.fx * q.x() / q.z(), K.cy + K.fy * q.y() / q.z());
+    if (depth) *depth = q.z();
     return true;
   };
   std::vector<int> out;
@@ -393,14 +395,10 @@ std::vector<int> visibleVoxels(const GridSpec& grid, const Eigen::Isometry3d& ca
           p[a1] = lo[a1] + c * ((q & 1) ? 0.75 : 0.25);
           p[a2] = lo[a2] + c * ((q & 2) ? 0.75 : 0.25);
           Eigen::Vector2d px;
+          double depth = 0.0;
           const double m = options.min_border_px;
-          if (!project(p, &px) || px.x() < m || px.y() < m || px.x() >= K.width - m ||
-              px.y() >= K.height - m) {
-            all = false;
-            break;
-          }
-          const double depth = (T_cam_table * p).z();
-          if (!(depth >= options.min_depth_m && depth <= max_depth)) {
+          if (!project(p, &px, &depth) || px.x() < m || px.y() < m || px.x() >= K.width - m ||
+              px.y() >= K.height - m || !(depth >= options.min_depth_m && depth <= max_depth)) {
             all = false;
             break;
           }

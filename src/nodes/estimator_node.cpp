@@ -12,7 +12,6 @@
 #include "active_pose_estimation/nodes/node_params.h"
 #include "active_pose_estimation/nodes/sensor_decoding.h"
 #include "active_pose_estimation/nodes/tf_helpers.h"
-#include "active_pose_estimation/sim/sensor_profile.h"
 
 namespace ape_nodes {
 namespace {
@@ -98,13 +97,7 @@ EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh,
   config_ = ape::loadConfigurationFile(options_.config_path);
   options_.overrides.applyTo(&config_, "~");
   if (!options_.sensor.empty()) {
-    ape::sim::SensorProfile profile;
-    try {
-      profile = ape::sim::loadSensorProfileFile(
-          ape::sim::sensorProfilePath(options_.sensor, packageDirectory()));
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(std::string("~sensor: ") + e.what());
-    }
+    const ape::sim::SensorProfile profile = loadSensorParam(options_.sensor);
     ape::sim::adoptSensorModel(profile, &config_.shared);
     const ape::VisibilityOptions& v = config_.shared.visibility;
     ROS_INFO("%s: assumes the sensor %s: error.cell_flip_probability %.3f, depth %.3f to %.3f m, "

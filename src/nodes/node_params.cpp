@@ -78,6 +78,15 @@ std::string resolveConfigPath(const std::string& param, const std::string& path,
   return p;
 }
 
+ape::sim::SensorProfile loadSensorParam(const std::string& name_or_path) {
+  try {
+    return ape::sim::loadSensorProfileFile(
+        ape::sim::sensorProfilePath(name_or_path, packageDirectory()));
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("~sensor: ") + e.what());
+  }
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const size_t m = v.size() / 2;

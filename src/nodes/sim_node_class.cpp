@@ -86,12 +86,7 @@ SimNodeOptions SimNodeOptions::load(const ros::NodeHandle& nh) {
   } catch (const std::exception& e) {
     throw std::invalid_argument(std::string("~config: ") + e.what());
   }
-  try {
-    o.sensor_profile = ape::sim::loadSensorProfileFile(
-        ape::sim::sensorProfilePath(o.sensor, packageDirectory()));
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("~sensor: ") + e.what());
-  }
+  o.sensor_profile = loadSensorParam(o.sensor);
   o.validate();
   // The overrides, on the configuration's camera.
   ape::Intrinsics& K = o.camera.intrinsics;

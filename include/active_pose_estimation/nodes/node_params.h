@@ -11,6 +11,8 @@
 
 #include <ros/node_handle.h>
 
+#include "active_pose_estimation/sim/sensor_profile.h"
+
 namespace ape_nodes {
 
 /// Reads private parameter `name` into *value if it is set. Throws std::invalid_argument
@@ -43,6 +45,10 @@ std::string packageDirectory();
 /// opened. Throws std::invalid_argument "~param: cannot open 'path'".
 std::string resolveConfigPath(const std::string& param, const std::string& path,
                               const std::string& relative_default);
+
+/// The sensor profile that ~sensor names (a name of <package>/config/sensors/ or a file).
+/// Throws std::invalid_argument "~sensor: ..." saying what it tried or what is wrong in it.
+ape::sim::SensorProfile loadSensorParam(const std::string& name_or_path);
 
 /// The median of `values` (0 when empty).
 double median(std::vector<double> values);
