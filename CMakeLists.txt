@@ -64,6 +64,8 @@ add_library(ape_core
   src/core/shape.cpp
   src/core/object_library.cpp
   src/core/scene.cpp
+  src/core/placement.cpp
+  src/core/ray_box.cpp
   src/core/camera.cpp
   src/core/grid_moves.cpp
   src/core/observation.cpp

@@ -1,6 +1,9 @@
 // Scenes: loading, validation naming the bad field, random scenes from seeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "active_pose_estimation/core/scene.h"
 
 namespace ape {
@@ -79,6 +82,114 @@ TEST(Scene, RandomScenesAreValidAndRepeatable) {
   EXPECT_TRUE(saw_flat && saw_upright);
   const Scene r = loadSceneString("seed: 9\ntarget: {object: T, random: true, placement: upright}\n", lib());
   EXPECT_GE(r.target.orientation, 4);
+}
+
+// Off the grid: a pose on the grid written as a centre and a quarter turn is that pose.
+TEST(OffGrid, AGridPoseGivenAsCentreAndQuarterTurnIsTheSamePose) {
+  const ObjectLibrary l = lib();
+  for (int o = 0; o < Shape::kNumOrientations; ++o) {
+    const PlacedObject grid{"L", o, Cell2{6, 3}, std::nullopt};
+    const Orientation& ori = l.get("L").orientation(o);
+    const PlacedObject off = placeOffGrid(
+        "L", ori.placement,
+        OffGridPose{6 + 0.5 * ori.extent.x, 3 + 0.5 * ori.extent.y, ori.yaw_quarter_turns * M_PI / 2},
+        l);
+    EXPECT_EQ(off.orientation, o);
+    EXPECT_EQ(off.anchor, grid.anchor);
+    EXPECT_EQ(off.voxels(l), grid.voxels(l)) << "orientation " << o;
+    EXPECT_EQ(off.touchedCells(l), grid.footprint(l));
+    EXPECT_TRUE(off.frame(l).isApprox(grid.frame(l), 1e-12)) << "orientation " << o;
+  }
+}
+
+// Half a cell off and turned 30 deg: the cells are those its cubes cover at least half of,
+// every cube lies at the pose's distance from the centre, and the touched cells hold them all.
+TEST(OffGrid, TheCellsOfATurnedObjectAreThoseItCoversAtLeastHalfOf) {
+  const ObjectLibrary l = lib();
+  const OffGridPose pose{8.5, 7.0, 30.0 * M_PI / 180.0};
+  const PlacedObject p = placeOffGrid("T", Placement::kFlat, pose, l);
+  EXPECT_EQ(p.orientation, 0);  // the nearest quarter turn
+  const std::vector<Eigen::Vector3d> cubes = p.cubeCentres(l);
+  ASSERT_EQ(cubes.size(), 5u);
+  // T's glyph box is 3 x 3 with its centre at (1.5, 1.5); the top bar's middle cube (1.5, 2.5)
+  // lies one cell from it along the glyph's y, turned by 30 deg.
+  bool found_top = false;
+  for (const Eigen::Vector3d& c : cubes)
+    found_top = found_top || (c - Eigen::Vector3d(8.5 - std::sin(pose.yaw_rad),
+                                                  7.0 + std::cos(pose.yaw_rad), 0.5))
+                                     .norm() < 1e-12;
+  EXPECT_TRUE(found_top);
+  const std::vector<Cell3> voxels = p.voxels(l);
+  EXPECT_GE(voxels.size(), 3u);
+  EXPECT_LE(voxels.size(), 7u);
+  for (const Cell3& v : voxels) EXPECT_EQ(v.z, 0);
+  const std::vector<Cell2> touched = p.touchedCells(l);
+  for (const Cell2& c : p.footprint(l))
+    EXPECT_NE(std::find(touched.begin(), touched.end(), c), touched.end());
+  for (const Eigen::Vector3d& c : cubes) {
+    const Cell2 cell{static_cast<int>(std::floor(c.x())), static_cast<int>(std::floor(c.y()))};
+    EXPECT_NE(std::find(touched.begin(), touched.end(), cell), touched.end());
+  }
+  EXPECT_GT(touched.size(), voxels.size());
+  // The centre cube (8.5, 6.0) turned by 30 deg still covers most of its cell (8, 6).
+  EXPECT_NE(std::find(voxels.begin(), voxels.end(), Cell3{8, 6, 0}), voxels.end());
+}
+
+TEST(OffGrid, ScenesPlaceObjectsAnywhereAndRefuseWhatLeavesTheGrid) {
+  const ObjectLibrary l = lib();
+  const Scene s = loadSceneString(
+      "target: {object: L, cx: 5.3, cy: 6.8, yaw_deg: 27.5}\n"
+      "distractors: [{object: T, placement: upright, cx: 14.2, cy: 12.6, yaw_deg: -100}]\n",
+      l);
+  ASSERT_TRUE(s.target.off_grid.has_value());
+  EXPECT_DOUBLE_EQ(s.target.off_grid->cx, 5.3);
+  EXPECT_NEAR(s.target.off_grid->yaw_rad, 27.5 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(s.distractors[0].orientation, 4 + 3);  // -100 deg: nearest -90 = 270
+  EXPECT_EQ(s.groundTruth3D(l).count(CellValue::kObject),
+            static_cast<int>(s.target.voxels(l).size()));
+  EXPECT_NE(errorOf("target: {object: L, cx: 0.9, cy: 5, yaw_deg: 10}\n").find("leaves the grid"),
+            std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, x: 1, y: 1, cx: 2, cy: 2}\n").find("not both"),
+            std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, cx: 5}\n").find("cx and cy"), std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, cx: .nan, cy: 5}\n").find("finite"), std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, cx: 5, cy: 5, yaw_deg: .inf}\n").find("yaw_deg"),
+            std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, cx: 5, cy: 5, continuous: true}\n").find("continuous"),
+            std::string::npos);
+  // Two objects 4 mm apart whose cubes reach into one cell overlap: a cell is one object's.
+  EXPECT_NE(errorOf("target: {object: L, cx: 5.5, cy: 5, yaw_deg: 0}\n"
+                    "distractors: [{object: L, cx: 7.7, cy: 5, yaw_deg: 0}]\n")
+                .find("overlaps"),
+            std::string::npos);
+}
+
+TEST(OffGrid, RandomContinuousScenesLieWithinTheGridAndNeverTouch) {
+  const ObjectLibrary l = lib();
+  RandomSceneSpec spec;
+  spec.object = "L";
+  spec.placement = PlacementSet::kAny;
+  spec.distractor_objects = {"T", "T"};
+  spec.num_obstacles = 3;
+  spec.num_occluders = 2;
+  spec.continuous = true;
+  int turned = 0, upright = 0;
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    const Scene a = randomScene(spec, l, seed);
+    EXPECT_NO_THROW(a.validate(l));
+    ASSERT_TRUE(a.target.off_grid.has_value());
+    EXPECT_TRUE(a.target.withinGrid(l, a.grid));
+    const double quarter = a.target.off_grid->yaw_rad / (M_PI / 2);
+    turned += std::abs(quarter - std::round(quarter)) > 0.05;
+    upright += a.target.orientation >= 4;
+    const Scene b = randomScene(spec, l, seed);
+    EXPECT_EQ(a.target.off_grid->cx, b.target.off_grid->cx);
+    EXPECT_EQ(a.target.off_grid->yaw_rad, b.target.off_grid->yaw_rad);
+    for (const PlacedObject& d : a.distractors) EXPECT_TRUE(d.off_grid.has_value());
+  }
+  EXPECT_GT(turned, 30);
+  EXPECT_GT(upright, 5);
+  EXPECT_LT(upright, 35);
 }
 
 }  // namespace

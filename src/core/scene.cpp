@@ -1,31 +1,13 @@
 #include "active_pose_estimation/core/scene.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
 #include "active_pose_estimation/core/yaml_util.h"
 
 namespace ape {
-
-std::vector<Cell3> PlacedObject::voxels(const ObjectLibrary& lib) const {
-  const Orientation& o = lib.get(object).orientation(orientation);
-  std::vector<Cell3> out;
-  out.reserve(o.cells.size());
-  for (const Cell3& c : o.cells) out.push_back(Cell3{c.x + anchor.x, c.y + anchor.y, c.z});
-  return out;
-}
-
-std::vector<Cell2> PlacedObject::footprint(const ObjectLibrary& lib) const {
-  std::vector<Cell2> out;
-  for (const Cell3& v : voxels(lib)) {
-    const Cell2 c{v.x, v.y};
-    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
-  }
-  std::sort(out.begin(), out.end(),
-            [](const Cell2& a, const Cell2& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
-  return out;
-}
 
 namespace {
 
@@ -36,13 +18,20 @@ void checkPlaced(const PlacedObject& p, const ObjectLibrary& lib, const GridSpec
   }
   if (p.orientation < 0 || p.orientation >= Shape::kNumOrientations)
     throw std::invalid_argument(field + ".yaw: orientation index out of range");
+  if (p.off_grid) {
+    if (!std::isfinite(p.off_grid->cx) || !std::isfinite(p.off_grid->cy) ||
+        !std::isfinite(p.off_grid->yaw_rad))
+      throw std::invalid_argument(field + ": the off-grid pose is not finite");
+    if (!p.withinGrid(lib, grid))
+      throw std::invalid_argument(field + ": the object leaves the grid");
+  }
   for (const Cell3& v : p.voxels(lib)) {
     if (!grid.contains(v))
       throw std::invalid_argument(field + ": the object leaves the grid at cell (" +
                                   std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
                                   std::to_string(v.z) + ")");
   }
-  for (const Cell2& c : p.footprint(lib)) {
+  for (const Cell2& c : p.touchedCells(lib)) {
     int& o = (*owner)[grid.index(c)];
     if (o >= 0)
       throw std::invalid_argument(field + ": overlaps another object at cell (" +
@@ -133,7 +122,8 @@ namespace {
 
 void markOccupied(const PlacedObject& p, const ObjectLibrary& lib, const GridSpec& grid,
                   std::vector<bool>* occ) {
-  for (const Cell2& c : p.footprint(lib)) (*occ)[grid.index(c)] = true;
+  for (const Cell2& c : p.touchedCells(lib))
+    if (grid.contains(c)) (*occ)[grid.index(c)] = true;
 }
 
 Cell2 readCell(const YAML::Node& n, const std::string& field, const std::string& origin) {
@@ -145,10 +135,13 @@ Cell2 readCell(const YAML::Node& n, const std::string& field, const std::string&
   }
 }
 
-// Reads a placed object; `random` draws are deferred to the caller via *is_random.
+// Reads a placed object; `random` draws are deferred to the caller via *is_random (and
+// *continuous says whether off the grid).
 PlacedObject readPlaced(const YAML::Node& n, const ObjectLibrary& lib, const std::string& field,
-                        const std::string& origin, bool* is_random, PlacementSet* placement) {
-  checkKeys(n, {"object", "placement", "x", "y", "yaw_deg", "random"}, field, origin);
+                        const std::string& origin, bool* is_random, bool* continuous,
+                        PlacementSet* placement) {
+  checkKeys(n, {"object", "placement", "x", "y", "cx", "cy", "yaw_deg", "random", "continuous"},
+            field, origin);
   PlacedObject p;
   readField(n, "object", field, origin, &p.object);
   if (p.object.empty()) throw ConfigError(origin, field + ".object", "missing");
@@ -157,6 +150,10 @@ PlacedObject readPlaced(const YAML::Node& n, const ObjectLibrary& lib, const std
   bool random = false;
   readField(n, "random", field, origin, &random);
   *is_random = random;
+  *continuous = false;
+  readField(n, "continuous", field, origin, continuous);
+  if (*continuous && !random)
+    throw ConfigError(origin, field + ".continuous", "needs random: true (or give cx, cy)");
   std::string placement_name = random ? "any" : "flat";
   readField(n, "placement", field, origin, &placement_name);
   try {
@@ -164,17 +161,41 @@ PlacedObject readPlaced(const YAML::Node& n, const ObjectLibrary& lib, const std
   } catch (const std::invalid_argument& e) {
     throw ConfigError(origin, field + ".placement", e.what());
   }
-  if (random) return p;
+  if (random) {
+    for (const char* k : {"x", "y", "cx", "cy", "yaw_deg"})
+      if (n[k]) throw ConfigError(origin, field + "." + k, "not with random: true");
+    return p;
+  }
   if (*placement == PlacementSet::kAny)
     throw ConfigError(origin, field + ".placement", "'any' needs random: true");
-  int yaw_deg = 0;
+  const Placement rest = *placement == PlacementSet::kFlat ? Placement::kFlat : Placement::kUpright;
+  const bool on_grid = n["x"] || n["y"];
+  const bool off_grid = n["cx"] || n["cy"];
+  if (on_grid && off_grid) throw ConfigError(origin, field, "give x, y or cx, cy, not both");
+  if (off_grid) {
+    if (!n["cx"] || !n["cy"]) throw ConfigError(origin, field, "needs both cx and cy");
+    OffGridPose pose;
+    double yaw_deg = 0.0;
+    readField(n, "cx", field, origin, &pose.cx);
+    readField(n, "cy", field, origin, &pose.cy);
+    readField(n, "yaw_deg", field, origin, &yaw_deg);
+    if (!std::isfinite(pose.cx) || !std::isfinite(pose.cy))
+      throw ConfigError(origin, field, "cx and cy must be finite numbers");
+    if (!std::isfinite(yaw_deg) || std::abs(yaw_deg) > 3600.0)
+      throw ConfigError(origin, field + ".yaw_deg", "must be a finite angle in degrees");
+    pose.yaw_rad = yaw_deg * M_PI / 180.0;
+    return placeOffGrid(p.object, rest, pose, lib);
+  }
+  double yaw_deg = 0.0;
   readField(n, "yaw_deg", field, origin, &yaw_deg);
-  if (yaw_deg % 90 != 0 || yaw_deg < 0 || yaw_deg >= 360)
-    throw ConfigError(origin, field + ".yaw_deg", "must be 0, 90, 180 or 270");
-  if (!n["x"] || !n["y"]) throw ConfigError(origin, field, "needs x and y (or random: true)");
+  if (!(yaw_deg == 0.0 || yaw_deg == 90.0 || yaw_deg == 180.0 || yaw_deg == 270.0))
+    throw ConfigError(origin, field + ".yaw_deg",
+                      "must be 0, 90, 180 or 270 with x, y (any angle with cx, cy)");
+  if (!on_grid) throw ConfigError(origin, field, "needs x and y, or cx and cy (or random: true)");
+  if (!n["x"] || !n["y"]) throw ConfigError(origin, field, "needs both x and y");
   readField(n, "x", field, origin, &p.anchor.x);
   readField(n, "y", field, origin, &p.anchor.y);
-  p.orientation = (*placement == PlacementSet::kFlat ? 0 : 4) + yaw_deg / 90;
+  p.orientation = (rest == Placement::kFlat ? 0 : 4) + static_cast<int>(yaw_deg) / 90;
   return p;
 }
 
@@ -216,14 +237,18 @@ Scene loadSceneString(const std::string& yaml, const ObjectLibrary& lib,
   if (root["agent_start"]) s.agent_start = readCell(root["agent_start"], "agent_start", origin);
 
   auto place = [&](const YAML::Node& n, const std::string& field) {
-    bool random = false;
+    bool random = false, continuous = false;
     PlacementSet placement = PlacementSet::kFlat;
-    PlacedObject p = readPlaced(n, lib, field, origin, &random, &placement);
-    if (random && !randomPlacement(lib.get(p.object), placement, s.grid, occupied, rng, &p))
+    PlacedObject p = readPlaced(n, lib, field, origin, &random, &continuous, &placement);
+    const Shape& shape = lib.get(p.object);
+    if (random && !(continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng,
+                                                        lib, &p)
+                               : randomPlacement(shape, placement, s.grid, occupied, rng, &p)))
       throw ConfigError(origin, field, "no free pose on the grid for '" + p.object + "'");
     if (!random) {
-      for (const Cell3& v : p.voxels(lib))
-        if (!s.grid.contains(v)) throw ConfigError(origin, field, "the object leaves the grid");
+      bool inside = p.off_grid ? p.withinGrid(lib, s.grid) : true;
+      for (const Cell3& v : p.voxels(lib)) inside = inside && s.grid.contains(v);
+      if (!inside) throw ConfigError(origin, field, "the object leaves the grid");
     }
     markOccupied(p, lib, s.grid, &occupied);
     return p;
@@ -266,11 +291,25 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
       break;
     }
   }
-  if (!randomPlacement(lib.get(spec.object), spec.placement, s.grid, occupied, rng, &s.target))
+  // One draw of a pose, on or off the grid as the spec says.
+  auto draw = [&](const Shape& shape, PlacementSet placement, PlacedObject* out,
+                  const std::function<bool(const PlacedObject&)>& accept) {
+    if (spec.continuous)
+      return randomOffGridPlacement(shape, placement, s.grid, occupied, rng, lib, out, 2000,
+                                    accept);
+    if (!accept) return randomPlacement(shape, placement, s.grid, occupied, rng, out);
+    std::vector<PlacedObject> options;
+    for (const PlacedObject& p : enumeratePlacements(shape, placement, s.grid, occupied))
+      if (accept(p)) options.push_back(p);
+    if (options.empty()) return false;
+    *out = options[rng.uniformInt(static_cast<uint32_t>(options.size()))];
+    return true;
+  };
+  if (!draw(lib.get(spec.object), spec.placement, &s.target, {}))
     throw std::runtime_error("random scene: no free pose for '" + spec.object + "'");
   markOccupied(s.target, lib, s.grid, &occupied);
   // Occluders: within two cells (Chebyshev) of the target's footprint, never on it.
-  const std::vector<Cell2> footprint = s.target.footprint(lib);
+  const std::vector<Cell2> footprint = s.target.touchedCells(lib);
   auto nearTarget = [&](const Cell2& c) {
     int best = 1 << 30;
     for (const Cell2& f : footprint)
@@ -292,22 +331,20 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
       s.obstacles.push_back(c);
     } else {
       const Shape& shape = lib.get(names[rng.uniformInt(static_cast<uint32_t>(names.size()))]);
-      std::vector<PlacedObject> near;
-      for (const PlacedObject& p :
-           enumeratePlacements(shape, PlacementSet::kUpright, s.grid, occupied)) {
-        bool close = false;
-        for (const Cell2& c : p.footprint(lib)) close = close || nearTarget(c);
-        if (close) near.push_back(p);
-      }
-      if (near.empty()) continue;
-      const PlacedObject d = near[rng.uniformInt(static_cast<uint32_t>(near.size()))];
+      const auto close = [&](const PlacedObject& p) {
+        for (const Cell2& c : p.footprint(lib))
+          if (nearTarget(c)) return true;
+        return false;
+      };
+      PlacedObject d;
+      if (!draw(shape, PlacementSet::kUpright, &d, close)) continue;
       markOccupied(d, lib, s.grid, &occupied);
       s.distractors.push_back(d);
     }
   }
   for (const std::string& name : spec.distractor_objects) {
     PlacedObject d;
-    if (!randomPlacement(lib.get(name), PlacementSet::kAny, s.grid, occupied, rng, &d))
+    if (!draw(lib.get(name), PlacementSet::kAny, &d, {}))
       throw std::runtime_error("random scene: no free pose for distractor '" + name + "'");
     markOccupied(d, lib, s.grid, &occupied);
     s.distractors.push_back(d);

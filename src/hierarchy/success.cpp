@@ -15,9 +15,14 @@ void SuccessRule::validate() const {
     throw std::invalid_argument("max_translation_m: must be a finite number >= 0");
   if (!(max_rotation_rad >= 0.0) || !std::isfinite(max_rotation_rad))
     throw std::invalid_argument("max_rotation_rad: must be a finite number >= 0");
+  if (!(off_grid_max_rotation_rad >= 0.0) || !std::isfinite(off_grid_max_rotation_rad))
+    throw std::invalid_argument("off_grid_max_rotation_rad: must be a finite number >= 0");
 }
 
 bool EstimateCheck::within(const SuccessRule& rule) const {
+  if (off_grid)
+    return translation_m <= rule.max_translation_m &&
+           rotation_rad <= rule.off_grid_max_rotation_rad;
   return cells_equal && translation_m <= rule.max_translation_m &&
          rotation_rad <= rule.max_rotation_rad;
 }
@@ -45,6 +50,7 @@ EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> est
   std::sort(estimated_voxels.begin(), estimated_voxels.end());
   EstimateCheck c;
   c.cells_equal = estimated_voxels == true_voxels;
+  c.off_grid = truth.off_grid.has_value();
   const perception::PoseError err = perception::poseError(estimated_pose, truth, lib, cell_size_m);
   c.translation_m = err.translation_m;
   c.rotation_rad = err.rotation_rad;
@@ -58,8 +64,17 @@ EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> est
   return c;
 }
 
+double intersectionOverUnion(const std::vector<Cell2>& a, const std::vector<Cell2>& b) {
+  size_t both = 0;
+  for (const Cell2& c : a) both += std::find(b.begin(), b.end(), c) != b.end();
+  const size_t either = a.size() + b.size() - both;
+  return either == 0 ? 0.0 : static_cast<double>(both) / static_cast<double>(either);
+}
+
 bool searchSucceeded(const SearchResult& search) {
-  return search.concluded() && search.estimate == search.truth;
+  if (!search.concluded()) return false;
+  if (search.truth_off_grid) return intersectionOverUnion(search.estimate, search.truth) >= 0.5;
+  return search.estimate == search.truth;
 }
 
 bool poseSucceeded(const PoseResult& pose) {
@@ -75,7 +90,9 @@ EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
                             const EstimateCheck* check, const SuccessRule& rule) {
   EpisodeSuccess s;
   s.search = searchSucceeded(search);
-  if (pose) s.pose = poseSucceeded(*pose);
+  if (pose)
+    s.pose = pose->truth_off_grid ? pose->concluded() && check && check->within(rule)
+                                  : poseSucceeded(*pose);
   if (pose && check)
     s.end_to_end = endToEndSucceeded(search.concluded(), pose->concluded(), *check, rule);
   return s;

@@ -15,32 +15,9 @@ namespace perception {
 
 Eigen::Isometry3d objectPose(const PlacedObject& pose, const ObjectLibrary& lib,
                              double cell_size_m) {
-  const Shape& shape = lib.get(pose.object);
-  if (pose.orientation < 0 || pose.orientation >= Shape::kNumOrientations)
-    throw std::invalid_argument("objectPose: orientation " + std::to_string(pose.orientation) +
-                                " (0..7)");
   if (!(cell_size_m > 0)) throw std::invalid_argument("objectPose: cell_size_m must be > 0");
-  const Orientation& ori = shape.orientation(pose.orientation);
-  // Object frame: glyph column u along x, row from the bottom v along y (flat) or z (upright);
-  // the object's cubes are [u, u+1] x [v, v+1] (x [0, 1]) in cell units.
-  Eigen::Matrix3d R = Eigen::AngleAxisd(ori.yaw_quarter_turns * M_PI / 2, Eigen::Vector3d::UnitZ())
-                          .toRotationMatrix();
-  // Exact quarter turns: no rounding noise in the poses of the discrete hypotheses.
-  R = R.array().round().matrix();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  for (const Cell2& g : shape.glyphCells()) {
-    for (int k = 0; k < 8; ++k) {
-      const double a = g.x + (k & 1), b = g.y + ((k >> 1) & 1), w = (k >> 2) & 1;
-      const Eigen::Vector3d corner = ori.placement == Placement::kFlat ? Eigen::Vector3d(a, b, w)
-                                                                       : Eigen::Vector3d(a, w, b);
-      lo = lo.cwiseMin(R * corner);
-    }
-  }
-  // The rotated cubes normalised to a zero minimum are the orientation's cells; the anchor
-  // moves them to the pose.
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = cell_size_m * (Eigen::Vector3d(pose.anchor.x, pose.anchor.y, 0.0) - lo);
+  Eigen::Isometry3d T = pose.frame(lib);
+  T.translation() *= cell_size_m;
   return T;
 }
 
@@ -100,20 +77,30 @@ std::vector<Eigen::Vector3d> downsample(const std::vector<Eigen::Vector3d>& poin
 
 PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth,
                     const ObjectLibrary& lib, double cell_size_m) {
-  std::vector<Cell3> want = truth.voxels(lib);
+  // The object's symmetries: the frames of the orientations with the same cubes as the
+  // truth's (as one grid pose), relative to its own frame.
+  PlacedObject grid_pose = truth;
+  grid_pose.off_grid.reset();
+  grid_pose.anchor = Cell2{0, 0};
+  std::vector<Cell3> want = grid_pose.voxels(lib);
   std::sort(want.begin(), want.end());
+  const Eigen::Isometry3d own = objectPose(grid_pose, lib, cell_size_m);
+  const Eigen::Isometry3d T_truth = objectPose(truth, lib, cell_size_m);
+  // The centroid of the cubes, in the object frame (the same in every symmetric frame).
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Cell3& v : want) centroid += cell_size_m * Eigen::Vector3d(v.x + 0.5, v.y + 0.5, v.z + 0.5);
+  centroid = own.inverse() * (centroid / static_cast<double>(want.size()));
   PoseError best;
   bool found = false;
   for (int o = 0; o < Shape::kNumOrientations; ++o) {
-    // Poses with the same voxels share the anchor (the minimum corner of the voxels).
-    PlacedObject alt = truth;
+    PlacedObject alt = grid_pose;
     alt.orientation = o;
     std::vector<Cell3> got = alt.voxels(lib);
     std::sort(got.begin(), got.end());
     if (got != want) continue;
-    const Eigen::Isometry3d T = objectPose(alt, lib, cell_size_m);
+    const Eigen::Isometry3d T = T_truth * own.inverse() * objectPose(alt, lib, cell_size_m);
     PoseError e;
-    e.translation_m = (estimate.translation() - T.translation()).norm();
+    e.translation_m = (estimate * centroid - T * centroid).norm();
     e.rotation_rad = Eigen::AngleAxisd(estimate.linear().transpose() * T.linear()).angle();
     // Symmetric alternatives differ by at least a quarter turn: the nearest rotation first.
     if (!found || e.rotation_rad < best.rotation_rad - 1e-9 ||

@@ -80,6 +80,7 @@ PoseResult runPoseEpisode(const SharedOptions& shared, const PoseOptions& option
   PoseResult result;
   static_cast<pomcp::EpisodeOutcome&>(result) = pomcp::outcomeOf(pose.episode());
   result.true_voxels = scene.target.voxels(lib);
+  result.truth_off_grid = scene.target.off_grid.has_value();
   std::sort(result.true_voxels.begin(), result.true_voxels.end());
   result.estimate = pose.estimatedPose();
   result.estimated_voxels = pose.estimatedVoxels(lib);

@@ -6,30 +6,10 @@
 
 #include "active_pose_estimation/core/camera.h"
 #include "active_pose_estimation/core/grid_moves.h"
+#include "active_pose_estimation/core/ray_box.h"
 
 namespace ape {
 
-namespace {
-
-// The entry parameter of the ray o + t d (t in [0, t_max]) into the box, or +inf.
-double rayEntry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
-                const Eigen::Vector3d& hi, double t_max) {
-  double t0 = 0.0, t1 = t_max;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d[k]) < 1e-15) {
-      if (o[k] < lo[k] || o[k] > hi[k]) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
-  }
-  return t0;
-}
-
-}  // namespace
 
 GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedOptions& shared,
                      ObservationKind kind, uint64_t noise_seed)
@@ -42,18 +22,16 @@ GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedO
       rng_(noise_seed) {
   requireSameGrid(scene.grid, shared.grid, "GridWorld");
   const double c = grid_.cell_size_m;
-  auto cube = [&](const Cell3& v, CellValue value) {
-    const Eigen::Vector3d lo(v.x * c, v.y * c, v.z * c);
-    boxes_.push_back(Box{lo, lo + Eigen::Vector3d::Constant(c), value});
+  auto cubes = [&](const PlacedObject& p, CellValue value) {  // on the grid or off it
+    for (const Eigen::Vector3d& centre : p.cubeCentres(lib))
+      boxes_.push_back(Box{c * centre, Eigen::Vector3d::Constant(0.5 * c), p.cubeYawRad(), value});
   };
-  for (const Cell3& v : scene.target.voxels(lib)) cube(v, CellValue::kObject);
-  for (const auto& d : scene.distractors)
-    for (const Cell3& v : d.voxels(lib)) cube(v, CellValue::kOtherObject);
-  for (const Cell2& o : scene.obstacles) {  // a column as tall as the voxel levels
-    const Eigen::Vector3d lo(o.x * c, o.y * c, 0.0);
-    boxes_.push_back(
-        Box{lo, lo + Eigen::Vector3d(c, c, grid_.levels * c), CellValue::kOtherObject});
-  }
+  cubes(scene.target, CellValue::kObject);
+  for (const auto& d : scene.distractors) cubes(d, CellValue::kOtherObject);
+  for (const Cell2& o : scene.obstacles)  // a column as tall as the voxel levels
+    boxes_.push_back(Box{grid_.cellCentre(o) + Eigen::Vector3d(0.0, 0.0, 0.5 * grid_.levels * c),
+                         Eigen::Vector3d(0.5 * c, 0.5 * c, 0.5 * grid_.levels * c), 0.0,
+                         CellValue::kOtherObject});
 }
 
 bool GridWorld::move(int action, std::string* error) {
@@ -76,7 +54,7 @@ SearchObservation GridWorld::exact(Cell2 agent) const {
   reach += c;
   std::vector<const Box*> near;
   for (const Box& b : boxes_) {
-    const Eigen::Vector3d mid = 0.5 * (b.lo + b.hi);
+    const Eigen::Vector3d& mid = b.centre;
     if (std::abs(mid.x() - o.x()) <= reach + c && std::abs(mid.y() - o.y()) <= reach + c)
       near.push_back(&b);
   }
@@ -96,9 +74,9 @@ SearchObservation GridWorld::exact(Cell2 agent) const {
       double best = std::numeric_limits<double>::infinity();
       CellValue hit = CellValue::kEmpty;
       for (const Box* b : near) {
-        const double t = rayEntry(o, d, b->lo, b->hi, t_table);
-        if (t < best) {
-          best = t;
+        const auto t = rayBoxEntry(o, d, b->centre, b->half, b->yaw_rad, 0.0, t_table);
+        if (t && t->first < best) {
+          best = t->first;
           hit = b->value;
         }
       }

@@ -56,6 +56,10 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
         throw std::invalid_argument(
             "search.policy: oracle needs the target's true pose, which only ape_experiment "
             "gives it (the estimators never see the truth)");
+      if (truth->off_grid)
+        throw std::invalid_argument(
+            "search.policy: oracle walks to the true hypothesis, and a target off the grid "
+            "lies between the hypotheses (not supported with continuous placements yet)");
       const int h = findTrueHypothesis(*poses_, target, *truth);
       if (h < 0)
         throw std::invalid_argument("search.policy: oracle: the true pose is none of the "
@@ -96,6 +100,7 @@ SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& 
   SearchResult result;
   static_cast<pomcp::EpisodeOutcome&>(result) = pomcp::outcomeOf(search.episode());
   result.truth = scene.target.footprint(lib);
+  result.truth_off_grid = scene.target.off_grid.has_value();
   result.estimate = search.estimatedCells();
   result.estimated_pose = search.estimatedPose();
   for (const Cell2& c : result.truth)

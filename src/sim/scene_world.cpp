@@ -18,13 +18,22 @@ WorldDescription worldFromScene(const ape::Scene& scene, const ape::ObjectLibrar
   world.table_center_xy_m = Eigen::Vector2d(0.5 * scene.grid.width * c, 0.5 * scene.grid.height * c);
   world.table_rgb = colours.table;
 
-  for (const ape::Cell3& v : scene.target.voxels(library))
-    world.boxes.push_back(cellCube(scene.grid, v, colours.target, kLabelTarget));
-  for (std::size_t d = 0; d < scene.distractors.size(); ++d) {
-    const Eigen::Vector3f& rgb = colours.distractors[d % colours.distractors.size()];
-    for (const ape::Cell3& v : scene.distractors[d].voxels(library))
-      world.boxes.push_back(cellCube(scene.grid, v, rgb, kLabelDistractor));
-  }
+  // An object's cubes where they lie, on the grid or off it.
+  auto cubes = [&](const ape::PlacedObject& p, const Eigen::Vector3f& rgb, int label) {
+    for (const Eigen::Vector3d& centre : p.cubeCentres(library)) {
+      Box box;
+      box.center_m = c * centre;
+      box.half_extents_m = Eigen::Vector3d::Constant(0.5 * c);
+      box.yaw_rad = p.cubeYawRad();
+      box.rgb = rgb;
+      box.label = label;
+      world.boxes.push_back(box);
+    }
+  };
+  cubes(scene.target, colours.target, kLabelTarget);
+  for (std::size_t d = 0; d < scene.distractors.size(); ++d)
+    cubes(scene.distractors[d], colours.distractors[d % colours.distractors.size()],
+          kLabelDistractor);
   const int levels = std::max(1, scene.grid.levels);
   for (const ape::Cell2& o : scene.obstacles) {
     Box box;

@@ -14,6 +14,8 @@
 #error "ape_sim needs the double-precision Bullet (pkg-config bullet-float64)"
 #endif
 
+#include "active_pose_estimation/core/ray_box.h"
+
 namespace ape::sim {
 
 Box cellCube(const GridSpec& grid, Cell3 voxel, const Eigen::Vector3f& rgb, int label) {
@@ -28,32 +30,8 @@ Box cellCube(const GridSpec& grid, Cell3 voxel, const Eigen::Vector3f& rgb, int 
 std::optional<std::pair<double, Eigen::Vector3d>> intersectRayBox(
     const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const Box& box,
     double t_min, double t_max) {
-  double t_near = -std::numeric_limits<double>::infinity();
-  double t_far = std::numeric_limits<double>::infinity();
-  int axis = -1;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = box.center_m(a) - box.half_extents_m(a);
-    const double hi = box.center_m(a) + box.half_extents_m(a);
-    if (direction(a) == 0.0) {
-      if (origin(a) < lo || origin(a) > hi) return std::nullopt;
-      continue;
-    }
-    const double inv = 1.0 / direction(a);
-    double t1 = (lo - origin(a)) * inv;
-    double t2 = (hi - origin(a)) * inv;
-    if (t1 > t2) std::swap(t1, t2);
-    if (t1 > t_near) {
-      t_near = t1;
-      axis = a;
-    }
-    t_far = std::min(t_far, t2);
-    if (t_near > t_far) return std::nullopt;
-  }
-  if (t_far < t_min || t_near > t_max) return std::nullopt;
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-  if (t_near < t_min) return std::make_pair(t_min, normal);  // origin inside the box
-  normal(axis) = direction(axis) > 0.0 ? -1.0 : 1.0;
-  return std::make_pair(t_near, normal);
+  return rayBoxEntry(origin, direction, box.center_m, box.half_extents_m, box.yaw_rad, t_min,
+                     t_max);
 }
 
 // The world only answers ray casts: no contact pairs, so the dispatcher's pools of persistent
@@ -89,6 +67,7 @@ void checkBox(const Box& b, std::size_t index) {
   if (!b.half_extents_m.allFinite() || (b.half_extents_m.array() <= 0.0).any())
     throw std::invalid_argument(field + ".half_extents_m: must be finite and > 0");
   if (!b.rgb.allFinite()) throw std::invalid_argument(field + ".rgb: not finite");
+  if (!std::isfinite(b.yaw_rad)) throw std::invalid_argument(field + ".yaw_rad: not finite");
 }
 
 // Broadphase candidates -> exact slab test, nearest hit kept.
@@ -157,6 +136,7 @@ World::World(const WorldDescription& description) : description_(description) {
     btTransform pose;
     pose.setIdentity();
     pose.setOrigin(toBt(boxes_[k].center_m));
+    pose.setRotation(btQuaternion(btVector3(0, 0, 1), boxes_[k].yaw_rad));
     object->setWorldTransform(pose);
     object->setCollisionShape(shape.get());
     object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);

@@ -200,6 +200,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(number<int>());
 
+  app.add_flag("--continuous", cfg.continuous,
+               "random scenes: the objects lie off the grid, at any position and yaw; judged "
+               "by the pose's error (5 mm, 5 deg), the search by its footprint's overlap");
+
   app.add_option("--n-sim", over.num_simulations,
                  "simulations per planning step, both phases "
                  "(default: the config's)")

@@ -37,6 +37,12 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
   if (cfg.episodes < 1) throw std::invalid_argument("--episodes: must be >= 1");
   if (cfg.distractors < 0) throw std::invalid_argument("--distractors: must be >= 0");
   if (cfg.occluders < 0) throw std::invalid_argument("--occluders: must be >= 0");
+  if (cfg.continuous && !cfg.scene_file.empty())
+    throw std::invalid_argument("--continuous: a --scene file places its own objects (cx, cy)");
+  if (cfg.continuous && cfg.config.search.policy == SearchPolicy::kOracle)
+    throw std::invalid_argument(
+        "--continuous: the oracle walks to the true hypothesis, and an object off the grid "
+        "lies between the hypotheses (not supported yet)");
   if (cfg.start && !cfg.scene_file.empty())
     throw std::invalid_argument("--start: a --scene file names its own agent_start");
   if (cfg.start && !cfg.config.shared.grid.contains(*cfg.start))
@@ -140,6 +146,7 @@ std::vector<EpisodeRecord> runExperiment(
         spec.object = object;
         spec.placement = config.search.placement;
         spec.num_occluders = cfg.occluders;
+        spec.continuous = cfg.continuous;
         if (cfg.start) spec.agent_start = *cfg.start;
         r.scene = drawEpisodeScene(spec, cfg.distractors, lib, r.seed);
       }

@@ -27,6 +27,7 @@ struct ExperimentConfig {
   std::string scene_file;         // instead of random scenes
   int distractors = 0;
   int occluders = 0;  // tall objects next to the target (RandomSceneSpec)
+  bool continuous = false;  // random scenes: objects off the grid (RandomSceneSpec)
   std::optional<Cell2> start;     // random scenes: the camera's first cell (default (0, 0))
 
   int episodes = 100;             // per object

@@ -2,18 +2,26 @@
 //
 //   grid: {width: 20, height: 20, levels: 5, cell_size_m: 0.02}   # optional
 //   seed: 7
-//   target: {object: L, placement: flat, x: 4, y: 9, yaw: 1}       # or {object: L, random: true}
+//   target: {object: L, placement: flat, x: 4, y: 9, yaw_deg: 90}  # or {object: L, random: true}
 //   distractors:
-//     - {object: T, x: 12, y: 3, yaw: 0, placement: flat}          # or {object: T, random: true}
+//     - {object: T, x: 12, y: 3, yaw_deg: 0, placement: flat}      # or {object: T, random: true}
+//     - {object: U, cx: 6.3, cy: 14.8, yaw_deg: 27.5}              # off the grid
 //   obstacles: [[10, 10], [10, 11]]                                # cells, known and blocked
 //   agent_start: [0, 0]
 //
-// `random: true` draws the placement (unless given), the yaw and the anchor from the seed.
+// `random: true` draws the placement (unless given), the yaw and the anchor from the seed;
+// `continuous: true` beside it draws an off-grid pose. `x`, `y` (the anchor) with a yaw of
+// 0, 90, 180 or 270 place an object on the grid; `cx`, `cy` (its centre in cells) with any
+// yaw place it off the grid (doc/design.md section 2).
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "active_pose_estimation/core/grid.h"
 #include "active_pose_estimation/core/object_library.h"
@@ -21,17 +29,52 @@
 
 namespace ape {
 
-// An object at a pose: anchor cell (the minimum corner of its oriented cells) and orientation.
+// A pose off the grid: the object rests as its placement says (flat or upright), turned by
+// yaw_rad about the vertical through its centre, which lies at (cx, cy) in cells of the table
+// frame. The centre is that of its cubes' bounding box at yaw 0.
+struct OffGridPose {
+  double cx = 0.0;  // cells
+  double cy = 0.0;
+  double yaw_rad = 0.0;  // about the table's z, counter-clockwise; yaw 0 is orientation 0 (4)
+};
+
+// An object at a pose: anchor cell (the minimum corner of its oriented cells) and orientation,
+// and, for a truth placed off the grid, its continuous pose. The hypotheses of the models are
+// all on the grid.
 struct PlacedObject {
   std::string object;
   int orientation = 0;  // Shape::orientation index: 0..3 flat yaws, 4..7 upright yaws
   Cell2 anchor;
+  // Set for an object off the grid. Then `orientation` is its placement's at the nearest
+  // quarter turn and `anchor` puts that orientation's box nearest the centre (the nearest
+  // grid pose, for the logs); the cells below are those it covers.
+  std::optional<OffGridPose> off_grid;
 
-  // The voxels it occupies.
+  // The voxels it occupies: on the grid its cubes; off the grid, of each level, the cells
+  // whose area its cubes cover at least half of (the cell truth of the worlds).
   std::vector<Cell3> voxels(const ObjectLibrary& lib) const;
   // Its footprint seen from above: the cells under any of its voxels, sorted by index.
   std::vector<Cell2> footprint(const ObjectLibrary& lib) const;
+  // The cells its cubes cover any part of, sorted by index (on the grid: the footprint). Two
+  // objects of a scene, or an object and an obstacle, never share one.
+  std::vector<Cell2> touchedCells(const ObjectLibrary& lib) const;
+  // The object frame in the table frame, in cells: glyph column u along x, glyph row v (from
+  // the bottom) along y (flat) or z (upright), then the yaw; the origin where the glyph's
+  // cell (0, 0) corner lands (perception::objectPose scales it to metres).
+  Eigen::Isometry3d frame(const ObjectLibrary& lib) const;
+  // The centres of its cubes in the table frame, in cells; every cube is turned by
+  // cubeYawRad() about its vertical axis.
+  std::vector<Eigen::Vector3d> cubeCentres(const ObjectLibrary& lib) const;
+  double cubeYawRad() const { return off_grid ? off_grid->yaw_rad : 0.0; }
+  // Whether all its cubes lie within the grid's area and levels (to 1e-9 cell).
+  bool withinGrid(const ObjectLibrary& lib, const GridSpec& grid) const;
 };
+
+// The object off the grid at `pose` with the placement of `orientation` (its quarter turn is
+// replaced by the nearest one of the yaw). Throws std::invalid_argument for a non-finite pose
+// or an unknown object.
+PlacedObject placeOffGrid(const std::string& object, Placement placement, const OffGridPose& pose,
+                          const ObjectLibrary& lib);
 
 struct Scene {
   GridSpec grid;
@@ -68,6 +111,10 @@ struct RandomSceneSpec {
   // an obstacle column (as tall as the voxel levels) or an upright distractor (a random object
   // of the library) within two cells of the target's footprint.
   int num_occluders = 0;
+  // Objects off the grid: the target, the distractors and the occluding objects take a
+  // centre and a yaw drawn uniformly where they lie wholly within the grid (obstacles stay
+  // whole cells).
+  bool continuous = false;
 
   Cell2 agent_start;
 };
@@ -89,5 +136,13 @@ std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet p
 // Draws a random non-overlapping pose for `object` given the occupied cells; false if none.
 bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
                      const std::vector<bool>& occupied, Rng& rng, PlacedObject* out);
+// The same off the grid: a placement of the set (flat or upright, even odds under kAny), a
+// yaw uniform in [0, 2 pi) and a centre uniform over the grid, drawn until the object lies
+// within the grid and touches no occupied cell (and, when `accept` is given, it accepts);
+// false after `tries` draws.
+bool randomOffGridPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
+                            const std::vector<bool>& occupied, Rng& rng, const ObjectLibrary& lib,
+                            PlacedObject* out, int tries = 2000,
+                            const std::function<bool(const PlacedObject&)>& accept = {});
 
 }  // namespace ape

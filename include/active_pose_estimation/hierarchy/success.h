@@ -6,15 +6,21 @@
 // (pomcp::concluded): both answer with a belief that has concentrated. The budget does not.
 //
 //   search      the search ended by its stop rules with the believed footprint equal to the
-//               true footprint (the paper's measure of the search);
+//               true footprint (the paper's measure of the search); for a target off the
+//               grid, whose cells no hypothesis need match, with the believed footprint
+//               sharing at least half of the union of the two with the cells the target
+//               covers (intersection over union >= 0.5);
 //   pose        the pose phase ended by its stop rules with the estimated voxels equal to
-//               the true voxels (the paper's measure of the pose estimation);
+//               the true voxels (the paper's measure of the pose estimation); off the grid,
+//               with the final estimate's pose within the rule's off-grid tolerances;
 //   end to end  both phases ended by their stop rules, and the final estimate is right:
 //               its voxels are the true voxels and its pose (refined, where points were seen)
-//               lies within the rule's tolerances of the truth. A phase that spent its budget
+//               lies within the rule's tolerances of the truth (off the grid: its pose within
+//               the off-grid tolerances, whatever its voxels). A phase that spent its budget
 //               may still hand on the right estimate; that is not the hierarchy working.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -32,16 +38,21 @@ namespace ape {
 struct SuccessRule {
   double max_translation_m = 0.005;
   double max_rotation_rad = 0.05;
+  // Off the grid (a target between the hypotheses) the rotation may be off by this much: the
+  // rule of a pose estimator, 5 mm and 5 deg.
+  double off_grid_max_rotation_rad = 5.0 * M_PI / 180.0;
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
 // An estimate against the truth.
 struct EstimateCheck {
   bool cells_equal = false;    // the estimated voxels equal the true voxels (as sets)
+  bool off_grid = false;       // the truth lies off the grid: only the pose's error counts
   double translation_m = 0.0;  // the estimated pose's error (perception::poseError)
   double rotation_rad = 0.0;
   std::string text;            // "estimate: ... | truth: ... | cells ..., error ..." (a log line)
-  // The voxels are right and the pose within the rule's tolerances.
+  // The voxels are right and the pose within the rule's tolerances (off the grid: the pose
+  // within the rule's off-grid tolerances).
   bool within(const SuccessRule& rule) const;
 };
 
@@ -52,7 +63,11 @@ EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> est
                             const ObjectLibrary& lib, double cell_size_m);
 
 bool searchSucceeded(const SearchResult& search);
+// On the grid only: off it, whether the pose phase succeeded needs the estimate's check
+// (judgeEpisode).
 bool poseSucceeded(const PoseResult& pose);
+// |a and b| / |a or b| of two sets of cells (0 for two empty sets).
+double intersectionOverUnion(const std::vector<Cell2>& a, const std::vector<Cell2>& b);
 // The end-to-end rule from what any caller knows: how each phase ended and the final
 // estimate's check.
 bool endToEndSucceeded(bool search_concluded, bool pose_concluded, const EstimateCheck& check,

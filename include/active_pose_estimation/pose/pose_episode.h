@@ -74,7 +74,8 @@ class PoseEpisode {
 
 struct PoseResult : pomcp::EpisodeOutcome {
   PlacedObject estimate;
-  std::vector<Cell3> estimated_voxels, true_voxels;
+  std::vector<Cell3> estimated_voxels, true_voxels;  // off the grid: the voxels it covers
+  bool truth_off_grid = false;                        // the target lies off the grid
 };
 
 enum class PosePrior { kHandOff, kUniform };

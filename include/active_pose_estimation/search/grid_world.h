@@ -39,8 +39,9 @@ class GridWorld : public pomcp::EpisodeWorld<SearchObservation> {
   const Grid2D& truth() const { return truth_; }
 
  private:
-  struct Box {
-    Eigen::Vector3d lo, hi;
+  struct Box {  // a cube or an obstacle's column, turned by yaw_rad about the vertical
+    Eigen::Vector3d centre, half;
+    double yaw_rad;
     CellValue value;  // kObject (the target) or kOtherObject (a distractor or an obstacle)
   };
 

@@ -56,7 +56,8 @@ class SearchEpisode {
 
 struct SearchResult : pomcp::EpisodeOutcome {
   std::vector<Cell2> estimate;   // the believed footprint
-  std::vector<Cell2> truth;      // the true footprint
+  std::vector<Cell2> truth;      // the true footprint (off the grid: the cells it covers)
+  bool truth_off_grid = false;   // the target lies off the grid
   PlacedObject estimated_pose;   // the top hypothesis
   int truth_cells_seen = 0;      // true footprint cells that the final map holds as object
   double final_top_share = 0.0;  // the belief share of the believed footprint at the end

@@ -4,9 +4,10 @@
 // Frame: `table` (origin at the outer corner of grid cell (0, 0), x and y along the grid,
 // z up, table top at z = 0). Units: metres.
 //
-// Input is a plain description of axis-aligned boxes, independent of the core's scene
-// classes: a cube of cell (i, j), level k, with edge c is the box centred at
-// ((i + 0.5) c, (j + 0.5) c, (k + 0.5) c) with half extents c / 2.
+// Input is a plain description of boxes, each turned about the vertical by its yaw (0: along
+// the table's axes), independent of the core's scene classes: a cube of cell (i, j), level k,
+// with edge c is the box centred at ((i + 0.5) c, (j + 0.5) c, (k + 0.5) c) with half
+// extents c / 2; a cube of an object off the grid has its own centre and yaw.
 //
 // Ray casts: Bullet's broadphase (btDbvtBroadphase, AABBs without margins) proposes the
 // candidate boxes; an exact slab test on each gives the hit. `castRayBullet` runs Bullet's
@@ -28,10 +29,12 @@ namespace ape::sim {
 enum BoxLabel : int { kLabelNone = -1, kLabelTable = 0, kLabelTarget = 1, kLabelDistractor = 2,
                       kLabelObstacle = 3 };
 
-/// An axis-aligned box in the table frame.
+/// A box in the table frame, its edges along the table's axes turned by yaw_rad about the
+/// vertical through its centre.
 struct Box {
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.01);
+  double yaw_rad = 0.0;
   Eigen::Vector3f rgb = Eigen::Vector3f::Ones();  ///< linear colour, each channel in [0, 1]
   int label = kLabelObstacle;                     ///< 0 table, 1 target, 2 distractor, 3 obstacle
 };
@@ -87,9 +90,9 @@ class World {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Exact ray / axis-aligned box intersection (slab method). Returns the entry parameter t in
-/// [t_min, t_max] and the entry face's outward normal, or nullopt. A ray starting inside the
-/// box hits at t_min with a zero normal.
+/// Exact ray / box intersection (ape::rayBoxEntry, a slab test in the box's frame). Returns
+/// the entry parameter t in [t_min, t_max] and the entry face's outward normal, or nullopt.
+/// A ray starting inside the box hits at t_min with a zero normal.
 std::optional<std::pair<double, Eigen::Vector3d>> intersectRayBox(
     const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const Box& box,
     double t_min, double t_max);
