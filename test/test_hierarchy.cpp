@@ -186,6 +186,82 @@ TEST(Success, EndToEndNeedsBothPhasesConcludedAndTheRightEstimate) {
   EXPECT_FALSE(s.pose || s.end_to_end);
 }
 
+// Off the grid the estimate is judged as a pose estimator is: 5 mm and 5 deg, whatever its
+// voxels; a symmetric letter turned by its symmetry is the same pose.
+TEST(CheckEstimate, OffTheGridThePoseIsJudgedByItsErrorAlone) {
+  const ObjectLibrary lib = letters();
+  const SuccessRule rule;
+  const PlacedObject truth =
+      placeOffGrid("J", Placement::kFlat, OffGridPose{8.5, 7.5, 30.0 * M_PI / 180.0}, lib);
+  const PlacedObject nearest{"J", truth.orientation, truth.anchor, std::nullopt};
+  const Eigen::Isometry3d T = poseOf(truth, lib);
+  // The centroid of the J's cubes in the table frame, to turn about it.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : truth.cubeCentres(lib)) centroid += kCell * q;
+  centroid /= 4.0;
+  auto turned = [&](double deg) {
+    Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+    R.translate(centroid);
+    R.rotate(Eigen::AngleAxisd(deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+    R.translate(-centroid);
+    return R * T;
+  };
+  auto shifted = [&](double mm) {
+    Eigen::Isometry3d S = T;
+    S.pretranslate(Eigen::Vector3d(mm * 1e-3, 0.0, 0.0));
+    return S;
+  };
+  auto check = [&](const Eigen::Isometry3d& pose) {
+    return checkEstimate(nearest, voxelsOf(nearest, lib), pose, truth, lib, kCell);
+  };
+  const EstimateCheck exact = check(T);
+  EXPECT_TRUE(exact.off_grid);
+  EXPECT_NEAR(exact.translation_m, 0.0, 1e-12);
+  EXPECT_NEAR(exact.rotation_rad, 0.0, 1e-9);
+  EXPECT_TRUE(exact.within(rule)) << exact.text;
+  EXPECT_TRUE(check(shifted(4.0)).within(rule));
+  EXPECT_FALSE(check(shifted(6.0)).within(rule));
+  EXPECT_TRUE(check(turned(4.0)).within(rule));
+  EXPECT_NEAR(check(turned(6.0)).translation_m, 0.0, 1e-12);  // turned about the centroid
+  EXPECT_FALSE(check(turned(6.0)).within(rule));
+  // The discrete hypothesis nearest by the cells is 30 deg off: wrong.
+  EXPECT_FALSE(check(poseOf(nearest, lib)).within(rule));
+
+  // The square Q turned by 90 (or 180) deg about its centre: the same cubes, right.
+  const PlacedObject q =
+      placeOffGrid("Q", Placement::kFlat, OffGridPose{6.3, 9.1, 20.0 * M_PI / 180.0}, lib);
+  for (double quarter : {1.0, 2.0, 3.0}) {
+    PlacedObject same = q;
+    same.off_grid->yaw_rad += quarter * M_PI / 2.0;
+    const EstimateCheck c = checkEstimate(same, voxelsOf(same, lib), poseOf(same, lib), q, lib, kCell);
+    EXPECT_NEAR(c.rotation_rad, 0.0, 1e-9) << quarter;
+    EXPECT_NEAR(c.translation_m, 0.0, 1e-12) << quarter;
+    EXPECT_TRUE(c.within(rule));
+  }
+  // The J is not symmetric: a half turn is 180 deg off.
+  PlacedObject flipped = truth;
+  flipped.off_grid->yaw_rad += M_PI;
+  EXPECT_NEAR(check(poseOf(flipped, lib)).rotation_rad, M_PI, 1e-9);
+}
+
+// Off the grid the search is right when the truth lies in its top hypothesis's basin: the
+// cubes' centroids at most a cell apart, the turn between them at most 50 deg.
+TEST(Success, OffTheGridTheSearchIsRightWhenTheTruthIsInItsHypothesissBasin) {
+  SearchResult search;
+  search.stop = pomcp::StopReason::kTerminal;
+  search.truth_off_grid = true;
+  search.cell_size_m = kCell;
+  search.top_error = PoseError{0.014, 45.0 * M_PI / 180.0};  // the farthest nearest hypothesis
+  EXPECT_TRUE(searchSucceeded(search));
+  search.top_error = PoseError{0.021, 0.0};
+  EXPECT_FALSE(searchSucceeded(search));
+  search.top_error = PoseError{0.0, 60.0 * M_PI / 180.0};
+  EXPECT_FALSE(searchSucceeded(search));
+  search.top_error = PoseError{0.01, 0.1};
+  search.stop = pomcp::StopReason::kBudget;
+  EXPECT_FALSE(searchSucceeded(search));
+}
+
 TEST(SeedStreams, EachPartOfAnEpisodeDrawsFromItsOwnStream) {
   const uint64_t seed = 12345;
   const SeedStream streams[] = {SeedStream::kScene,          SeedStream::kSearchPlanner,

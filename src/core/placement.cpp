@@ -99,7 +99,8 @@ std::vector<Cell2> sortedColumns(const std::vector<Cell3>& cells) {
 
 }  // namespace
 
-Eigen::Isometry3d PlacedObject::frame(const ObjectLibrary& lib) const {
+Eigen::Isometry3d PlacedObject::frame(const ObjectLibrary& lib, double cell_size_m) const {
+  if (!(cell_size_m > 0)) throw std::invalid_argument("PlacedObject::frame: cell_size_m must be > 0");
   const Shape& shape = lib.get(object);
   if (orientation < 0 || orientation >= Shape::kNumOrientations)
     throw std::invalid_argument("PlacedObject: orientation " + std::to_string(orientation) +
@@ -111,7 +112,8 @@ Eigen::Isometry3d PlacedObject::frame(const ObjectLibrary& lib) const {
     glyphBox(shape, ori.placement, &lo, &hi);
     T.linear() = Eigen::AngleAxisd(off_grid->yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Eigen::Vector3d centre(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z());
-    T.translation() = Eigen::Vector3d(off_grid->cx, off_grid->cy, 0.0) - T.linear() * centre;
+    T.translation() =
+        cell_size_m * (Eigen::Vector3d(off_grid->cx, off_grid->cy, 0.0) - T.linear() * centre);
     return T;
   }
   // Exact quarter turns: no rounding noise in the poses of the discrete hypotheses.
@@ -124,7 +126,7 @@ Eigen::Isometry3d PlacedObject::frame(const ObjectLibrary& lib) const {
   for (const Cell2& g : shape.glyphCells())
     for (int k = 0; k < 8; ++k) lo = lo.cwiseMin(R * glyphCorner(g, ori.placement, k));
   T.linear() = R;
-  T.translation() = Eigen::Vector3d(anchor.x, anchor.y, 0.0) - lo;
+  T.translation() = cell_size_m * (Eigen::Vector3d(anchor.x, anchor.y, 0.0) - lo);
   return T;
 }
 
@@ -215,6 +217,44 @@ bool randomOffGridPlacement(const Shape& shape, PlacementSet placement, const Gr
     return true;
   }
   return false;
+}
+
+PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth,
+                    const ObjectLibrary& lib, double cell_size_m) {
+  // The object's symmetries: the frames of the orientations with the same cubes as the
+  // truth's (as one grid pose), relative to its own frame.
+  PlacedObject grid_pose = truth;
+  grid_pose.off_grid.reset();
+  grid_pose.anchor = Cell2{0, 0};
+  std::vector<Cell3> want = grid_pose.voxels(lib);
+  std::sort(want.begin(), want.end());
+  const Eigen::Isometry3d own = grid_pose.frame(lib, cell_size_m);
+  const Eigen::Isometry3d T_truth = truth.frame(lib, cell_size_m);
+  // The centroid of the cubes, in the object frame (the same in every symmetric frame).
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Cell3& v : want) centroid += cell_size_m * Eigen::Vector3d(v.x + 0.5, v.y + 0.5, v.z + 0.5);
+  centroid = own.inverse() * (centroid / static_cast<double>(want.size()));
+  PoseError best;
+  bool found = false;
+  for (int o = 0; o < Shape::kNumOrientations; ++o) {
+    PlacedObject alt = grid_pose;
+    alt.orientation = o;
+    std::vector<Cell3> got = alt.voxels(lib);
+    std::sort(got.begin(), got.end());
+    if (got != want) continue;
+    const Eigen::Isometry3d T = T_truth * own.inverse() * alt.frame(lib, cell_size_m);
+    PoseError e;
+    e.translation_m = (estimate * centroid - T * centroid).norm();
+    e.rotation_rad = Eigen::AngleAxisd(estimate.linear().transpose() * T.linear()).angle();
+    // Symmetric alternatives differ by at least a quarter turn: the nearest rotation first.
+    if (!found || e.rotation_rad < best.rotation_rad - 1e-9 ||
+        (std::abs(e.rotation_rad - best.rotation_rad) <= 1e-9 &&
+         e.translation_m < best.translation_m)) {
+      best = e;
+      found = true;
+    }
+  }
+  return best;
 }
 
 }  // namespace ape

@@ -51,7 +51,7 @@ EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> est
   EstimateCheck c;
   c.cells_equal = estimated_voxels == true_voxels;
   c.off_grid = truth.off_grid.has_value();
-  const perception::PoseError err = perception::poseError(estimated_pose, truth, lib, cell_size_m);
+  const PoseError err = poseError(estimated_pose, truth, lib, cell_size_m);
   c.translation_m = err.translation_m;
   c.rotation_rad = err.rotation_rad;
   std::ostringstream s;
@@ -64,16 +64,11 @@ EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> est
   return c;
 }
 
-double intersectionOverUnion(const std::vector<Cell2>& a, const std::vector<Cell2>& b) {
-  size_t both = 0;
-  for (const Cell2& c : a) both += std::find(b.begin(), b.end(), c) != b.end();
-  const size_t either = a.size() + b.size() - both;
-  return either == 0 ? 0.0 : static_cast<double>(both) / static_cast<double>(either);
-}
-
 bool searchSucceeded(const SearchResult& search) {
   if (!search.concluded()) return false;
-  if (search.truth_off_grid) return intersectionOverUnion(search.estimate, search.truth) >= 0.5;
+  if (search.truth_off_grid)
+    return search.top_error.translation_m <= kOffGridSearchMaxCells * search.cell_size_m + 1e-12 &&
+           search.top_error.rotation_rad <= kOffGridSearchMaxRotationRad;
   return search.estimate == search.truth;
 }
 

@@ -16,9 +16,7 @@ namespace perception {
 Eigen::Isometry3d objectPose(const PlacedObject& pose, const ObjectLibrary& lib,
                              double cell_size_m) {
   if (!(cell_size_m > 0)) throw std::invalid_argument("objectPose: cell_size_m must be > 0");
-  Eigen::Isometry3d T = pose.frame(lib);
-  T.translation() *= cell_size_m;
-  return T;
+  return pose.frame(lib, cell_size_m);
 }
 
 std::vector<Eigen::Vector3d> modelCloud(const std::vector<Cell3>& voxels, double cell_size_m,
@@ -73,44 +71,6 @@ std::vector<Eigen::Vector3d> downsample(const std::vector<Eigen::Vector3d>& poin
   out.reserve(leaves.size());
   for (const auto& kv : leaves) out.push_back(kv.second.first / kv.second.second);
   return out;
-}
-
-PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth,
-                    const ObjectLibrary& lib, double cell_size_m) {
-  // The object's symmetries: the frames of the orientations with the same cubes as the
-  // truth's (as one grid pose), relative to its own frame.
-  PlacedObject grid_pose = truth;
-  grid_pose.off_grid.reset();
-  grid_pose.anchor = Cell2{0, 0};
-  std::vector<Cell3> want = grid_pose.voxels(lib);
-  std::sort(want.begin(), want.end());
-  const Eigen::Isometry3d own = objectPose(grid_pose, lib, cell_size_m);
-  const Eigen::Isometry3d T_truth = objectPose(truth, lib, cell_size_m);
-  // The centroid of the cubes, in the object frame (the same in every symmetric frame).
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const Cell3& v : want) centroid += cell_size_m * Eigen::Vector3d(v.x + 0.5, v.y + 0.5, v.z + 0.5);
-  centroid = own.inverse() * (centroid / static_cast<double>(want.size()));
-  PoseError best;
-  bool found = false;
-  for (int o = 0; o < Shape::kNumOrientations; ++o) {
-    PlacedObject alt = grid_pose;
-    alt.orientation = o;
-    std::vector<Cell3> got = alt.voxels(lib);
-    std::sort(got.begin(), got.end());
-    if (got != want) continue;
-    const Eigen::Isometry3d T = T_truth * own.inverse() * objectPose(alt, lib, cell_size_m);
-    PoseError e;
-    e.translation_m = (estimate * centroid - T * centroid).norm();
-    e.rotation_rad = Eigen::AngleAxisd(estimate.linear().transpose() * T.linear()).angle();
-    // Symmetric alternatives differ by at least a quarter turn: the nearest rotation first.
-    if (!found || e.rotation_rad < best.rotation_rad - 1e-9 ||
-        (std::abs(e.rotation_rad - best.rotation_rad) <= 1e-9 &&
-         e.translation_m < best.translation_m)) {
-      best = e;
-      found = true;
-    }
-  }
-  return best;
 }
 
 }  // namespace perception

@@ -103,6 +103,10 @@ SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& 
   result.truth_off_grid = scene.target.off_grid.has_value();
   result.estimate = search.estimatedCells();
   result.estimated_pose = search.estimatedPose();
+  result.cell_size_m = scene.grid.cell_size_m;
+  if (!result.estimated_pose.object.empty())  // none when the episode ended before a view
+    result.top_error = poseError(result.estimated_pose.frame(lib, scene.grid.cell_size_m),
+                                 scene.target, lib, scene.grid.cell_size_m);
   for (const Cell2& c : result.truth)
     result.truth_cells_seen += search.model().map().at(c) == CellValue::kObject;
   result.final_top_share = search.episode().summary().top_share;

@@ -266,7 +266,7 @@ void writeCsvHeader(std::ostream& out) {
          "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
          "pose_estimate_orientation,pose_mean_planning_ms,pose_error_mm,pose_error_deg,wall_s,"
          "error,search_stop,pose_stop,occluders,end_to_end,confidence,position_sd_mm,policy,"
-         "arm_error_mm\n";
+         "arm_error_mm,true_cx,true_cy,true_yaw_deg,search_error_mm,search_error_deg\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -297,7 +297,12 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
   else out << ',';  // empty: as the pose error
   out << ',' << toString(cfg.config.search.policy) << ',';
   if (std::isfinite(r.arm_error_mm)) out << r.arm_error_mm;  // empty: no arm error
-  out << '\n';
+  out << ',';
+  if (t.off_grid)  // empty on the grid (its pose is the anchor and orientation)
+    out << t.off_grid->cx << ',' << t.off_grid->cy << ',' << t.off_grid->yaw_rad * 180.0 / M_PI;
+  else out << ",,";
+  out << ',' << 1e3 * h.search.top_error.translation_m << ','
+      << h.search.top_error.rotation_rad * 180.0 / M_PI << '\n';
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,

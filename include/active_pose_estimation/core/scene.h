@@ -58,10 +58,10 @@ struct PlacedObject {
   // The cells its cubes cover any part of, sorted by index (on the grid: the footprint). Two
   // objects of a scene, or an object and an obstacle, never share one.
   std::vector<Cell2> touchedCells(const ObjectLibrary& lib) const;
-  // The object frame in the table frame, in cells: glyph column u along x, glyph row v (from
-  // the bottom) along y (flat) or z (upright), then the yaw; the origin where the glyph's
-  // cell (0, 0) corner lands (perception::objectPose scales it to metres).
-  Eigen::Isometry3d frame(const ObjectLibrary& lib) const;
+  // The object frame in the table frame: glyph column u along x, glyph row v (from the
+  // bottom) along y (flat) or z (upright), then the yaw; the origin where the glyph's cell
+  // (0, 0) corner lands. In cells, or in metres for a cell size (perception::objectPose).
+  Eigen::Isometry3d frame(const ObjectLibrary& lib, double cell_size_m = 1.0) const;
   // The centres of its cubes in the table frame, in cells; every cube is turned by
   // cubeYawRad() about its vertical axis.
   std::vector<Eigen::Vector3d> cubeCentres(const ObjectLibrary& lib) const;
@@ -75,6 +75,17 @@ struct PlacedObject {
 // or an unknown object.
 PlacedObject placeOffGrid(const std::string& object, Placement placement, const OffGridPose& pose,
                           const ObjectLibrary& lib);
+
+// The error of an estimated object frame (metres, table frame) against the truth, on or off
+// the grid: the distance between the estimated and the true centroid of the cubes (m) and the
+// rotation between the frames (rad), the rotation minimised over the object's symmetric
+// frames (a symmetric letter has several object frames for one set of cubes).
+struct PoseError {
+  double translation_m = 0.0;
+  double rotation_rad = 0.0;
+};
+PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth,
+                    const ObjectLibrary& lib, double cell_size_m);
 
 struct Scene {
   GridSpec grid;

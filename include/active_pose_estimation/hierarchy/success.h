@@ -7,9 +7,10 @@
 //
 //   search      the search ended by its stop rules with the believed footprint equal to the
 //               true footprint (the paper's measure of the search); for a target off the
-//               grid, whose cells no hypothesis need match, with the believed footprint
-//               sharing at least half of the union of the two with the cells the target
-//               covers (intersection over union >= 0.5);
+//               grid, whose cells no hypothesis need match, with the truth in the basin of
+//               the top hypothesis: the centroids of their cubes at most one cell apart and
+//               the rotation between them at most 50 deg (the nearest hypothesis lies within
+//               0.71 cell and 45 deg), the placement (flat, upright) right;
 //   pose        the pose phase ended by its stop rules with the estimated voxels equal to
 //               the true voxels (the paper's measure of the pose estimation); off the grid,
 //               with the final estimate's pose within the rule's off-grid tolerances;
@@ -33,7 +34,7 @@
 
 namespace ape {
 
-// How far a right estimate's pose may lie from the truth (perception::poseError: minimised
+// How far a right estimate's pose may lie from the truth (ape::poseError: minimised
 // over the frames of the true voxels, so symmetric letters are judged fairly).
 struct SuccessRule {
   double max_translation_m = 0.005;
@@ -48,7 +49,7 @@ struct SuccessRule {
 struct EstimateCheck {
   bool cells_equal = false;    // the estimated voxels equal the true voxels (as sets)
   bool off_grid = false;       // the truth lies off the grid: only the pose's error counts
-  double translation_m = 0.0;  // the estimated pose's error (perception::poseError)
+  double translation_m = 0.0;  // the estimated pose's error (ape::poseError)
   double rotation_rad = 0.0;
   std::string text;            // "estimate: ... | truth: ... | cells ..., error ..." (a log line)
   // The voxels are right and the pose within the rule's tolerances (off the grid: the pose
@@ -66,8 +67,9 @@ bool searchSucceeded(const SearchResult& search);
 // On the grid only: off it, whether the pose phase succeeded needs the estimate's check
 // (judgeEpisode).
 bool poseSucceeded(const PoseResult& pose);
-// |a and b| / |a or b| of two sets of cells (0 for two empty sets).
-double intersectionOverUnion(const std::vector<Cell2>& a, const std::vector<Cell2>& b);
+// Off the grid: the top hypothesis's basin that the search's judgement asks the truth to lie in.
+constexpr double kOffGridSearchMaxCells = 1.0;
+constexpr double kOffGridSearchMaxRotationRad = 50.0 * M_PI / 180.0;
 // The end-to-end rule from what any caller knows: how each phase ended and the final
 // estimate's check.
 bool endToEndSucceeded(bool search_concluded, bool pose_concluded, const EstimateCheck& check,

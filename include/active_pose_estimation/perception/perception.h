@@ -204,16 +204,5 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
 // One point per occupied leaf cube of edge leaf_m (their mean); non-finite points dropped.
 std::vector<Eigen::Vector3d> downsample(const std::vector<Eigen::Vector3d>& points, double leaf_m);
 
-// The error of an estimated object frame against the truth (on or off the grid): the distance
-// between the estimated and the true centroid of the cubes (m) and the rotation between the
-// frames (rad), the rotation minimised over the object's symmetric frames (a symmetric letter
-// has several object frames for one set of cubes).
-struct PoseError {
-  double translation_m = 0.0;
-  double rotation_rad = 0.0;
-};
-PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth,
-                    const ObjectLibrary& lib, double cell_size_m);
-
 }  // namespace perception
 }  // namespace ape

@@ -59,6 +59,8 @@ struct SearchResult : pomcp::EpisodeOutcome {
   std::vector<Cell2> truth;      // the true footprint (off the grid: the cells it covers)
   bool truth_off_grid = false;   // the target lies off the grid
   PlacedObject estimated_pose;   // the top hypothesis
+  PoseError top_error;           // its pose against the truth's (ape::poseError); 0 with none
+  double cell_size_m = 0.0;      // the grid's
   int truth_cells_seen = 0;      // true footprint cells that the final map holds as object
   double final_top_share = 0.0;  // the belief share of the believed footprint at the end
 };
