@@ -162,6 +162,11 @@ perception:            # RGB image -> grid observation or the binary bit; point 
     max_correction_deg: 10.0      # turns it more, is discarded (the discrete pose is kept)
     inlier_distance_m: 0.003      # the fit's inliers (the estimate's confidence): observed
                                   # points this near the model at the final pose
+    basin_deg: 180.0              # a real object lies off the grid, between the hypotheses:
+    basin_m: 0.014                # ICP starts from the estimate turned by every start_step_deg
+    start_step_deg: 15.0          # all round, keeps the best fit, and may correct it by up to
+                                  # max_correction_m + basin_m (half a cell's diagonal more) and
+                                  # any turn (0: one start and the narrow gates)
     planar: true                  # the correction shifts the object along the table and turns
                                   # it about the vertical only (x, y, yaw), its height, roll and
                                   # pitch the hypothesis's: it rests on the table (false: 6 DoF)

@@ -31,3 +31,5 @@ perception:
     flying_pixel_max_incidence_deg: 0.0  # off: every target point is fitted
     min_point_height_m: 0.0       # the table's target-coloured points too
     planar: false                 # any rigid correction (6 DoF)
+    basin_deg: 0.0                # one ICP start, the narrow gates: the paper's objects lie
+    basin_m: 0.0                  # on the grid

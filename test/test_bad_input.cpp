@@ -174,6 +174,9 @@ TEST(BadInput, TheConfigurationRefusesMeaninglessNumbersNamingTheField) {
       {"perception: {icp: {downsample_leaf_m: -0.001}}", "perception.icp.downsample_leaf_m"},
       {"perception: {icp: {max_iterations: 0}}", "perception.icp.max_iterations"},
       {"perception: {icp: {max_correction_deg: .nan}}", "perception.icp.max_correction_deg"},
+      {"perception: {icp: {basin_deg: 200}}", "perception.icp.basin_deg"},
+      {"perception: {icp: {basin_m: -1}}", "perception.icp.basin_m"},
+      {"perception: {icp: {start_step_deg: 0}}", "perception.icp.start_step_deg"},
       {"perception: {icp: {planar: maybe}}", "perception.icp.planar"},
       {"perception: {icp: {min_point_height_m: -0.001}}", "perception.icp.min_point_height_m"},
   };

@@ -126,6 +126,9 @@ TEST(ConfigFiles, TheCompiledInConfigurationIsTheShippedFile) {
   EXPECT_EQ(pf.icp.max_correction_m, pd.icp.max_correction_m);
   EXPECT_EQ(pf.icp.max_correction_deg, pd.icp.max_correction_deg);
   EXPECT_EQ(pf.icp.planar, pd.icp.planar);
+  EXPECT_EQ(pf.icp.basin_deg, pd.icp.basin_deg);
+  EXPECT_EQ(pf.icp.basin_m, pd.icp.basin_m);
+  EXPECT_EQ(pf.icp.start_step_deg, pd.icp.start_step_deg);
   // The camera is the reference one: a 5 x 5 cell footprint at 0.20 m.
   EXPECT_NEAR(kf.fx, referenceCamera(f.shared.grid).intrinsics.fx, 1e-3);
 }
@@ -174,6 +177,9 @@ TEST(ConfigFiles, ThePapersPlannerDiffersWhereItSays) {
   // Nor a flying-pixel filter before ICP: its camera is ideal.
   EXPECT_EQ(paper.perception.flying_pixel_max_incidence_deg, 0.0);
   EXPECT_GT(ours.perception.flying_pixel_max_incidence_deg, 0.0);
+  // Nor a basin for ICP: its objects lie on the grid.
+  EXPECT_EQ(paper.perception.icp.basin_deg, 0.0);
+  EXPECT_GT(ours.perception.icp.basin_deg, 0.0);
   // What the paper file does not mention is ours.
   EXPECT_EQ(paper.search.planner.num_simulations, ours.search.planner.num_simulations);
   EXPECT_EQ(paper.pose.planner.reinvigoration_log_ratio,

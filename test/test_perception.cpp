@@ -747,6 +747,52 @@ TEST(Perception, IcpRecoversAKnownOffsetOfTheModelCloud) {
   std::printf("[ measured ] worst ICP residual %.3f mm, %.3f deg\n", worst.first, worst.second);
 }
 
+// Off the grid: an L half a cell off and turned 30 deg, a T turned 61 deg (its cells look
+// like the T turned 180), seen from five views. From the nearest hypothesis by its cells, the
+// basin's starts all round find the pose within 1.5 mm and 1.5 deg; one start and the narrow
+// gates (the paper's grid-aligned setting) keep the hypothesis, off by the turn.
+TEST(Perception, TheBasinOfTheEstimateReachesAnObjectBetweenTheHypotheses) {
+  const ObjectLibrary lib = library();
+  const double c = 0.02;
+  struct Case {
+    PlacedObject truth, hypothesis;
+  };
+  const std::vector<Case> cases = {
+      {placeOffGrid("L", Placement::kFlat, OffGridPose{10.5, 10.5, 30.0 * M_PI / 180.0}, lib),
+       PlacedObject{"L", 0, Cell2{9, 9}, std::nullopt}},
+      {placeOffGrid("T", Placement::kFlat, OffGridPose{10.2, 10.3, 61.0 * M_PI / 180.0}, lib),
+       PlacedObject{"T", 2, Cell2{9, 9}, std::nullopt}}};
+  for (const Case& k : cases) {
+    const Scene scene = sceneWith(k.truth);
+    sim::SimOptions so;
+    so.start = Cell2{10, 10};
+    sim::Simulator sim(kUrdf, so);
+    sim.setWorld(sim::worldFromScene(scene, lib));
+    std::vector<Eigen::Vector3d> observed;
+    for (Cell2 cam : {Cell2{10, 10}, Cell2{12, 10}, Cell2{12, 12}, Cell2{10, 12}, Cell2{8, 10}}) {
+      ASSERT_TRUE(sim.moveToCell(cam).success);
+      const sim::RgbdFrame f = sim.render();
+      const auto pts = targetPoints(cloudOf(f), f.camera_pose, f.K, PerceptionOptions());
+      observed.insert(observed.end(), pts.begin(), pts.end());
+    }
+    const IcpOptions wide;  // the package's default: the basin all round
+    const RefinedPose r = refineEstimate(k.hypothesis, lib, c, observed, wide);
+    const PoseError e = poseError(r.pose, k.truth, lib, c);
+    std::printf("[ measured ] %s off the grid: %.2f mm, %.2f deg from a start turned %.0f deg\n",
+                k.truth.object.c_str(), 1e3 * e.translation_m, e.rotation_rad * 180 / M_PI,
+                r.start_deg);
+    EXPECT_TRUE(r.corrected) << k.truth.object;
+    EXPECT_LE(e.translation_m, 0.0015) << k.truth.object;
+    EXPECT_LE(e.rotation_rad, 1.5 * M_PI / 180.0) << k.truth.object;
+    IcpOptions narrow = wide;
+    narrow.basin_deg = 0.0;
+    narrow.basin_m = 0.0;
+    const PoseError n = poseError(refineEstimate(k.hypothesis, lib, c, observed, narrow).pose,
+                                  k.truth, lib, c);
+    EXPECT_GT(n.rotation_rad, 10.0 * M_PI / 180.0) << k.truth.object;
+  }
+}
+
 // A shift along the table and a turn about the vertical, about `about`.
 Eigen::Isometry3d onTable(double dx_mm, double dy_mm, double yaw_deg,
                           const Eigen::Vector3d& about) {

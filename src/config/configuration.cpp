@@ -203,7 +203,7 @@ void readPerception(const YAML::Node& root, const std::string& origin,
               {"max_iterations", "max_correspondence_m", "downsample_leaf_m",
                "model_samples_per_edge", "max_correction_m", "max_correction_deg",
                "inlier_distance_m", "flying_pixel_max_incidence_deg", "min_point_height_m",
-               "planar"},
+               "planar", "basin_deg", "basin_m", "start_step_deg"},
               path, origin);
     readField(n, "max_iterations", path, origin, &o->icp.max_iterations);
     readField(n, "max_correspondence_m", path, origin, &o->icp.max_correspondence_m);
@@ -213,6 +213,9 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "max_correction_deg", path, origin, &o->icp.max_correction_deg);
     readField(n, "inlier_distance_m", path, origin, &o->icp.inlier_distance_m);
     readField(n, "planar", path, origin, &o->icp.planar);
+    readField(n, "basin_deg", path, origin, &o->icp.basin_deg);
+    readField(n, "basin_m", path, origin, &o->icp.basin_m);
+    readField(n, "start_step_deg", path, origin, &o->icp.start_step_deg);
     readField(n, "flying_pixel_max_incidence_deg", path, origin,
               &o->flying_pixel_max_incidence_deg);
     readField(n, "min_point_height_m", path, origin, &o->min_point_height_m);

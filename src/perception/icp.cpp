@@ -6,6 +6,7 @@
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_2D.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -172,21 +173,60 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
   out.pose = out.discrete;
   const auto model = modelCloud(estimate.voxels(lib), cell_size_m, options.model_samples_per_edge);
   const auto observed = downsample(observed_target_points, options.downsample_leaf_m);
-  out.icp = refineByIcp(observed, model, options.max_iterations, options.max_correspondence_m,
-                        options.planar);
-  // How far the correction moves the object: its centroid's shift and the rotation angle.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : model) centroid += p;
   if (!model.empty()) centroid /= static_cast<double>(model.size());
-  out.shift_m = (out.icp.correction * centroid - centroid).norm();
-  out.rotation_rad = Eigen::AngleAxisd(out.icp.correction.linear()).angle();
-  out.corrected = out.icp.converged && out.shift_m <= options.max_correction_m &&
-                  out.rotation_rad <= options.max_correction_deg * M_PI / 180.0;
-  if (out.corrected) out.pose = out.icp.correction * out.discrete;
-  std::vector<Eigen::Vector3d> final_model = model;
-  if (out.corrected)
-    for (auto& p : final_model) p = out.icp.correction * p;
-  out.fit = fitQuality(observed, final_model, options.inlier_distance_m);
+  auto moved = [&](const Eigen::Isometry3d& T) {
+    std::vector<Eigen::Vector3d> m = model;
+    for (auto& p : m) p = T * p;
+    return m;
+  };
+  // The start: the estimate itself, or, with a basin, the turn about the vertical through
+  // the centroid whose coarse ICP fits best.
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  if (options.basin_deg > 0.0 && !observed.empty()) {
+    // The starts' ICP runs on points thinned twice as much, for a third of the iterations:
+    // it only has to find the basin.
+    const auto coarse = downsample(observed_target_points, 2.0 * options.downsample_leaf_m);
+    const int coarse_iterations = std::max(1, options.max_iterations / 3);
+    const int steps = static_cast<int>(std::floor(options.basin_deg / options.start_step_deg + 1e-9));
+    double best_inliers = -1.0;
+    for (int k = 0; k <= 2 * steps; ++k) {
+      const int turn = (k + 1) / 2 * (k % 2 ? 1 : -1);  // 0, +1, -1, +2, -2, ...
+      const double deg = turn * options.start_step_deg;
+      if (deg <= -180.0 + 1e-9) continue;  // the same start as +180
+      Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
+      S.translate(centroid);
+      S.rotate(Eigen::AngleAxisd(deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+      S.translate(-centroid);
+      const IcpResult icp = refineByIcp(coarse, moved(S), coarse_iterations,
+                                        2.0 * options.max_correspondence_m, options.planar);
+      const Eigen::Isometry3d T = icp.converged ? icp.correction * S : S;
+      const double inliers =
+          fitQuality(coarse, moved(T), options.inlier_distance_m).inlier_fraction;
+      if (inliers > best_inliers + (k == 0 ? 0.0 : 0.02)) {
+        best_inliers = inliers;
+        start = T;
+        out.start_deg = deg;
+      }
+    }
+  }
+  out.icp = refineByIcp(observed, moved(start), options.max_iterations,
+                        options.max_correspondence_m, options.planar);
+  const Eigen::Isometry3d correction =
+      out.icp.converged ? out.icp.correction * start : start;
+  // How far the correction moves the object: its centroid's shift and the rotation angle.
+  out.shift_m = (correction * centroid - centroid).norm();
+  out.rotation_rad = Eigen::AngleAxisd(correction.linear()).angle();
+  out.corrected = out.icp.converged &&
+                  out.shift_m <= options.max_correction_m + options.basin_m &&
+                  out.rotation_rad <= (options.max_correction_deg + options.basin_deg) * M_PI / 180.0;
+  if (out.corrected) {
+    out.pose = correction * out.discrete;
+    out.icp.correction = correction;
+  }
+  out.fit = fitQuality(observed, out.corrected ? moved(correction) : model,
+                       options.inlier_distance_m);
   return out;
 }
 

@@ -119,6 +119,11 @@ void PerceptionOptions::validate() const {
     fail("icp.max_correction_deg", "must be > 0");
   if (!(icp.inlier_distance_m > 0) || !std::isfinite(icp.inlier_distance_m))
     fail("icp.inlier_distance_m", "must be > 0");
+  if (!(icp.basin_deg >= 0) || !(icp.basin_deg <= 180)) fail("icp.basin_deg", "must be 0 to 180");
+  if (!(icp.basin_m >= 0) || !std::isfinite(icp.basin_m))
+    fail("icp.basin_m", "must be a finite number >= 0");
+  if (!(icp.start_step_deg > 0) || !(icp.start_step_deg <= 90))
+    fail("icp.start_step_deg", "must be > 0 and at most 90");
 
 }
 

@@ -62,6 +62,19 @@ struct IcpOptions {
   // object resting on the table's plane fixes. False: any rigid correction (6 DoF; the
   // paper's configuration).
   bool planar = true;
+  // The basin: how far the truth may lie from the discrete estimate, when the object lies off
+  // the grid (between the hypotheses). basin_deg > 0: ICP starts from the estimate turned
+  // about the vertical through its centroid by every multiple of start_step_deg within
+  // +-basin_deg (180: all round; a letter between hypotheses may cover the cells of one
+  // turned by more than 90 deg), each run on points thinned twice as much, for a third of
+  // the iterations, matching pairs up to twice max_correspondence_m; the start whose result
+  // fits best (the most inliers; a nearer start unless another holds 2 % more) is refined as
+  // a single start is. The gates then allow max_correction_m + basin_m and
+  // max_correction_deg + basin_deg. basin_deg 0: one start and the narrow gates (the paper's
+  // grid-aligned setting, config/ape_paper.yaml).
+  double basin_deg = 180.0;
+  double basin_m = 0.014;  // half a cell's diagonal (0.02 m cells)
+  double start_step_deg = 15.0;
 };
 
 // Perception's own options. How a cell and a voxel are decided (the cell rules, the
@@ -186,7 +199,8 @@ IcpResult refineByIcp(const std::vector<Eigen::Vector3d>& observed,
 // (options.model_samples_per_edge) onto the observed target points (table frame, thinned to
 // options.downsample_leaf_m). The correction is used when ICP converged and it moves the
 // object's centroid by at most options.max_correction_m and turns it by at most
-// options.max_correction_deg; else the discrete pose is kept.
+// options.max_correction_deg (each widened by the basin, IcpOptions::basin_deg); else the
+// discrete pose is kept.
 struct RefinedPose {
   Eigen::Isometry3d discrete = Eigen::Isometry3d::Identity();  // object frame in table
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();      // refined (or discrete)
@@ -195,6 +209,7 @@ struct RefinedPose {
   double rotation_rad = 0.0;  // and turns the object
   bool corrected = false;     // the ICP correction was used
   FitQuality fit;             // the thinned observed points against the model at `pose`
+  double start_deg = 0.0;     // the ICP start that fitted best (its turn from the estimate)
 };
 RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& lib,
                            double cell_size_m,
