@@ -989,6 +989,36 @@ TEST(Perception, FlyingPixelsAreLeftOutOfTheFittedPoints) {
   EXPECT_TRUE(flyingPixels(CloudView{f.points.data(), f.point_rgb.data(), 10}, f.K, 80.0).empty());
 }
 
+TEST(Perception, TheFlyingPixelFilterKeepsTheObjectsOutline) {
+  // The ideal camera over a flat letter: no pixel of its top face lies behind a depth step,
+  // so the filter flags none of them, the outline included (it fixes the fitted yaw); every
+  // table pixel beside the letter is flagged.
+  const ObjectLibrary lib = library();
+  const PlacedObject truth{"L", 1, Cell2{9, 9}};
+  const Scene scene = sceneWith(truth);
+  sim::SimOptions so;
+  so.start = Cell2{10, 10};
+  sim::Simulator sim(kUrdf, so);
+  sim.setWorld(sim::worldFromScene(scene, lib));
+  const sim::RgbdFrame f = sim.render();
+  const std::vector<bool> flagged = flyingPixels(cloudOf(f), f.K, 80.0);
+  ASSERT_EQ(flagged.size(), f.points.size());
+  int top = 0, top_flagged = 0, table_flagged = 0;
+  for (size_t i = 0; i < flagged.size(); ++i) {
+    const Eigen::Vector3d p = f.camera_pose * f.points[i].cast<double>();
+    if (!p.allFinite()) continue;
+    if (p.z() > 0.019) {
+      ++top;
+      top_flagged += flagged[i];
+    } else {
+      table_flagged += flagged[i];
+    }
+  }
+  EXPECT_GT(top, 100);
+  EXPECT_EQ(top_flagged, 0);
+  EXPECT_GT(table_flagged, 0);
+}
+
 // The reference: every point, nearest first, then the lowest index; none beyond the radius.
 ape::perception::NearestPoints::Match bruteNearest(const std::vector<Eigen::Vector3f>& pts,
                                                    const Eigen::Vector3f& q, float radius) {

@@ -377,7 +377,7 @@ class ScriptedTiger : public Tiger {
 static_assert(pomcp::IsModel<ScriptedTiger>::value, "the scripted tiger too");
 
 pomcp::BeliefSummary summaryOf(uint64_t key, bool concentrated, int known,
-                               bool contradicted = false) {
+                               bool contradicted = false, bool disputed = false) {
   pomcp::BeliefSummary s;
   s.top_hypothesis = 0;
   s.top_key = key;
@@ -385,6 +385,8 @@ pomcp::BeliefSummary summaryOf(uint64_t key, bool concentrated, int known,
   s.concentrated = concentrated;
   s.known = known;
   s.contradicted = contradicted;
+  s.contradicted_cells = contradicted ? 1 : 0;
+  s.disputed_cells = disputed ? 1 : 0;
   return s;
 }
 
@@ -415,16 +417,27 @@ TEST(EpisodeToy, TheSettleRuleEndsAfterViewsThatChangedNothing) {
   EXPECT_FALSE(pomcp::concluded(why));
 
   // Each kind of change starts the count again: a newly decided cell, another top group, a
-  // belief that is not concentrated, a waiting cell contradicted.
+  // belief that is not concentrated, a waiting cell newly contradicted (and one no longer
+  // contradicted); a contradiction that stays is no change.
   ScriptedTiger changing;
   changing.script = {summaryOf(7, true, 10), summaryOf(7, true, 10), summaryOf(7, true, 11),
                      summaryOf(7, true, 11), summaryOf(8, true, 11), summaryOf(8, true, 11),
                      summaryOf(8, false, 11), summaryOf(8, true, 11), summaryOf(8, true, 11, true),
                      summaryOf(8, true, 11)};
-  // Views 0..9 follow the script; unchanged from view 9 on: 9 (after the contradiction, which
-  // broke the run), 10, 11 end it at the third.
-  EXPECT_EQ(runScripted(&changing, 3, 50, &why), 11);
+  // Views 0..9 follow the script; unchanged from view 10 on (view 8 brought the contradiction,
+  // view 9 took it away): 10, 11, 12 end it at the third.
+  EXPECT_EQ(runScripted(&changing, 3, 50, &why), 12);
   EXPECT_EQ(why, pomcp::StopReason::kSettled);
+
+  ScriptedTiger stays;  // a waiting cell contradicted in every view: nothing changes
+  stays.script = {summaryOf(7, true, 10, true)};
+  EXPECT_EQ(runScripted(&stays, 3, 50, &why), 3);
+  EXPECT_EQ(why, pomcp::StopReason::kSettled);
+
+  ScriptedTiger disputed;  // reported object by some views, empty by others: flips, no end
+  disputed.script = {summaryOf(7, true, 10, true, true)};
+  EXPECT_EQ(runScripted(&disputed, 3, 20, &why), 20);
+  EXPECT_EQ(why, pomcp::StopReason::kBudget);
 
   ScriptedTiger budget;  // a run of unchanged views shorter than the rule: the budget
   budget.script = still.script;

@@ -217,7 +217,7 @@ std::vector<bool> flyingPixels(const CloudView& cloud, const Intrinsics& K,
       for (const auto& q : nb) {
         if (q[0] < 0 || q[1] < 0 || q[0] >= K.width || q[1] >= K.height) continue;
         const double zq = depth(q[0], q[1]);
-        if (std::isfinite(zq) && std::abs(zq - z) > limit) {
+        if (std::isfinite(zq) && z - zq > limit) {  // a nearer neighbour: behind the step
           out[static_cast<size_t>(v) * K.width + u] = true;
           break;
         }

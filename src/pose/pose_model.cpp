@@ -322,8 +322,12 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
   out.terminal = (need & confirmed).any() && need.subsetOf(confirmed);
   // For the settle rule: a voxel still waited for that some view reported empty (seen
   // through) speaks against the top voxel set, as in the search.
-  andNot(need, confirmed).forEach(
-      [&](int v) { out.contradicted = out.contradicted || empty_reports_[v] > 0; });
+  andNot(need, confirmed).forEach([&](int v) {
+    if (empty_reports_[v] == 0) return;
+    ++out.contradicted_cells;
+    out.disputed_cells += ever_object_.test(v);
+  });
+  out.contradicted = out.contradicted_cells > 0;
   return out;
 }
 

@@ -406,11 +406,16 @@ pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) 
     // against, and the settle rule must not pass them).
     const bool margins = options_.share_margin > 0.0;
     andNot(andNot(top, blocked_), evidence_.confirmed()).forEach([&](int c) {
-      for (const RealView& v : views_)
-        out.contradicted =
-            out.contradicted ||
-            (v.empty.test(c) && !(margins && marginalCells(v.agent, out.top_hypothesis).test(c)));
+      bool empty = false, object = false;
+      for (const RealView& v : views_) {
+        if (margins && marginalCells(v.agent, out.top_hypothesis).test(c)) continue;
+        empty = empty || v.empty.test(c);
+        object = object || v.object.test(c);
+      }
+      out.contradicted_cells += empty;
+      out.disputed_cells += empty && object;
     });
+    out.contradicted = out.contradicted_cells > 0;
   } else {
     out.terminal = last_view_saw_target_ && top.subsetOf(footprint_[agent_]);
   }

@@ -148,13 +148,13 @@ std::vector<Eigen::Vector3d> targetPoints(const CloudView& cloud,
 
 // The flying pixels of an organised cloud (K.width * K.height points, row-major; any other
 // size: none): points at a depth edge whose depth lies off the surfaces on either side, as
-// a stereo matcher mixes the two. A point is flagged when the depth step to a 4-neighbour,
-// over the lateral spacing of one pixel at that depth (z / fx), is steeper than a surface
-// seen at max_incidence_deg from its normal: tan(max_incidence_deg). A real surface that
-// steep gives no return on a stereo camera, so what is left there is mixed depth. The near
-// side's border pixel of a depth edge is flagged too (its neighbour is the mixed one or the
-// far side), one pixel of the outline, and so are the pixels of a face seen more obliquely
-// than max_incidence_deg. max_incidence_deg <= 0: none are flagged.
+// a stereo matcher mixes the two. A point is flagged when a 4-neighbour lies nearer by a
+// depth step that, over the lateral spacing of one pixel at that depth (z / fx), is steeper
+// than a surface seen at max_incidence_deg from its normal: tan(max_incidence_deg). A real
+// surface that steep gives no return on a stereo camera, so what is left behind such a step
+// is mixed depth (or the far side). The near side's border pixel of a depth edge is kept: it
+// is the object's outline, which fixes an estimate's yaw; the pixels of a face seen more
+// obliquely than max_incidence_deg are flagged too. max_incidence_deg <= 0: none are flagged.
 std::vector<bool> flyingPixels(const CloudView& cloud, const Intrinsics& K,
                                double max_incidence_deg);
 

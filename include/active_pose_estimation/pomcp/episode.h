@@ -95,11 +95,14 @@ class Episode {
 
   // The settle rule: the phase also ends (kSettled) once `views` views in a row left the
   // belief concentrated on the same group (BeliefSummary::concentrated, the same top_key),
-  // decided no cell the real map did not know (BeliefSummary::known unchanged), and found
-  // none of the top group's waiting cells contradicted. The terminal rule waits for
-  // confirmations that such views cannot bring (a voxel that only one view shows, hidden
-  // from the others by something the map does not know): repeating them changes nothing.
-  // 0 (the default): off.
+  // decided no cell the real map did not know (BeliefSummary::known unchanged), found no
+  // other waiting cell of the top group contradicted (BeliefSummary::contradicted_cells
+  // unchanged) and none disputed (reported empty and object by different views: flips, which
+  // can make a wrong group look whole). The terminal rule waits for confirmations that such
+  // views cannot bring (a voxel that only one view shows, hidden from the others by
+  // something the map does not know; a cell that an object between the hypotheses covers too
+  // little of, reported empty by every view while the belief still holds the group):
+  // repeating them changes nothing. 0 (the default): off.
   void setSettleViews(int views) {
     if (views < 0) throw std::invalid_argument("episode: settle views must be >= 0");
     settle_views_ = views;
@@ -214,8 +217,9 @@ class Episode {
     const BeliefSummary& now = r.belief;
     const BeliefSummary* before =
         records_.size() >= 2 ? &records_[records_.size() - 2].belief : nullptr;
-    const bool unchanged = before && now.concentrated && !now.contradicted &&
-                           now.top_key == before->top_key && now.known == before->known;
+    const bool unchanged = before && now.concentrated && now.top_key == before->top_key &&
+                           now.known == before->known && now.disputed_cells == 0 &&
+                           now.contradicted_cells == before->contradicted_cells;
     unchanged_views_ = unchanged ? unchanged_views_ + 1 : 0;
     return unchanged_views_ >= settle_views_;
   }

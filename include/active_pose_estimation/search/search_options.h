@@ -66,7 +66,7 @@ struct PhaseOptions {
   int terminal_confirmations = 2;
   // The settle rule (pomcp::Episode::setSettleViews): the phase also ends, as concluded,
   // once this many views in a row left one prediction holding terminal_belief_share, decided
-  // no new cell and contradicted none of its waiting cells. 0: off (the paper has no such
+  // no new cell and contradicted no other of its waiting cells. 0: off (the paper has no such
   // rule; its phases wait for every confirmation or the budget). The search applies it to
   // grid observations only: a binary view decides no cell.
   int settle_views = 6;
