@@ -153,6 +153,9 @@ TEST(OffGrid, ScenesPlaceObjectsAnywhereAndRefuseWhatLeavesTheGrid) {
             std::string::npos);
   EXPECT_NE(errorOf("target: {object: L, cx: 5}\n").find("cx and cy"), std::string::npos);
   EXPECT_NE(errorOf("target: {object: L, cx: .nan, cy: 5}\n").find("finite"), std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, cx: 1e300, cy: 5}\n").find("target"), std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, cx: 3e4, cy: -2e4, yaw_deg: 10}\n").find("leaves the grid"),
+            std::string::npos);
   EXPECT_NE(errorOf("target: {object: L, cx: 5, cy: 5, yaw_deg: .inf}\n").find("yaw_deg"),
             std::string::npos);
   EXPECT_NE(errorOf("target: {object: L, cx: 5, cy: 5, continuous: true}\n").find("continuous"),

@@ -185,6 +185,10 @@ PlacedObject placeOffGrid(const std::string& object, Placement placement, const 
   if (!lib.contains(object)) throw std::invalid_argument("unknown object '" + object + "'");
   if (!std::isfinite(pose.cx) || !std::isfinite(pose.cy) || !std::isfinite(pose.yaw_rad))
     throw std::invalid_argument("an off-grid pose must be finite");
+  // Far beyond any grid (its cells are counted in ints): refused before anything is rounded.
+  constexpr double kFar = 1e6;
+  if (std::abs(pose.cx) > kFar || std::abs(pose.cy) > kFar || std::abs(pose.yaw_rad) > kFar)
+    throw std::invalid_argument("an off-grid pose must lie within 1e6 cells (and radians)");
   PlacedObject p;
   p.object = object;
   const long quarter = std::lround(pose.yaw_rad / (M_PI / 2));

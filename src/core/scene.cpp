@@ -184,7 +184,11 @@ PlacedObject readPlaced(const YAML::Node& n, const ObjectLibrary& lib, const std
     if (!std::isfinite(yaw_deg) || std::abs(yaw_deg) > 3600.0)
       throw ConfigError(origin, field + ".yaw_deg", "must be a finite angle in degrees");
     pose.yaw_rad = yaw_deg * M_PI / 180.0;
-    return placeOffGrid(p.object, rest, pose, lib);
+    try {
+      return placeOffGrid(p.object, rest, pose, lib);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(origin, field, e.what());
+    }
   }
   double yaw_deg = 0.0;
   readField(n, "yaw_deg", field, origin, &yaw_deg);
@@ -246,8 +250,9 @@ Scene loadSceneString(const std::string& yaml, const ObjectLibrary& lib,
                                : randomPlacement(shape, placement, s.grid, occupied, rng, &p)))
       throw ConfigError(origin, field, "no free pose on the grid for '" + p.object + "'");
     if (!random) {
-      bool inside = p.off_grid ? p.withinGrid(lib, s.grid) : true;
-      for (const Cell3& v : p.voxels(lib)) inside = inside && s.grid.contains(v);
+      bool inside = !p.off_grid || p.withinGrid(lib, s.grid);
+      if (inside)
+        for (const Cell3& v : p.voxels(lib)) inside = inside && s.grid.contains(v);
       if (!inside) throw ConfigError(origin, field, "the object leaves the grid");
     }
     markOccupied(p, lib, s.grid, &occupied);
