@@ -15,6 +15,8 @@
 #   policy       pomcp | sweep | greedy | oracle: who chooses the search's moves (list
 #                allowed; default pomcp)
 #   start        "x,y": the camera's first cell in the random scenes (default: 0,0)
+#   continuous   true: the random scenes' objects lie off the grid, at any position and yaw
+#                (ape_experiment --continuous; default false)
 #   episodes     episodes per object and setting
 #   seed         master seed. The same seed in every setting of a group means every
 #                setting sees the same scenes (common random numbers), so differences
@@ -101,3 +103,13 @@ groups:
     start: "10,10"
     episodes: 50
     seed: 2024
+
+  # (g) Objects off the grid (doc/results.md (xi)): every letter at any position and yaw,
+  #     search + pose, any placement, judged by the pose's error (5 mm, 5 deg); the scenes of
+  #     (c) with the same seeds are grid-aligned, so the report holds the two side by side.
+  - name: letters_continuous
+    phase: search+pose
+    placement: any
+    observation: grid
+    continuous: true
+    episodes: 50

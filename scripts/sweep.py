@@ -59,7 +59,7 @@ TIMING_SUMMARY_KEYS = ("mean_planning_ms", "p95_planning_ms", "mean_pose_plannin
                        "time_s")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
          "particles", "episodes", "seed", "shards", "search_config", "pose_prior", "policy",
-         "start"}
+         "start", "continuous"}
 
 
 def load_config(path):
@@ -143,6 +143,8 @@ def command(a, s, shard, nshards):
         cmd += ["--policy", s["policy"]]
     if s.get("start"):
         cmd += ["--start", str(s["start"])]
+    if s.get("continuous"):
+        cmd += ["--continuous"]
     for o in s["objects"]:
         cmd += ["--object", str(o)]
     return cmd

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Unit test of scripts/sweep.py's settings: the shipped sweep expands, the planner's settings
 keep the names they had before policies existed, each policy of a group is its own setting
-with its own name and --policy, a group's start is every command's --start, and an unknown
-policy stops the sweep with a message.
+with its own name and --policy, a group's start is every command's --start and its
+continuous --continuous, and an unknown policy stops the sweep with a message.
 
 Run: test_sweep_settings.py [--junit FILE]  (registered by ape_add_pyunit).
 """
@@ -45,7 +45,7 @@ class SweepSettingsTest(unittest.TestCase):
                             "placement": "flat", "distractors": 0, "n_sim": 20, "particles": 20,
                             "episodes": 1, "seed": 3, "shards": 1},
                "groups": [{"name": "p", "policy": ["pomcp", "greedy"], "start": "4,5"},
-                          {"name": "q"}]}
+                          {"name": "q"}, {"name": "c", "continuous": True}]}
         by_name = {(s["group"], s["name"]): sweep.command(args(), s, 0, 1)
                    for s in sweep.expand(cfg)}
         greedy = by_name[("p", "search_grid_n20_k20_d0_greedy")]
@@ -57,6 +57,8 @@ class SweepSettingsTest(unittest.TestCase):
         plain = by_name[("q", "search_grid_n20_k20_d0")]
         self.assertNotIn("--policy", plain)
         self.assertNotIn("--start", plain)
+        self.assertNotIn("--continuous", plain)
+        self.assertIn("--continuous", by_name[("c", "search_grid_n20_k20_d0")])
 
     def test_an_unknown_policy_stops_the_sweep_by_name(self):
         cfg = {"defaults": {"phase": "search", "observation": "grid", "placement": "flat",
