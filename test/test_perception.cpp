@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -51,6 +52,19 @@ Scene sceneWith(const PlacedObject& target, const GridSpec& grid = GridSpec()) {
   s.grid = grid;
   s.target = target;
   return s;
+}
+
+// A simulator over the scene, its camera first over `start`, with the sensor profile given
+// (default: ideal).
+std::unique_ptr<sim::Simulator> simulatorOver(const Scene& scene, const ObjectLibrary& lib,
+                                              Cell2 start,
+                                              const sim::SensorProfile& sensor = {}) {
+  sim::SimOptions so;
+  so.start = start;
+  so.sensor = sensor;
+  auto sim = std::make_unique<sim::Simulator>(kUrdf, so);
+  sim->setWorld(sim::worldFromScene(scene, lib));
+  return sim;
 }
 
 // ---------------------------------------------------------------- independent references
@@ -763,15 +777,11 @@ TEST(Perception, TheBasinOfTheEstimateReachesAnObjectBetweenTheHypotheses) {
       {placeOffGrid("T", Placement::kFlat, OffGridPose{10.2, 10.3, 61.0 * M_PI / 180.0}, lib),
        PlacedObject{"T", 2, Cell2{9, 9}, std::nullopt}}};
   for (const Case& k : cases) {
-    const Scene scene = sceneWith(k.truth);
-    sim::SimOptions so;
-    so.start = Cell2{10, 10};
-    sim::Simulator sim(kUrdf, so);
-    sim.setWorld(sim::worldFromScene(scene, lib));
+    const auto sim = simulatorOver(sceneWith(k.truth), lib, Cell2{10, 10});
     std::vector<Eigen::Vector3d> observed;
     for (Cell2 cam : {Cell2{10, 10}, Cell2{12, 10}, Cell2{12, 12}, Cell2{10, 12}, Cell2{8, 10}}) {
-      ASSERT_TRUE(sim.moveToCell(cam).success);
-      const sim::RgbdFrame f = sim.render();
+      ASSERT_TRUE(sim->moveToCell(cam).success);
+      const sim::RgbdFrame f = sim->render();
       const auto pts = targetPoints(cloudOf(f), f.camera_pose, f.K, PerceptionOptions());
       observed.insert(observed.end(), pts.begin(), pts.end());
     }
@@ -964,13 +974,9 @@ TEST(Perception, FlyingPixelsAreLeftOutOfTheFittedPoints) {
   const ObjectLibrary lib = library();
   const PlacedObject truth{"T", 4, Cell2{8, 8}};
   const Scene scene = sceneWith(truth);
-  sim::SimOptions so;
-  so.start = Cell2{10, 6};
-  so.sensor = sim::loadSensorProfileFile(sim::sensorProfilePath("d405", kSource));
-  so.sensor.depth.flying_pixel_probability = 1.0;  // every edge pixel mixed
-  sim::Simulator sim(kUrdf, so);
-  sim.setWorld(sim::worldFromScene(scene, lib));
-  const sim::RgbdFrame f = sim.render();
+  sim::SensorProfile d405 = sim::loadSensorProfileFile(sim::sensorProfilePath("d405", kSource));
+  d405.depth.flying_pixel_probability = 1.0;  // every edge pixel mixed
+  const sim::RgbdFrame f = simulatorOver(scene, lib, Cell2{10, 6}, d405)->render();
   const auto model = modelCloud(truth.voxels(lib), scene.grid.cell_size_m, 20);
   auto offFaces = [&](const std::vector<Eigen::Vector3d>& pts) {
     return fitQuality(pts, model, 0.002).inlier_fraction;
@@ -991,16 +997,11 @@ TEST(Perception, FlyingPixelsAreLeftOutOfTheFittedPoints) {
 
 TEST(Perception, TheFlyingPixelFilterKeepsTheObjectsOutline) {
   // The ideal camera over a flat letter: no pixel of its top face lies behind a depth step,
-  // so the filter flags none of them, the outline included (it fixes the fitted yaw); every
-  // table pixel beside the letter is flagged.
+  // so the filter flags none of them, the outline included (it fixes the fitted yaw); the
+  // table's pixels behind its edges are flagged.
   const ObjectLibrary lib = library();
   const PlacedObject truth{"L", 1, Cell2{9, 9}};
-  const Scene scene = sceneWith(truth);
-  sim::SimOptions so;
-  so.start = Cell2{10, 10};
-  sim::Simulator sim(kUrdf, so);
-  sim.setWorld(sim::worldFromScene(scene, lib));
-  const sim::RgbdFrame f = sim.render();
+  const sim::RgbdFrame f = simulatorOver(sceneWith(truth), lib, Cell2{10, 10})->render();
   const std::vector<bool> flagged = flyingPixels(cloudOf(f), f.K, 80.0);
   ASSERT_EQ(flagged.size(), f.points.size());
   int top = 0, top_flagged = 0, table_flagged = 0;
