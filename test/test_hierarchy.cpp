@@ -233,7 +233,8 @@ TEST(CheckEstimate, OffTheGridThePoseIsJudgedByItsErrorAlone) {
   for (double quarter : {1.0, 2.0, 3.0}) {
     PlacedObject same = q;
     same.off_grid->yaw_rad += quarter * M_PI / 2.0;
-    const EstimateCheck c = checkEstimate(same, voxelsOf(same, lib), poseOf(same, lib), q, lib, kCell);
+    const EstimateCheck c =
+        checkEstimate(same, voxelsOf(same, lib), poseOf(same, lib), q, lib, kCell);
     EXPECT_NEAR(c.rotation_rad, 0.0, 1e-9) << quarter;
     EXPECT_NEAR(c.translation_m, 0.0, 1e-12) << quarter;
     EXPECT_TRUE(c.within(rule));

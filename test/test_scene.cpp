@@ -92,7 +92,8 @@ TEST(OffGrid, AGridPoseGivenAsCentreAndQuarterTurnIsTheSamePose) {
     const Orientation& ori = l.get("L").orientation(o);
     const PlacedObject off = placeOffGrid(
         "L", ori.placement,
-        OffGridPose{6 + 0.5 * ori.extent.x, 3 + 0.5 * ori.extent.y, ori.yaw_quarter_turns * M_PI / 2},
+        OffGridPose{6 + 0.5 * ori.extent.x, 3 + 0.5 * ori.extent.y,
+                    ori.yaw_quarter_turns * M_PI / 2},
         l);
     EXPECT_EQ(off.orientation, o);
     EXPECT_EQ(off.anchor, grid.anchor);
@@ -154,7 +155,8 @@ TEST(OffGrid, ScenesPlaceObjectsAnywhereAndRefuseWhatLeavesTheGrid) {
   EXPECT_NE(errorOf("target: {object: L, cx: 5}\n").find("cx and cy"), std::string::npos);
   EXPECT_NE(errorOf("target: {object: L, cx: .nan, cy: 5}\n").find("finite"), std::string::npos);
   EXPECT_NE(errorOf("target: {object: L, cx: 1e300, cy: 5}\n").find("target"), std::string::npos);
-  EXPECT_NE(errorOf("target: {object: L, cx: 3e4, cy: -2e4, yaw_deg: 10}\n").find("leaves the grid"),
+  EXPECT_NE(errorOf("target: {object: L, cx: 3e4, cy: -2e4, yaw_deg: 10}\n")
+                .find("leaves the grid"),
             std::string::npos);
   EXPECT_NE(errorOf("target: {object: L, cx: 5, cy: 5, yaw_deg: .inf}\n").find("yaw_deg"),
             std::string::npos);

@@ -75,8 +75,10 @@ std::map<Cell3, double> coverage(const PlacedObject& p, const ObjectLibrary& lib
   std::map<Cell3, double> area;
   for (const Eigen::Vector3d& c : p.cubeCentres(lib)) {
     const int z = static_cast<int>(std::floor(c.z()));
-    const int x0 = static_cast<int>(std::floor(c.x() - 0.71)), x1 = static_cast<int>(std::floor(c.x() + 0.71));
-    const int y0 = static_cast<int>(std::floor(c.y() - 0.71)), y1 = static_cast<int>(std::floor(c.y() + 0.71));
+    const int x0 = static_cast<int>(std::floor(c.x() - 0.71)),
+              x1 = static_cast<int>(std::floor(c.x() + 0.71));
+    const int y0 = static_cast<int>(std::floor(c.y() - 0.71)),
+              y1 = static_cast<int>(std::floor(c.y() + 0.71));
     for (int j = y0; j <= y1; ++j)
       for (int i = x0; i <= x1; ++i) {
         const double a = squareInCell(c.x(), c.y(), cy, sy, i, j);
@@ -100,7 +102,8 @@ std::vector<Cell2> sortedColumns(const std::vector<Cell3>& cells) {
 }  // namespace
 
 Eigen::Isometry3d PlacedObject::frame(const ObjectLibrary& lib, double cell_size_m) const {
-  if (!(cell_size_m > 0)) throw std::invalid_argument("PlacedObject::frame: cell_size_m must be > 0");
+  if (!(cell_size_m > 0))
+    throw std::invalid_argument("PlacedObject::frame: cell_size_m must be > 0");
   const Shape& shape = lib.get(object);
   if (orientation < 0 || orientation >= Shape::kNumOrientations)
     throw std::invalid_argument("PlacedObject: orientation " + std::to_string(orientation) +
@@ -192,7 +195,8 @@ PlacedObject placeOffGrid(const std::string& object, Placement placement, const 
   PlacedObject p;
   p.object = object;
   const long quarter = std::lround(pose.yaw_rad / (M_PI / 2));
-  p.orientation = (placement == Placement::kFlat ? 0 : 4) + static_cast<int>(((quarter % 4) + 4) % 4);
+  p.orientation =
+      (placement == Placement::kFlat ? 0 : 4) + static_cast<int>(((quarter % 4) + 4) % 4);
   const Cell3 extent = lib.get(object).orientation(p.orientation).extent;
   p.anchor = Cell2{static_cast<int>(std::lround(pose.cx - 0.5 * extent.x)),
                    static_cast<int>(std::lround(pose.cy - 0.5 * extent.y))};
@@ -236,7 +240,8 @@ PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth
   const Eigen::Isometry3d T_truth = truth.frame(lib, cell_size_m);
   // The centroid of the cubes, in the object frame (the same in every symmetric frame).
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const Cell3& v : want) centroid += cell_size_m * Eigen::Vector3d(v.x + 0.5, v.y + 0.5, v.z + 0.5);
+  for (const Cell3& v : want)
+    centroid += cell_size_m * Eigen::Vector3d(v.x + 0.5, v.y + 0.5, v.z + 0.5);
   centroid = own.inverse() * (centroid / static_cast<double>(want.size()));
   PoseError best;
   bool found = false;

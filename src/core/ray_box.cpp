@@ -5,12 +5,9 @@
 
 namespace ape {
 
-std::optional<std::pair<double, Eigen::Vector3d>> rayBoxEntry(const Eigen::Vector3d& origin,
-                                                              const Eigen::Vector3d& direction,
-                                                              const Eigen::Vector3d& centre,
-                                                              const Eigen::Vector3d& half,
-                                                              double yaw_rad, double t_min,
-                                                              double t_max) {
+std::optional<std::pair<double, Eigen::Vector3d>> rayBoxEntry(
+    const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const Eigen::Vector3d& centre,
+    const Eigen::Vector3d& half, double yaw_rad, double t_min, double t_max) {
   // In the box's frame (centre at 0, axes along its edges) the test is a slab test.
   Eigen::Vector3d o = origin - centre, d = direction;
   const double c = yaw_rad == 0.0 ? 1.0 : std::cos(yaw_rad);
@@ -43,8 +40,9 @@ std::optional<std::pair<double, Eigen::Vector3d>> rayBoxEntry(const Eigen::Vecto
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   if (t_near < t_min) return std::make_pair(t_min, normal);  // origin inside the box
   normal(axis) = d(axis) > 0.0 ? -1.0 : 1.0;
-  if (yaw_rad != 0.0) normal = Eigen::Vector3d(c * normal.x() - s * normal.y(),
-                                               s * normal.x() + c * normal.y(), normal.z());
+  if (yaw_rad != 0.0)
+    normal = Eigen::Vector3d(c * normal.x() - s * normal.y(), s * normal.x() + c * normal.y(),
+                             normal.z());
   return std::make_pair(t_near, normal);
 }
 

@@ -189,7 +189,8 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
     // it only has to find the basin.
     const auto coarse = downsample(observed_target_points, 2.0 * options.downsample_leaf_m);
     const int coarse_iterations = std::max(1, options.max_iterations / 3);
-    const int steps = static_cast<int>(std::floor(options.basin_deg / options.start_step_deg + 1e-9));
+    const int steps =
+        static_cast<int>(std::floor(options.basin_deg / options.start_step_deg + 1e-9));
     double best_inliers = -1.0;
     for (int k = 0; k <= 2 * steps; ++k) {
       const int turn = (k + 1) / 2 * (k % 2 ? 1 : -1);  // 0, +1, -1, +2, -2, ...
@@ -218,9 +219,10 @@ RefinedPose refineEstimate(const PlacedObject& estimate, const ObjectLibrary& li
   // How far the correction moves the object: its centroid's shift and the rotation angle.
   out.shift_m = (correction * centroid - centroid).norm();
   out.rotation_rad = Eigen::AngleAxisd(correction.linear()).angle();
+  const double max_turn_rad = (options.max_correction_deg + options.basin_deg) * M_PI / 180.0;
   out.corrected = out.icp.converged &&
                   out.shift_m <= options.max_correction_m + options.basin_m &&
-                  out.rotation_rad <= (options.max_correction_deg + options.basin_deg) * M_PI / 180.0;
+                  out.rotation_rad <= max_turn_rad;
   if (out.corrected) {
     out.pose = correction * out.discrete;
     out.icp.correction = correction;
