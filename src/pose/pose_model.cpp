@@ -321,7 +321,8 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
   out.concentrated = true;
   out.terminal = (need & confirmed).any() && need.subsetOf(confirmed);
   // For the settle rule: a voxel still waited for that some view reported empty (seen
-  // through) speaks against the top voxel set, as in the search.
+  // through) is contradicted, and disputed when another view reported it as object, as in
+  // the search.
   andNot(need, confirmed).forEach([&](int v) {
     if (empty_reports_[v] == 0) return;
     ++out.contradicted_cells;

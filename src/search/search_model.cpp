@@ -401,9 +401,10 @@ pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) 
   if (options_.observation == ObservationKind::kGrid) {
     out.terminal = footprintConfirmed(out.top_hypothesis);
     // For the settle rule: a footprint cell not yet confirmed that some view reported empty
-    // speaks against the top footprint (a cell of the object is reported empty only by a
-    // flip; cells that flips make look like an object are what the confirmations guard
-    // against, and the settle rule must not pass them).
+    // is contradicted; one that other views reported as object is disputed (what flips look
+    // like: cells that flips make look like an object are what the confirmations guard
+    // against, and the settle rule must not pass them). A cell every view reports empty is
+    // what an object between the hypotheses leaves in the best of them.
     const bool margins = options_.share_margin > 0.0;
     andNot(andNot(top, blocked_), evidence_.confirmed()).forEach([&](int c) {
       bool empty = false, object = false;
