@@ -384,7 +384,6 @@ pomcp::BeliefSummary summaryOf(uint64_t key, bool concentrated, int known,
   s.top_share = concentrated ? 0.95 : 0.5;
   s.concentrated = concentrated;
   s.known = known;
-  s.contradicted = contradicted;
   s.contradicted_cells = contradicted ? 1 : 0;
   s.disputed_cells = disputed ? 1 : 0;
   return s;

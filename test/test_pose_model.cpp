@@ -282,7 +282,7 @@ TEST(PoseModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted) 
 
   pomcp::BeliefSummary b = model.summarise(sure);
   EXPECT_TRUE(b.concentrated);
-  EXPECT_FALSE(b.contradicted);
+  EXPECT_FALSE(b.contradicted());
   EXPECT_EQ(b.known, 0);
 
   const int top = g.index(Cell3{10, 10, 2}), middle = g.index(Cell3{10, 10, 1});
@@ -292,14 +292,14 @@ TEST(PoseModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted) 
   model.commit(-1, o);
   b = model.summarise(sure);
   EXPECT_EQ(b.known, 2);
-  EXPECT_TRUE(b.contradicted) << "the middle voxel was seen through";
+  EXPECT_TRUE(b.contradicted()) << "the middle voxel was seen through";
   EXPECT_FALSE(b.terminal);
 
   o.values = {CellValue::kObject, CellValue::kObject};
   model.commit(-1, o);
   model.commit(-1, o);  // two object reports in a row: confirmed, no longer waited for
   b = model.summarise(sure);
-  EXPECT_FALSE(b.contradicted);
+  EXPECT_FALSE(b.contradicted());
   EXPECT_EQ(b.known, 2);
 }
 

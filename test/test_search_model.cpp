@@ -276,7 +276,7 @@ TEST(SearchModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted
 
   pomcp::BeliefSummary b = s.model->summarise(sure);
   EXPECT_TRUE(b.concentrated);
-  EXPECT_FALSE(b.contradicted);
+  EXPECT_FALSE(b.contradicted());
   EXPECT_EQ(b.known, 0);
   EXPECT_FALSE(s.model->summarise(split).concentrated);
 
@@ -284,7 +284,7 @@ TEST(SearchModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted
   s.model->commit(-1, truth);
   b = s.model->summarise(sure);
   EXPECT_EQ(b.known, static_cast<int>(truth.cells.size()));
-  EXPECT_FALSE(b.contradicted);
+  EXPECT_FALSE(b.contradicted());
   EXPECT_EQ(b.top_key, s.poses[h].footprint.hash());
 
   // The same view with one of the L's cells reported empty: the cell, not confirmed, now
@@ -302,12 +302,12 @@ TEST(SearchModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted
   s.model->commit(-1, truth);
   s.model->commit(-1, flipped);
   b = s.model->summarise(sure);
-  EXPECT_TRUE(b.contradicted) << "one empty report to two object reports";
+  EXPECT_TRUE(b.contradicted()) << "one empty report to two object reports";
   EXPECT_EQ(b.known, static_cast<int>(truth.cells.size())) << "nothing new was decided";
   EXPECT_FALSE(b.terminal);
   // Confirmed at last (terminal_confirmations object reports in a row): no longer waited for.
   for (int k = 0; k < s.options.terminal_confirmations; ++k) s.model->commit(-1, truth);
-  EXPECT_FALSE(s.model->summarise(sure).contradicted);
+  EXPECT_FALSE(s.model->summarise(sure).contradicted());
 }
 
 // A cell whose predicted share lies on the threshold (search.share_margin): what a view

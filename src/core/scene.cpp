@@ -111,8 +111,13 @@ std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet p
 }
 
 bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
-                     const std::vector<bool>& occupied, Rng& rng, PlacedObject* out) {
-  const std::vector<PlacedObject> options = enumeratePlacements(shape, placement, grid, occupied);
+                     const std::vector<bool>& occupied, Rng& rng, PlacedObject* out,
+                     const std::function<bool(const PlacedObject&)>& accept) {
+  std::vector<PlacedObject> options = enumeratePlacements(shape, placement, grid, occupied);
+  if (accept)
+    options.erase(std::remove_if(options.begin(), options.end(),
+                                 [&](const PlacedObject& p) { return !accept(p); }),
+                  options.end());
   if (options.empty()) return false;
   *out = options[rng.uniformInt(static_cast<uint32_t>(options.size()))];
   return true;
@@ -179,8 +184,6 @@ PlacedObject readPlaced(const YAML::Node& n, const ObjectLibrary& lib, const std
     readField(n, "cx", field, origin, &pose.cx);
     readField(n, "cy", field, origin, &pose.cy);
     readField(n, "yaw_deg", field, origin, &yaw_deg);
-    if (!std::isfinite(pose.cx) || !std::isfinite(pose.cy))
-      throw ConfigError(origin, field, "cx and cy must be finite numbers");
     if (!std::isfinite(yaw_deg) || std::abs(yaw_deg) > 3600.0)
       throw ConfigError(origin, field + ".yaw_deg", "must be a finite angle in degrees");
     pose.yaw_rad = yaw_deg * M_PI / 180.0;
@@ -299,16 +302,9 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
   // One draw of a pose, on or off the grid as the spec says.
   auto draw = [&](const Shape& shape, PlacementSet placement, PlacedObject* out,
                   const std::function<bool(const PlacedObject&)>& accept) {
-    if (spec.continuous)
-      return randomOffGridPlacement(shape, placement, s.grid, occupied, rng, lib, out, 2000,
-                                    accept);
-    if (!accept) return randomPlacement(shape, placement, s.grid, occupied, rng, out);
-    std::vector<PlacedObject> options;
-    for (const PlacedObject& p : enumeratePlacements(shape, placement, s.grid, occupied))
-      if (accept(p)) options.push_back(p);
-    if (options.empty()) return false;
-    *out = options[rng.uniformInt(static_cast<uint32_t>(options.size()))];
-    return true;
+    return spec.continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng,
+                                                    lib, out, 2000, accept)
+                           : randomPlacement(shape, placement, s.grid, occupied, rng, out, accept);
   };
   if (!draw(lib.get(spec.object), spec.placement, &s.target, {}))
     throw std::runtime_error("random scene: no free pose for '" + spec.object + "'");

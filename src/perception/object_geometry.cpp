@@ -15,7 +15,6 @@ namespace perception {
 
 Eigen::Isometry3d objectPose(const PlacedObject& pose, const ObjectLibrary& lib,
                              double cell_size_m) {
-  if (!(cell_size_m > 0)) throw std::invalid_argument("objectPose: cell_size_m must be > 0");
   return pose.frame(lib, cell_size_m);
 }
 

@@ -328,7 +328,6 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
     ++out.contradicted_cells;
     out.disputed_cells += ever_object_.test(v);
   });
-  out.contradicted = out.contradicted_cells > 0;
   return out;
 }
 

@@ -409,6 +409,7 @@ pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) 
     andNot(andNot(top, blocked_), evidence_.confirmed()).forEach([&](int c) {
       bool empty = false, object = false;
       for (const RealView& v : views_) {
+        if (empty && object) break;
         if (margins && marginalCells(v.agent, out.top_hypothesis).test(c)) continue;
         empty = empty || v.empty.test(c);
         object = object || v.object.test(c);
@@ -416,7 +417,6 @@ pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) 
       out.contradicted_cells += empty;
       out.disputed_cells += empty && object;
     });
-    out.contradicted = out.contradicted_cells > 0;
   } else {
     out.terminal = last_view_saw_target_ && top.subsetOf(footprint_[agent_]);
   }

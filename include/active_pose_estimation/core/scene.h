@@ -144,9 +144,11 @@ std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet p
                                               const GridSpec& grid,
                                               const std::vector<Cell2>& occupied_cells);
 
-// Draws a random non-overlapping pose for `object` given the occupied cells; false if none.
+// Draws a random non-overlapping pose for `object` given the occupied cells (and, when
+// `accept` is given, one it accepts), uniformly over enumeratePlacements; false if none.
 bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
-                     const std::vector<bool>& occupied, Rng& rng, PlacedObject* out);
+                     const std::vector<bool>& occupied, Rng& rng, PlacedObject* out,
+                     const std::function<bool(const PlacedObject&)>& accept = {});
 // The same off the grid: a placement of the set (flat or upright, even odds under kAny), a
 // yaw uniform in [0, 2 pi) and a centre uniform over the grid, drawn until the object lies
 // within the grid and touches no occupied cell (and, when `accept` is given, it accepts);

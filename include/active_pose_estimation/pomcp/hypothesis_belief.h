@@ -82,9 +82,9 @@ struct BeliefSummary {
   bool terminal = false;  // the model's terminal rule holds: the phase may stop
   // What the settle rule (Episode::setSettleViews) reads; the model fills these in:
   bool concentrated = false;  // top_share is at least the terminal rule's share
-  bool contradicted = false;  // a cell the terminal rule still waits for was reported empty
-  int contradicted_cells = 0; // how many such cells
-  int disputed_cells = 0;     // how many of them some view also reported as object
+  int contradicted_cells = 0;  // cells the terminal rule still waits for, reported empty
+  int disputed_cells = 0;      // how many of them some view also reported as object
+  bool contradicted() const { return contradicted_cells > 0; }
   int known = 0;              // cells (voxels) the real views have decided so far
 };
 
