@@ -158,10 +158,10 @@ void readPerception(const YAML::Node& root, const std::string& origin,
   checkKeys(root, {"colours", "grid", "binary", "voxels", "icp"}, "perception", origin);
   if (const YAML::Node n = root["colours"]) {
     const std::string path = "perception.colours";
-    checkKeys(
-        n, {"target_hue_deg", "target_hue_tolerance_deg", "min_saturation", "max_table_value_drop",
-            "normalise_illumination", "min_reference_value"},
-        path, origin);
+    checkKeys(n,
+              {"target_hue_deg", "target_hue_tolerance_deg", "min_saturation",
+               "max_table_value_drop", "normalise_illumination", "min_reference_value"},
+              path, origin);
     readField(n, "target_hue_deg", path, origin, &o->colours.target_hue_deg);
     readField(n, "target_hue_tolerance_deg", path, origin, &o->colours.target_hue_tolerance_deg);
     readField(n, "min_saturation", path, origin, &o->colours.min_saturation);
@@ -182,11 +182,11 @@ void readPerception(const YAML::Node& root, const std::string& origin,
   }
   if (const YAML::Node n = root["voxels"]) {
     const std::string path = "perception.voxels";
-    checkKeys(n,
-              {"min_points_per_quadrant", "min_points_per_voxel", "edge_margin_m",
-               "min_face_area_px", "min_face_width_px", "min_border_px", "min_depth_m",
-               "max_depth_m", "stereo_baseline_m"},
-              path, origin);
+    checkKeys(
+        n,
+        {"min_points_per_quadrant", "min_points_per_voxel", "edge_margin_m", "min_face_area_px",
+         "min_face_width_px", "min_border_px", "min_depth_m", "max_depth_m", "stereo_baseline_m"},
+        path, origin);
     readField(n, "edge_margin_m", path, origin, &o->edge_margin_m);
     readField(n, "min_points_per_quadrant", path, origin, &o->min_points_per_quadrant);
     readField(n, "min_points_per_voxel", path, origin, &o->min_points_per_voxel);
@@ -219,7 +219,6 @@ void readPerception(const YAML::Node& root, const std::string& origin,
     readField(n, "flying_pixel_max_incidence_deg", path, origin,
               &o->flying_pixel_max_incidence_deg);
     readField(n, "min_point_height_m", path, origin, &o->min_point_height_m);
-
   }
 }
 
@@ -241,8 +240,7 @@ Configuration fromNode(const YAML::Node& root, const std::string& origin) {
   if (const YAML::Node n = root["error"]) readError(n, origin, &c.shared.error);
   if (const YAML::Node n = root["search"]) readSearch(n, origin, &c.search);
   if (const YAML::Node n = root["pose"]) readPose(n, origin, &c.pose);
-  if (const YAML::Node n = root["perception"])
-    readPerception(n, origin, &c.perception, &c.shared);
+  if (const YAML::Node n = root["perception"]) readPerception(n, origin, &c.perception, &c.shared);
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

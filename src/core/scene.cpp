@@ -52,8 +52,7 @@ void Scene::validate(const ObjectLibrary& lib) const {
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const std::string f = "obstacles[" + std::to_string(i) + "]";
     if (!grid.contains(obstacles[i])) throw std::invalid_argument(f + ": off the grid");
-    if (owner[grid.index(obstacles[i])] >= 0)
-      throw std::invalid_argument(f + ": under an object");
+    if (owner[grid.index(obstacles[i])] >= 0) throw std::invalid_argument(f + ": under an object");
   }
   if (!grid.contains(agent_start)) throw std::invalid_argument("agent_start: off the grid");
 }
@@ -248,9 +247,9 @@ Scene loadSceneString(const std::string& yaml, const ObjectLibrary& lib,
     PlacementSet placement = PlacementSet::kFlat;
     PlacedObject p = readPlaced(n, lib, field, origin, &random, &continuous, &placement);
     const Shape& shape = lib.get(p.object);
-    if (random && !(continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng,
-                                                        lib, &p)
-                               : randomPlacement(shape, placement, s.grid, occupied, rng, &p)))
+    if (random &&
+        !(continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng, lib, &p)
+                     : randomPlacement(shape, placement, s.grid, occupied, rng, &p)))
       throw ConfigError(origin, field, "no free pose on the grid for '" + p.object + "'");
     if (!random) {
       bool inside = !p.off_grid || p.withinGrid(lib, s.grid);
@@ -302,8 +301,8 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
   // One draw of a pose, on or off the grid as the spec says.
   auto draw = [&](const Shape& shape, PlacementSet placement, PlacedObject* out,
                   const std::function<bool(const PlacedObject&)>& accept) {
-    return spec.continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng,
-                                                    lib, out, 2000, accept)
+    return spec.continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng, lib,
+                                                    out, 2000, accept)
                            : randomPlacement(shape, placement, s.grid, occupied, rng, out, accept);
   };
   if (!draw(lib.get(spec.object), spec.placement, &s.target, {}))

@@ -18,8 +18,8 @@ std::array<double, 36> beliefCovariance(const PoseEpisode& pose, const ObjectLib
   Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
   const auto& belief = pose.episode().planner().belief();
   for (size_t i = 0; i < belief.particles.size(); ++i) {
-    const Eigen::Isometry3d p = perception::objectPose(
-        pose.poses()[belief.particles[i].hypothesis].pose, lib, cell_size_m);
+    const Eigen::Isometry3d p =
+        perception::objectPose(pose.poses()[belief.particles[i].hypothesis].pose, lib, cell_size_m);
     Eigen::Matrix<double, 6, 1> d;
     d.head<3>() = p.translation() - estimate.translation();
     const Eigen::AngleAxisd r(estimate.linear().transpose() * p.linear());

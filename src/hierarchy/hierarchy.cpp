@@ -19,9 +19,9 @@ GridHierarchyWorld::GridHierarchyWorld(const Scene& scene, const ObjectLibrary& 
 
 PoseWorld& GridHierarchyWorld::pose() {
   if (!pose_)
-    pose_ = std::make_unique<PoseGridWorld>(
-        scene_, lib_, shared_, search_.agentCell(),
-        Rng::derive(episode_seed_, SeedStream::kPoseWorldNoise));
+    pose_ =
+        std::make_unique<PoseGridWorld>(scene_, lib_, shared_, search_.agentCell(),
+                                        Rng::derive(episode_seed_, SeedStream::kPoseWorldNoise));
   return *pose_;
 }
 
@@ -45,8 +45,7 @@ HierarchyResult runHierarchy(const Configuration& config, const ObjectLibrary& l
       config.shared, config.search, lib, scene, &world.search(),
       Rng::derive(episode_seed, SeedStream::kSearchPlanner), options.on_search_step,
       [&](const SearchEpisode& e) {
-        if (with_pose && pomcp::concluded(e.episode().stopReason()))
-          handoff = makeHandOff(e);
+        if (with_pose && pomcp::concluded(e.episode().stopReason())) handoff = makeHandOff(e);
       },
       options.cancelled);
   if (r.search.stop == pomcp::StopReason::kCancelled || !with_pose || !r.search.concluded()) {
@@ -60,8 +59,8 @@ HierarchyResult runHierarchy(const Configuration& config, const ObjectLibrary& l
       [&](const PoseEpisode& e) {
         const auto start = std::chrono::steady_clock::now();
         static const std::vector<Eigen::Vector3d> kNone;
-        r.estimate = finalEstimate(e, lib, config.shared.grid.cell_size_m,
-                                   points ? *points : kNone, config.perception.icp);
+        r.estimate = finalEstimate(e, lib, config.shared.grid.cell_size_m, points ? *points : kNone,
+                                   config.perception.icp);
         r.refinement_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       },

@@ -32,10 +32,9 @@ namespace {
 std::string describe(const PlacedObject& p, const Eigen::Isometry3d& pose, size_t voxels) {
   char buf[256];
   const Eigen::Vector3d t = pose.translation();
-  std::snprintf(buf, sizeof(buf),
-                "%s anchor (%d, %d) orientation %d at (%.4f, %.4f, %.4f) m, %zu voxels",
-                p.object.c_str(), p.anchor.x, p.anchor.y, p.orientation, t.x(), t.y(), t.z(),
-                voxels);
+  std::snprintf(
+      buf, sizeof(buf), "%s anchor (%d, %d) orientation %d at (%.4f, %.4f, %.4f) m, %zu voxels",
+      p.object.c_str(), p.anchor.x, p.anchor.y, p.orientation, t.x(), t.y(), t.z(), voxels);
   return buf;
 }
 
@@ -55,11 +54,10 @@ EstimateCheck checkEstimate(const PlacedObject& estimate, std::vector<Cell3> est
   c.translation_m = err.translation_m;
   c.rotation_rad = err.rotation_rad;
   std::ostringstream s;
-  s << "estimate: " << describe(estimate, estimated_pose, estimated_voxels.size())
-    << " | truth: "
+  s << "estimate: " << describe(estimate, estimated_pose, estimated_voxels.size()) << " | truth: "
     << describe(truth, perception::objectPose(truth, lib, cell_size_m), true_voxels.size())
-    << " | cells " << (c.cells_equal ? "equal" : "DIFFER") << ", error "
-    << c.translation_m * 1e3 << " mm, " << c.rotation_rad << " rad";
+    << " | cells " << (c.cells_equal ? "equal" : "DIFFER") << ", error " << c.translation_m * 1e3
+    << " mm, " << c.rotation_rad << " rad";
   c.text = s.str();
   return c;
 }

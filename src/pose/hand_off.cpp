@@ -60,8 +60,7 @@ void validateHandOff(const BeliefHandOff& h, const ObjectLibrary& lib, const Gri
   if (!(sum > 0.0) || !std::isfinite(sum)) fail("particles", "the weights sum to 0 (or overflow)");
 }
 
-pomcp::Belief<PoseState> handOffBelief(
-const BeliefHandOff& handoff, const PoseSpace3D& poses,
+pomcp::Belief<PoseState> handOffBelief(const BeliefHandOff& handoff, const PoseSpace3D& poses,
                                        int agent_index) {
   std::unordered_map<uint64_t, std::vector<int>> by_footprint;
   for (int i = 0; i < poses.size(); ++i) by_footprint[poses[i].footprint.hash()].push_back(i);

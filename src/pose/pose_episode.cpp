@@ -25,8 +25,8 @@ PoseObservation PoseGridWorld::observe() {
   const auto pose = cameraPoseOverCell(g, agent_, shared_.camera);
   const std::vector<int> candidates = voxelCandidates(g, pose, shared_.camera.intrinsics);
   PoseObservation o;
-  o.voxels = visibleVoxels(g, pose, shared_.camera.intrinsics, candidates, occupied_,
-                           shared_.visibility);
+  o.voxels =
+      visibleVoxels(g, pose, shared_.camera.intrinsics, candidates, occupied_, shared_.visibility);
   // An obstacle is grey to the camera: perception calls it another object, as here.
   for (int v : o.voxels)
     o.values.push_back(shared_.error.report(

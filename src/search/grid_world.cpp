@@ -10,7 +10,6 @@
 
 namespace ape {
 
-
 GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedOptions& shared,
                      ObservationKind kind, uint64_t noise_seed)
     : shared_(shared),

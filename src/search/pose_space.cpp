@@ -31,8 +31,8 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
       if (!h.footprint.test(i)) h.cells.push_back(i);
       h.footprint.set(i);
     }
-    h.centre = grid.index(
-        Cell2{p.anchor.x + (ori.extent.x - 1) / 2, p.anchor.y + (ori.extent.y - 1) / 2});
+    h.centre =
+        grid.index(Cell2{p.anchor.x + (ori.extent.x - 1) / 2, p.anchor.y + (ori.extent.y - 1) / 2});
     poses_.push_back(std::move(h));
   }
   if (poses_.empty())

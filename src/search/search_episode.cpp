@@ -16,9 +16,8 @@ std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid) {
 }
 
 SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& options,
-                             const Shape& target, Cell2 start,
-                             const std::vector<Cell2>& obstacles, uint64_t seed,
-                             bool plan_actions, const PlacedObject* truth) {
+                             const Shape& target, Cell2 start, const std::vector<Cell2>& obstacles,
+                             uint64_t seed, bool plan_actions, const PlacedObject* truth) {
   if (truth && options.policy != SearchPolicy::kOracle)
     throw std::invalid_argument("search episode: only the oracle policy is given the truth");
   pomcp::PlannerOptions planner = options.planner;
@@ -46,9 +45,8 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
     }
     case SearchPolicy::kGreedy: {
       auto greedy = std::make_shared<GreedyPolicy>(seed);
-      e->setPolicy([m, e, greedy] {
-        return greedy->next(*m, e->planner().belief(), e->summary());
-      });
+      e->setPolicy(
+          [m, e, greedy] { return greedy->next(*m, e->planner().belief(), e->summary()); });
       break;
     }
     case SearchPolicy::kOracle: {
@@ -62,12 +60,12 @@ SearchEpisode::SearchEpisode(const SharedOptions& shared, const SearchOptions& o
             "lies between the hypotheses (not supported with continuous placements yet)");
       const int h = findTrueHypothesis(*poses_, target, *truth);
       if (h < 0)
-        throw std::invalid_argument("search.policy: oracle: the true pose is none of the "
-                                    "search's hypotheses (search.placement)");
+        throw std::invalid_argument(
+            "search.policy: oracle: the true pose is none of the "
+            "search's hypotheses (search.placement)");
       auto oracle = std::make_shared<OraclePolicy>(h, seed);
-      e->setPolicy([m, e, oracle] {
-        return oracle->next(*m, e->planner().belief(), e->summary());
-      });
+      e->setPolicy(
+          [m, e, oracle] { return oracle->next(*m, e->planner().belief(), e->summary()); });
       break;
     }
   }

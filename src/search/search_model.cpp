@@ -134,8 +134,10 @@ pomcp::StepResult SearchModel::step(const State& s, int action, State* next, Rng
           const int n = cell_moves_.next(c, a);  // the table cell beside it
           if (n < 0) continue;
           const uint64_t bit = uint64_t{1} << (n & 63);
-          if ((known_.words[n >> 6] | s.seen.words[n >> 6]) & bit) --delta;
-          else if (!(fp.words[n >> 6] & bit)) ++delta;
+          if ((known_.words[n >> 6] | s.seen.words[n >> 6]) & bit)
+            --delta;
+          else if (!(fp.words[n >> 6] & bit))
+            ++delta;
         }
       }
     }
@@ -281,7 +283,8 @@ void checkKind(const SearchObservation& o, ObservationKind expected) {
 }
 }  // namespace
 
-double SearchModel::observationLogLikelihood(const State& s, int action, const Observation& o) const {
+double SearchModel::observationLogLikelihood(const State& s, int action,
+                                             const Observation& o) const {
   checkKind(o, options_.observation);
   CellMask object, empty;
   if (o.kind == ObservationKind::kGrid) observationMasks(o, num_cells_, &object, &empty);

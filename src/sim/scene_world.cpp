@@ -15,7 +15,8 @@ WorldDescription worldFromScene(const ape::Scene& scene, const ape::ObjectLibrar
   WorldDescription world;
   world.table_size_x_m = scene.grid.width * c + 2.0 * colours.table_margin_m;
   world.table_size_y_m = scene.grid.height * c + 2.0 * colours.table_margin_m;
-  world.table_center_xy_m = Eigen::Vector2d(0.5 * scene.grid.width * c, 0.5 * scene.grid.height * c);
+  world.table_center_xy_m =
+      Eigen::Vector2d(0.5 * scene.grid.width * c, 0.5 * scene.grid.height * c);
   world.table_rgb = colours.table;
 
   // An object's cubes where they lie, on the grid or off it.

@@ -38,7 +38,9 @@ namespace {
 // The signal that asked the run to end; 0: none.
 volatile std::sig_atomic_t g_signal = 0;
 
-void onSignal(int sig) { g_signal = sig; }
+void onSignal(int sig) {
+  g_signal = sig;
+}
 
 // SIGINT and SIGTERM ask the run to end (runExperiment looks between episodes and steps).
 // SA_RESETHAND: a second one ends the program at once; SA_RESTART: a write under way is not
@@ -114,7 +116,7 @@ std::string notANumber(const std::string& text, T* value) {
   const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
   if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range";
   if (text.empty() || ec != std::errc() || ptr != end) {
-    const char* kind = !std::is_integral_v<T>   ? "a number"
+    const char* kind = !std::is_integral_v<T>  ? "a number"
                        : std::is_unsigned_v<T> ? "a whole number >= 0"
                                                : "a whole number";
     return "'" + text + "' is not " + kind;
@@ -178,8 +180,9 @@ int main(int argc, char** argv) {
   app.add_option("--camera-tilt-deg", tilt_deg,
                  "the camera's pitch towards its image's top, deg, 0..45 (default: the config's "
                  "camera.tilt_deg, 0: straight down)");
-  app.add_option("--camera-yaw-deg", yaw_deg,
-                 "the camera's turn about the vertical, deg (default: the config's camera.yaw_deg)");
+  app.add_option(
+      "--camera-yaw-deg", yaw_deg,
+      "the camera's turn about the vertical, deg (default: the config's camera.yaw_deg)");
   app.add_option("--phase", cfg.phase, "search | search+pose")->capture_default_str();
   app.add_option("--observation", over.observation, "grid | binary (default: the config's)");
   app.add_option("--objects", objects_file,
@@ -269,16 +272,19 @@ int main(int argc, char** argv) {
     // where its depth returns points.
     ape::sim::adoptSensorModel(cfg.sensor, &cfg.config.shared);
     cfg.seed = seed ? *seed : cfg.config.search.planner.seed;
-    if (pose_prior == "handoff") cfg.pose_prior = ape::PosePrior::kHandOff;
-    else if (pose_prior == "uniform") cfg.pose_prior = ape::PosePrior::kUniform;
-    else throw std::invalid_argument("--pose-prior: '" + pose_prior + "' (handoff, uniform)");
+    if (pose_prior == "handoff")
+      cfg.pose_prior = ape::PosePrior::kHandOff;
+    else if (pose_prior == "uniform")
+      cfg.pose_prior = ape::PosePrior::kUniform;
+    else
+      throw std::invalid_argument("--pose-prior: '" + pose_prior + "' (handoff, uniform)");
     if (!start.empty()) {
       const size_t comma = start.find(',');
       if (comma == std::string::npos)
         throw std::invalid_argument("--start: expected x,y, got '" + start + "'");
       ape::Cell2 c;
-      for (auto [part, out] : {std::pair{start.substr(0, comma), &c.x},
-                               std::pair{start.substr(comma + 1), &c.y}}) {
+      for (auto [part, out] :
+           {std::pair{start.substr(0, comma), &c.x}, std::pair{start.substr(comma + 1), &c.y}}) {
         const std::string problem = notANumber(part, out);
         if (!problem.empty()) throw std::invalid_argument("--start " + start + ": " + problem);
       }
@@ -327,11 +333,11 @@ int main(int argc, char** argv) {
         csv->writeRow(row.str());
       }
       const ape::HierarchyResult& h = r.result;
-      std::fprintf(
-          stderr, "episode %d %s: search %s in %d steps (%s)%s\n", r.index, r.object.c_str(),
-          h.success.search ? "found it" : (h.search.concluded() ? "WRONG" : "not found"),
-          h.search.steps, stopInWords(h.search.stop),
-          h.search.error.empty() ? "" : (" (" + h.search.error + ")").c_str());
+      std::fprintf(stderr, "episode %d %s: search %s in %d steps (%s)%s\n", r.index,
+                   r.object.c_str(),
+                   h.success.search ? "found it" : (h.search.concluded() ? "WRONG" : "not found"),
+                   h.search.steps, stopInWords(h.search.stop),
+                   h.search.error.empty() ? "" : (" (" + h.search.error + ")").c_str());
       if (cfg.verbose) {
         std::fprintf(stderr, "  believed cells: %s\n  true cells:     %s\n",
                      cellsToString(h.search.estimate).c_str(),
@@ -347,11 +353,10 @@ int main(int argc, char** argv) {
                      h.success.pose                                  ? "estimated"
                      : h.pose.estimated_voxels == h.pose.true_voxels ? "right, but not by the rule"
                                                                      : "WRONG",
-                     h.pose.steps,
-                     stopInWords(h.pose.stop),
-                     e.orientation < 4 ? "flat" : "upright", 90 * (e.orientation % 4),
-                     e.anchor.x, e.anchor.y, t.orientation < 4 ? "flat" : "upright",
-                     90 * (t.orientation % 4), t.anchor.x, t.anchor.y);
+                     h.pose.steps, stopInWords(h.pose.stop), e.orientation < 4 ? "flat" : "upright",
+                     90 * (e.orientation % 4), e.anchor.x, e.anchor.y,
+                     t.orientation < 4 ? "flat" : "upright", 90 * (t.orientation % 4), t.anchor.x,
+                     t.anchor.y);
       }
       if (h.refined)
         std::fprintf(stderr,

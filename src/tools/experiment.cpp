@@ -66,11 +66,10 @@ void checkTargetAdmitted(const ExperimentConfig& cfg, const Scene& scene, Placem
   if (std::find(ids.begin(), ids.end(), scene.target.orientation) != ids.end()) return;
   const bool flat = scene.target.orientation < 4;
   const std::string target = flat ? "flat" : "upright";
-  throw std::invalid_argument("--scene " + cfg.scene_file + ": the target " +
-                              scene.target.object + (flat ? " lies flat" : " stands upright") +
-                              ", but " + phase + " admits " + toString(admitted) +
-                              " placements only: set " + key + " (" + option + ") to " + target +
-                              " or any");
+  throw std::invalid_argument("--scene " + cfg.scene_file + ": the target " + scene.target.object +
+                              (flat ? " lies flat" : " stands upright") + ", but " + phase +
+                              " admits " + toString(admitted) + " placements only: set " + key +
+                              " (" + option + ") to " + target + " or any");
 }
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
@@ -289,18 +288,22 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
       << h.pose.estimate.orientation << ',' << f.mean_pose_planning_ms << ',';
   if (h.refined)
     out << 1e3 * h.check->translation_m << ',' << h.check->rotation_rad * 180.0 / M_PI << ',';
-  else out << ",,";  // empty: no refined pose (grid world, or no pose phase)
+  else
+    out << ",,";  // empty: no refined pose (grid world, or no pose phase)
   out << r.wall_s << ',' << '"' << h.search.error << h.pose.error << '"' << ','
       << pomcp::toString(h.search.stop) << ',' << (h.pose_ran ? pomcp::toString(h.pose.stop) : "")
       << ',' << cfg.occluders << ',' << h.success.end_to_end << ',';
-  if (h.refined) out << h.estimate->confidence << ',' << 1e3 * h.estimate->positionSpreadM();
-  else out << ',';  // empty: as the pose error
+  if (h.refined)
+    out << h.estimate->confidence << ',' << 1e3 * h.estimate->positionSpreadM();
+  else
+    out << ',';  // empty: as the pose error
   out << ',' << toString(cfg.config.search.policy) << ',';
   if (std::isfinite(r.arm_error_mm)) out << r.arm_error_mm;  // empty: no arm error
   out << ',';
   if (t.off_grid)  // empty on the grid (its pose is the anchor and orientation)
     out << t.off_grid->cx << ',' << t.off_grid->cy << ',' << t.off_grid->yaw_rad * 180.0 / M_PI;
-  else out << ",,";
+  else
+    out << ",,";
   out << ',' << 1e3 * h.search.top_error.translation_m << ','
       << h.search.top_error.rotation_rad * 180.0 / M_PI << '\n';
 }
@@ -350,11 +353,14 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["wall_s"] = wall_s;
   // Where the episodes' time went (seconds, summed over the episodes; EpisodeTimes).
   const EpisodeTimes& t = total.times;
-  j["time_s"] = {{"setup", t.setup_s},           {"move", t.move_s},
-                 {"render", t.render_s},         {"perception", t.perception_s},
+  j["time_s"] = {{"setup", t.setup_s},
+                 {"move", t.move_s},
+                 {"render", t.render_s},
+                 {"perception", t.perception_s},
                  {"search_planning", t.search_planning_s},
                  {"pose_planning", t.pose_planning_s},
-                 {"icp", t.icp_s},               {"other", t.other_s},
+                 {"icp", t.icp_s},
+                 {"other", t.other_s},
                  {"episodes", total.wall_s}};
   nlohmann::json po = nlohmann::json::object();
   for (const auto& name : order) {
@@ -374,7 +380,8 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["phase"] = cfg.phase;
   j["observation"] = toString(cfg.config.search.observation);
   j["policy"] = toString(cfg.config.search.policy);
-  if (cfg.withPose()) j["pose_prior"] = cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform";
+  if (cfg.withPose())
+    j["pose_prior"] = cfg.pose_prior == PosePrior::kHandOff ? "handoff" : "uniform";
   j["n_sim"] = cfg.config.search.planner.num_simulations;
   j["particles"] = cfg.config.search.planner.num_particles;
   j["seed"] = cfg.seed;

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <ostream>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -18,26 +18,26 @@
 namespace ape {
 
 struct ExperimentConfig {
-  std::string world = "grid";     // grid | bullet
-  std::string urdf_path;          // bullet: the Panda URDF
-  sim::SensorProfile sensor;      // bullet: the camera's profile (--sensor; default ideal)
-  bool arm_error = false;         // bullet: the profile's arm errors (--arm-error)
-  std::string phase = "search";   // search | search+pose
+  std::string world = "grid";        // grid | bullet
+  std::string urdf_path;             // bullet: the Panda URDF
+  sim::SensorProfile sensor;         // bullet: the camera's profile (--sensor; default ideal)
+  bool arm_error = false;            // bullet: the profile's arm errors (--arm-error)
+  std::string phase = "search";      // search | search+pose
   std::vector<std::string> objects;  // in turn; empty = every object of the library
-  std::string scene_file;         // instead of random scenes
+  std::string scene_file;            // instead of random scenes
   int distractors = 0;
-  int occluders = 0;  // tall objects next to the target (RandomSceneSpec)
-  bool continuous = false;  // random scenes: objects off the grid (RandomSceneSpec)
-  std::optional<Cell2> start;     // random scenes: the camera's first cell (default (0, 0))
+  int occluders = 0;           // tall objects next to the target (RandomSceneSpec)
+  bool continuous = false;     // random scenes: objects off the grid (RandomSceneSpec)
+  std::optional<Cell2> start;  // random scenes: the camera's first cell (default (0, 0))
 
-  int episodes = 100;             // per object
+  int episodes = 100;  // per object
   uint64_t seed = 1;
   int shard_index = 0;
   int shard_count = 1;
-  bool verbose = false;           // print every step
-  Configuration config;           // search, pose and perception (bullet world)
+  bool verbose = false;  // print every step
+  Configuration config;  // search, pose and perception (bullet world)
   PosePrior pose_prior = PosePrior::kHandOff;
-  SuccessRule success;            // the end-to-end rule's tolerances
+  SuccessRule success;  // the end-to-end rule's tolerances
   bool withPose() const { return phase == "search+pose"; }
 };
 
@@ -56,8 +56,7 @@ struct EpisodeTimes {
   double other_s = 0.0;
   // Every part but other_s.
   double measured() const {
-    return setup_s + move_s + render_s + perception_s + search_planning_s + pose_planning_s +
-           icp_s;
+    return setup_s + move_s + render_s + perception_s + search_planning_s + pose_planning_s + icp_s;
   }
   EpisodeTimes& operator+=(const EpisodeTimes& o);
 };
@@ -84,17 +83,17 @@ struct EpisodeRecord {
 
 struct Figures {
   int episodes = 0;
-  double success_rate = 0.0;      // hierarchy/success.h: the search's
-  double mean_steps = 0.0;        // search steps
+  double success_rate = 0.0;       // hierarchy/success.h: the search's
+  double mean_steps = 0.0;         // search steps
   double pose_success_rate = 0.0;  // the pose phase's, over every episode
   double end_to_end_rate = 0.0;
-  double mean_pose_steps = 0.0;   // over the episodes whose pose phase ran
+  double mean_pose_steps = 0.0;  // over the episodes whose pose phase ran
   double mean_pose_planning_ms = 0.0;
-  int pose_refined = 0;             // episodes with a refined pose error (bullet world)
+  int pose_refined = 0;  // episodes with a refined pose error (bullet world)
   double median_pose_error_mm = 0.0;
   double median_pose_error_deg = 0.0;
   double median_confidence = 0.0;  // over the refined episodes
-  int arm_errors = 0;               // episodes with an arm error (--arm-error)
+  int arm_errors = 0;              // episodes with an arm error (--arm-error)
   double median_arm_error_mm = 0.0;
   double mean_planning_ms = 0.0;
   double p95_planning_ms = 0.0;

@@ -1,4 +1,5 @@
-// Scenes: the target object and its pose, distractors, obstacles, the start cell (doc/design.md section 2).
+// Scenes: the target object and its pose, distractors, obstacles, the start cell (doc/design.md
+// section 2).
 //
 //   grid: {width: 20, height: 20, levels: 5, cell_size_m: 0.02}   # optional
 //   seed: 7

@@ -33,7 +33,7 @@ struct PoseEstimate {
   // squared over the cell size squared on the rotation diagonal. A spread to gate on, not a
   // calibrated posterior.
   std::array<double, 36> covariance{};
-  double top_share = 0.0;   // the belief's share of the estimated voxel set
+  double top_share = 0.0;  // the belief's share of the estimated voxel set
   // top_share times the share of the observed target points within
   // perception.icp.inlier_distance_m of the model at the estimate; in [0, 1]; 0 when no
   // target point was seen.

@@ -65,7 +65,7 @@ Scene drawEpisodeScene(RandomSceneSpec spec, int distractors, const ObjectLibrar
                        uint64_t episode_seed);
 
 struct HierarchyOptions {
-  bool with_pose = true;                 // false: the search alone
+  bool with_pose = true;  // false: the search alone
   PosePrior pose_prior = PosePrior::kHandOff;
   SuccessRule success;
   std::function<void(const pomcp::StepRecord&)> on_search_step, on_pose_step;

@@ -51,7 +51,7 @@ struct EstimateCheck {
   bool off_grid = false;       // the truth lies off the grid: only the pose's error counts
   double translation_m = 0.0;  // the estimated pose's error (ape::poseError)
   double rotation_rad = 0.0;
-  std::string text;            // "estimate: ... | truth: ... | cells ..., error ..." (a log line)
+  std::string text;  // "estimate: ... | truth: ... | cells ..., error ..." (a log line)
   // The voxels are right and the pose within the rule's tolerances (off the grid: the pose
   // within the rule's off-grid tolerances).
   bool within(const SuccessRule& rule) const;

@@ -53,8 +53,8 @@ void sampleHypotheses(const std::vector<double>& log_weights, int n, Rng& rng, E
   }
   for (int k = 0; k < n; ++k) {
     const double u = rng.uniform01() * acc;
-    const size_t i = std::min<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin(),
-                                      cdf.size() - 1);
+    const size_t i =
+        std::min<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin(), cdf.size() - 1);
     emit(static_cast<int>(i));
   }
 }
@@ -81,11 +81,11 @@ struct BeliefSummary {
   double entropy_bits = 0.0;
   bool terminal = false;  // the model's terminal rule holds: the phase may stop
   // What the settle rule (Episode::setSettleViews) reads; the model fills these in:
-  bool concentrated = false;  // top_share is at least the terminal rule's share
+  bool concentrated = false;   // top_share is at least the terminal rule's share
   int contradicted_cells = 0;  // cells the terminal rule still waits for, reported empty
   int disputed_cells = 0;      // how many of them some view also reported as object
   bool contradicted() const { return contradicted_cells > 0; }
-  int known = 0;              // cells (voxels) the real views have decided so far
+  int known = 0;  // cells (voxels) the real views have decided so far
 };
 
 // Groups the belief by key_of(hypothesis index) -> uint64_t (terminal left false). States

@@ -50,8 +50,8 @@ class PoseEpisode {
   PoseEpisode(const SharedOptions& shared, const PoseOptions& options, const Shape& target,
               Cell2 start, const std::vector<Cell2>& obstacles, uint64_t seed,
               const BeliefHandOff* handoff, bool plan_actions = true);
-  PoseEpisode(SharedOptions&&, const PoseOptions&, const Shape&, Cell2,
-              const std::vector<Cell2>&, uint64_t, const BeliefHandOff*, bool = true) = delete;
+  PoseEpisode(SharedOptions&&, const PoseOptions&, const Shape&, Cell2, const std::vector<Cell2>&,
+              uint64_t, const BeliefHandOff*, bool = true) = delete;
 
   pomcp::Decision observe(const PoseObservation& o, Cell2 agent) {
     return episode_->observe(o, agent);
@@ -75,7 +75,7 @@ class PoseEpisode {
 struct PoseResult : pomcp::EpisodeOutcome {
   PlacedObject estimate;
   std::vector<Cell3> estimated_voxels, true_voxels;  // off the grid: the voxels it covers
-  bool truth_off_grid = false;                        // the target lies off the grid
+  bool truth_off_grid = false;                       // the target lies off the grid
 };
 
 enum class PosePrior { kHandOff, kUniform };

@@ -58,9 +58,9 @@ class PoseSpace3D {
 // R_3D = P_action + P_re-observe + R_terminal + R_refinement (paper §IV-B).
 struct PoseRewards {
   double action = -1.0;
-  double reobserve = -2.0;   // when a step sees no voxel it had not seen
+  double reobserve = -2.0;  // when a step sees no voxel it had not seen
   double terminal = 100.0;
-  double refinement = 2.0;   // per voxel the map holds as object that is seen empty
+  double refinement = 2.0;  // per voxel the map holds as object that is seen empty
 };
 
 struct PoseOptions : PhaseOptions {
@@ -150,16 +150,16 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
   const PoseSpace3D* poses_;
   int num_cells_;
   int active_words_;
-  std::vector<Eigen::Isometry3d> camera_pose_;  // per agent cell
-  std::vector<std::vector<int>> in_view_;       // per agent cell: voxels in the image
+  std::vector<Eigen::Isometry3d> camera_pose_;        // per agent cell
+  std::vector<std::vector<int>> in_view_;             // per agent cell: voxels in the image
   mutable std::unordered_map<uint64_t, View> views_;  // (agent, hypothesis) -> view
   ErrorLogRatios log_ratios_;
   PoseRollout rollout_;
   std::vector<double> log_prior_;
 
-  Grid3D map_;                 // the real context (and the agent's cell: the base)
-  VoxelMask known_;            // voxels seen in real observations
-  VoxelMask prior_object_;     // level-0 voxels the 2D map holds as object (for R_refinement)
+  Grid3D map_;              // the real context (and the agent's cell: the base)
+  VoxelMask known_;         // voxels seen in real observations
+  VoxelMask prior_object_;  // level-0 voxels the 2D map holds as object (for R_refinement)
   // Per-voxel reports; a voxel is confirmed object after terminal_confirmations in a row.
   CellEvidence<VoxelMask> evidence_;
   // Occluders the real context knows: obstacle columns and voxels seen as other objects.

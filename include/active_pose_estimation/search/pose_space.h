@@ -13,9 +13,9 @@ namespace ape {
 
 struct PoseHypothesis {
   PlacedObject pose;
-  CellMask footprint;  // 2D cells under the object
+  CellMask footprint;      // 2D cells under the object
   std::vector<int> cells;  // the same cells as linear indices (at most 32: a 5 x 5 glyph)
-  int centre = 0;      // linear index of the cell nearest the footprint's centre
+  int centre = 0;          // linear index of the cell nearest the footprint's centre
 };
 
 class PoseSpace {

@@ -105,10 +105,10 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   // The view of one orientation at one offset of its anchor from the camera's cell.
   struct Apparent {
     bool known = false;
-    bool seen = false;            // binary
-    uint32_t footprint_bits = 0;  // which of the orientation's footprint cells are among them
-    std::vector<int16_t> cells;   // object cells: indices into raster().reportedCells(),
-                                  // ascending (so are their linear indices)
+    bool seen = false;              // binary
+    uint32_t footprint_bits = 0;    // which of the orientation's footprint cells are among them
+    std::vector<int16_t> cells;     // object cells: indices into raster().reportedCells(),
+                                    // ascending (so are their linear indices)
     std::vector<int16_t> marginal;  // cells on the share threshold (options().share_margin),
                                     // object or not: no evidence either way; ascending
   };
@@ -128,9 +128,9 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   const SharedOptions& shared_;
   SearchOptions options_;
   const PoseSpace* poses_;
-  int num_cells_;                    // the table's (per-agent arrays have cameras().size())
-  GridMoves cell_moves_;             // the table cells' neighbours
-  int active_words_;                 // mask words that hold grid cells
+  int num_cells_;         // the table's (per-agent arrays have cameras().size())
+  GridMoves cell_moves_;  // the table cells' neighbours
+  int active_words_;      // mask words that hold grid cells
   std::shared_ptr<const ViewRaster> raster_;
   std::vector<CellMask> footprint_;  // per agent cell: the cells its view reports
   std::vector<std::vector<int>> footprint_cells_;

@@ -26,13 +26,11 @@ namespace ape::sim {
 struct SceneColours {
   Eigen::Vector3f target{0.85f, 0.10f, 0.10f};  ///< red (doc/design.md section 2)
   /// Cycled over the distractors: blue, green, yellow, purple.
-  std::vector<Eigen::Vector3f> distractors{{0.10f, 0.25f, 0.85f},
-                                           {0.10f, 0.70f, 0.20f},
-                                           {0.90f, 0.80f, 0.10f},
-                                           {0.55f, 0.20f, 0.75f}};
+  std::vector<Eigen::Vector3f> distractors{
+      {0.10f, 0.25f, 0.85f}, {0.10f, 0.70f, 0.20f}, {0.90f, 0.80f, 0.10f}, {0.55f, 0.20f, 0.75f}};
   Eigen::Vector3f obstacle{0.35f, 0.35f, 0.35f};  ///< dark grey
   Eigen::Vector3f table{0.80f, 0.80f, 0.80f};     ///< light grey
-  double table_margin_m = 0.20;  ///< table top beyond the grid on each side
+  double table_margin_m = 0.20;                   ///< table top beyond the grid on each side
 };
 
 /// The boxes of `scene` (which should be valid: Scene::validate). Throws
