@@ -40,15 +40,66 @@ void checkPlaced(const PlacedObject& p, const ObjectLibrary& lib, const GridSpec
   }
 }
 
+// What is wrong with a colour name; empty when nothing is.
+std::string colourProblem(const std::string& colour) {
+  if (colour.empty() || colour == PlacedObject::kTargetColour) return "";
+  const auto& names = distractorColourNames();
+  if (std::find(names.begin(), names.end(), colour) != names.end()) return "";
+  std::string known;
+  for (const std::string& n : names) known += n + ", ";
+  return "unknown colour '" + colour + "' (known: " + known + "or target)";
+}
+
 }  // namespace
+
+const std::vector<std::string>& distractorColourNames() {
+  static const std::vector<std::string> kNames{"blue", "green", "yellow", "purple"};
+  return kNames;
+}
+
+bool sameShape(const Shape& a, const Shape& b) {
+  if (a.numCubes() != b.numCubes()) return false;
+  const std::vector<Cell3>& cells = b.orientation(0).cells;
+  for (int o = 0; o < Shape::kNumOrientations; ++o)
+    if (a.orientation(o).cells == cells) return true;
+  return false;
+}
+
+bool cellsApart(const std::vector<Cell2>& a, const std::vector<Cell2>& b) {
+  for (const Cell2& p : a)
+    for (const Cell2& q : b)
+      if (std::abs(p.x - q.x) <= 1 && std::abs(p.y - q.y) <= 1) return false;
+  return true;
+}
 
 void Scene::validate(const ObjectLibrary& lib) const {
   grid.validate();
   std::vector<int> owner(grid.numCells(), -1);
+  if (!target.colour.empty())
+    throw std::invalid_argument("target.colour: the target has the target's colour");
   checkPlaced(target, lib, grid, "target", &owner, 0);
-  for (size_t i = 0; i < distractors.size(); ++i)
-    checkPlaced(distractors[i], lib, grid, "distractors[" + std::to_string(i) + "]", &owner,
-                static_cast<int>(i) + 1);
+  // The objects of the target's colour, to keep them apart.
+  std::vector<std::vector<Cell2>> target_coloured{target.touchedCells(lib)};
+  for (size_t i = 0; i < distractors.size(); ++i) {
+    const std::string f = "distractors[" + std::to_string(i) + "]";
+    const PlacedObject& d = distractors[i];
+    checkPlaced(d, lib, grid, f, &owner, static_cast<int>(i) + 1);
+    if (const std::string problem = colourProblem(d.colour); !problem.empty())
+      throw std::invalid_argument(f + ".colour: " + problem);
+    if (!d.targetColoured()) continue;
+    if (sameShape(lib.get(d.object), lib.get(target.object)))
+      throw std::invalid_argument(f +
+                                  ".colour: a distractor of the target's colour needs another "
+                                  "shape than the target's '" +
+                                  target.object + "' (a twin would be a second target)");
+    const std::vector<Cell2> cells = d.touchedCells(lib);
+    for (const auto& other : target_coloured)
+      if (!cellsApart(cells, other))
+        throw std::invalid_argument(f +
+                                    ": touches another object of the target's colour (keep "
+                                    "a free cell between them)");
+    target_coloured.push_back(cells);
+  }
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const std::string f = "obstacles[" + std::to_string(i) + "]";
     if (!grid.contains(obstacles[i])) throw std::invalid_argument(f + ": off the grid");
@@ -61,7 +112,8 @@ Grid3D Scene::groundTruth3D(const ObjectLibrary& lib) const {
   Grid3D g(grid.width, grid.height, grid.levels, CellValue::kEmpty);
   for (const Cell3& v : target.voxels(lib)) g.at(v) = CellValue::kObject;
   for (const auto& d : distractors)
-    for (const Cell3& v : d.voxels(lib)) g.at(v) = CellValue::kOtherObject;
+    for (const Cell3& v : d.voxels(lib))
+      g.at(v) = d.targetColoured() ? CellValue::kObject : CellValue::kOtherObject;
   for (const Cell2& c : obstacles)
     for (int z = 0; z < grid.levels; ++z) g.at(Cell3{c.x, c.y, z}) = CellValue::kBlocked;
   return g;
@@ -139,15 +191,33 @@ Cell2 readCell(const YAML::Node& n, const std::string& field, const std::string&
   }
 }
 
+// For a random draw of `p`: when it takes the target's colour, a filter that keeps it apart
+// from the objects of that colour placed so far; otherwise none.
+std::function<bool(const PlacedObject&)> apartFrom(
+    const PlacedObject& p, const std::vector<std::vector<Cell2>>& target_coloured,
+    const ObjectLibrary& lib) {
+  if (!p.targetColoured()) return {};
+  return [&target_coloured, &lib](const PlacedObject& q) {
+    const std::vector<Cell2> cells = q.touchedCells(lib);
+    for (const auto& other : target_coloured)
+      if (!cellsApart(cells, other)) return false;
+    return true;
+  };
+}
+
 // Reads a placed object; `random` draws are deferred to the caller via *is_random (and
 // *continuous says whether off the grid).
 PlacedObject readPlaced(const YAML::Node& n, const ObjectLibrary& lib, const std::string& field,
                         const std::string& origin, bool* is_random, bool* continuous,
                         PlacementSet* placement) {
-  checkKeys(n, {"object", "placement", "x", "y", "cx", "cy", "yaw_deg", "random", "continuous"},
-            field, origin);
+  checkKeys(
+      n, {"object", "placement", "x", "y", "cx", "cy", "yaw_deg", "random", "continuous", "colour"},
+      field, origin);
   PlacedObject p;
   readField(n, "object", field, origin, &p.object);
+  readField(n, "colour", field, origin, &p.colour);
+  if (const std::string problem = colourProblem(p.colour); !problem.empty())
+    throw ConfigError(origin, field + ".colour", problem);
   if (p.object.empty()) throw ConfigError(origin, field + ".object", "missing");
   if (!lib.contains(p.object))
     throw ConfigError(origin, field + ".object", "unknown object '" + p.object + "'");
@@ -242,15 +312,22 @@ Scene loadSceneString(const std::string& yaml, const ObjectLibrary& lib,
   }
   if (root["agent_start"]) s.agent_start = readCell(root["agent_start"], "agent_start", origin);
 
+  std::vector<std::vector<Cell2>> target_coloured;  // the cells of each such object so far
+  const YAML::Node target_node = root["target"];
   auto place = [&](const YAML::Node& n, const std::string& field) {
     bool random = false, continuous = false;
     PlacementSet placement = PlacementSet::kFlat;
     PlacedObject p = readPlaced(n, lib, field, origin, &random, &continuous, &placement);
     const Shape& shape = lib.get(p.object);
+    const auto apart = apartFrom(p, target_coloured, lib);
+    const std::string colour = p.colour;  // a draw gives a new object
     if (random &&
-        !(continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng, lib, &p)
-                     : randomPlacement(shape, placement, s.grid, occupied, rng, &p)))
+        !(continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng, lib, &p,
+                                              2000, apart)
+                     : randomPlacement(shape, placement, s.grid, occupied, rng, &p, apart)))
       throw ConfigError(origin, field, "no free pose on the grid for '" + p.object + "'");
+    p.colour = colour;
+    if (p.targetColoured()) target_coloured.push_back(p.touchedCells(lib));
     if (!random) {
       bool inside = !p.off_grid || p.withinGrid(lib, s.grid);
       if (inside)
@@ -260,8 +337,9 @@ Scene loadSceneString(const std::string& yaml, const ObjectLibrary& lib,
     markOccupied(p, lib, s.grid, &occupied);
     return p;
   };
-  if (!root["target"]) throw ConfigError(origin, "target", "missing");
-  s.target = place(root["target"], "target");
+  if (!target_node) throw ConfigError(origin, "target", "missing");
+  s.target = place(target_node, "target");
+  target_coloured.push_back(s.target.touchedCells(lib));
   if (root["distractors"]) {
     const YAML::Node d = root["distractors"];
     if (!d.IsSequence()) throw ConfigError(origin, "distractors", "expected a list");
@@ -342,11 +420,22 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
       s.distractors.push_back(d);
     }
   }
-  for (const std::string& name : spec.distractor_objects) {
+  if (!spec.distractor_colours.empty() &&
+      spec.distractor_colours.size() != spec.distractor_objects.size())
+    throw std::invalid_argument("random scene: one colour per distractor, or none");
+  std::vector<std::vector<Cell2>> target_coloured{s.target.touchedCells(lib)};
+  for (const auto& d : s.distractors)
+    if (d.targetColoured()) target_coloured.push_back(d.touchedCells(lib));
+  for (size_t i = 0; i < spec.distractor_objects.size(); ++i) {
+    const std::string& name = spec.distractor_objects[i];
     PlacedObject d;
-    if (!draw(lib.get(name), PlacementSet::kAny, &d, {}))
+    d.colour = spec.distractor_colours.empty() ? "" : spec.distractor_colours[i];
+    const std::string colour = d.colour;  // a draw gives a new object
+    if (!draw(lib.get(name), PlacementSet::kAny, &d, apartFrom(d, target_coloured, lib)))
       throw std::runtime_error("random scene: no free pose for distractor '" + name + "'");
+    d.colour = colour;
     markOccupied(d, lib, s.grid, &occupied);
+    if (d.targetColoured()) target_coloured.push_back(d.touchedCells(lib));
     s.distractors.push_back(d);
   }
   s.validate(lib);

@@ -26,7 +26,8 @@ GridWorld::GridWorld(const Scene& scene, const ObjectLibrary& lib, const SharedO
       boxes_.push_back(Box{c * centre, Eigen::Vector3d::Constant(0.5 * c), p.cubeYawRad(), value});
   };
   cubes(scene.target, CellValue::kObject);
-  for (const auto& d : scene.distractors) cubes(d, CellValue::kOtherObject);
+  for (const auto& d : scene.distractors)  // as its colour shows it
+    cubes(d, d.targetColoured() ? CellValue::kObject : CellValue::kOtherObject);
   for (const Cell2& o : scene.obstacles)  // a column as tall as the voxel levels
     boxes_.push_back(Box{grid_.cellCentre(o) + Eigen::Vector3d(0.0, 0.0, 0.5 * grid_.levels * c),
                          Eigen::Vector3d(0.5 * c, 0.5 * c, 0.5 * grid_.levels * c), 0.0,

@@ -32,9 +32,17 @@ WorldDescription worldFromScene(const ape::Scene& scene, const ape::ObjectLibrar
     }
   };
   cubes(scene.target, colours.target, kLabelTarget);
-  for (std::size_t d = 0; d < scene.distractors.size(); ++d)
-    cubes(scene.distractors[d], colours.distractors[d % colours.distractors.size()],
+  const std::vector<std::string>& names = ape::distractorColourNames();
+  for (std::size_t d = 0; d < scene.distractors.size(); ++d) {
+    const ape::PlacedObject& p = scene.distractors[d];
+    // Named, the target's, or the next in turn.
+    std::size_t k = d;
+    if (!p.colour.empty() && !p.targetColoured())
+      k = std::find(names.begin(), names.end(), p.colour) - names.begin();
+    cubes(p,
+          p.targetColoured() ? colours.target : colours.distractors[k % colours.distractors.size()],
           kLabelDistractor);
+  }
   const int levels = std::max(1, scene.grid.levels);
   for (const ape::Cell2& o : scene.obstacles) {
     Box box;

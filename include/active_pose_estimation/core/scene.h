@@ -7,13 +7,17 @@
 //   distractors:
 //     - {object: T, x: 12, y: 3, yaw_deg: 0, placement: flat}      # or {object: T, random: true}
 //     - {object: U, cx: 6.3, cy: 14.8, yaw_deg: 27.5}              # off the grid
+//     - {object: I, random: true, colour: target}                  # the target's colour
 //   obstacles: [[10, 10], [10, 11]]                                # cells, known and blocked
 //   agent_start: [0, 0]
 //
 // `random: true` draws the placement (unless given), the yaw and the anchor from the seed;
 // `continuous: true` beside it draws an off-grid pose. `x`, `y` (the anchor) with a yaw of
 // 0, 90, 180 or 270 place an object on the grid; `cx`, `cy` (its centre in cells) with any
-// yaw place it off the grid (doc/design.md section 2).
+// yaw place it off the grid (doc/design.md section 2). A distractor's `colour` names one of
+// distractorColourNames() or `target`: the target's colour (a same-coloured distractor,
+// told apart by its shape; doc/design.md section 2); without it the distractors take the
+// names in turn.
 #pragma once
 
 #include <cstdint>
@@ -50,6 +54,13 @@ struct PlacedObject {
   // quarter turn and `anchor` puts that orientation's box nearest the centre (the nearest
   // grid pose, for the logs); the cells below are those it covers.
   std::optional<OffGridPose> off_grid;
+  // A distractor's colour: one of distractorColourNames(), kTargetColour, or empty (the
+  // scene's i-th distractor takes name i modulo their number). The target's is empty.
+  std::string colour;
+
+  // Whether it shows the target's colour (a same-coloured distractor).
+  bool targetColoured() const { return colour == kTargetColour; }
+  static constexpr const char* kTargetColour = "target";
 
   // The voxels it occupies: on the grid its cubes; off the grid, of each level, the cells
   // whose area its cubes cover at least half of (the cell truth of the worlds).
@@ -88,6 +99,17 @@ struct PoseError {
 PoseError poseError(const Eigen::Isometry3d& estimate, const PlacedObject& truth,
                     const ObjectLibrary& lib, double cell_size_m);
 
+// The distractors' colour names, in the order a scene's distractors take them when they name
+// none (the sim renders each: sim/scene_world.h).
+const std::vector<std::string>& distractorColourNames();
+
+// Whether two shapes are one: some orientation of `a` occupies the cubes of `b`'s first.
+bool sameShape(const Shape& a, const Shape& b);
+
+// Whether two sets of cells are apart: no cell of one touches a cell of the other, not even at
+// a corner (at least one free cell between them in every direction).
+bool cellsApart(const std::vector<Cell2>& a, const std::vector<Cell2>& b);
+
 struct Scene {
   GridSpec grid;
   PlacedObject target;
@@ -97,11 +119,14 @@ struct Scene {
   uint64_t seed = 0;
 
   // Throws std::invalid_argument naming the field: objects off the grid or overlapping,
-  // obstacles under objects or off the grid, unknown letters, start off the grid.
+  // obstacles under objects or off the grid, unknown letters or colours, start off the grid,
+  // a same-coloured distractor of the target's shape or touching another object of the
+  // target's colour (touching cubes of one colour look like one object).
   void validate(const ObjectLibrary& lib) const;
 
-  // The true voxel labels: kObject for the target, kOtherObject for distractors, kBlocked for
-  // obstacles (every level of the cell), kEmpty elsewhere.
+  // The true voxel labels as a camera's colours show them: kObject for the target and the
+  // same-coloured distractors, kOtherObject for the other distractors, kBlocked for obstacles
+  // (every level of the cell), kEmpty elsewhere. Which object is the target is `target`'s.
   Grid3D groundTruth3D(const ObjectLibrary& lib) const;
   // The true map seen from above: the highest voxel label of each column.
   Grid2D groundTruth2D(const ObjectLibrary& lib) const;
@@ -118,6 +143,9 @@ struct RandomSceneSpec {
   std::string object;
   PlacementSet placement = PlacementSet::kFlat;
   std::vector<std::string> distractor_objects;  // one distractor each, random pose
+  // Their colours (PlacedObject::colour), one per distractor_objects entry or none (all take
+  // the names in turn). A kTargetColour one is drawn apart from every object of that colour.
+  std::vector<std::string> distractor_colours;
   int num_obstacles = 0;
   // Tall things next to the target that hide parts of it from some views: each is, at random,
   // an obstacle column (as tall as the voxel levels) or an upright distractor (a random object

@@ -4,7 +4,8 @@
 // table top at z = 0). Units: metres; colours linear RGB in [0, 1].
 //
 // Every voxel of the target becomes a cube labelled kLabelTarget (red by default), every voxel
-// of the i-th distractor a cube labelled kLabelDistractor in colour distractors[i % size]
+// of the i-th distractor a cube labelled kLabelDistractor in the colour it names (the target's,
+// or distractors[k] for the k-th of ape::distractorColourNames()) or else distractors[i % size]
 // (never red), and every obstacle cell one box, one cell wide and grid.levels cells high,
 // labelled kLabelObstacle (grey). The table top covers the grid plus `table_margin_m` on
 // each side.
@@ -25,7 +26,8 @@ namespace ape::sim {
 
 struct SceneColours {
   Eigen::Vector3f target{0.85f, 0.10f, 0.10f};  ///< red (doc/design.md section 2)
-  /// Cycled over the distractors: blue, green, yellow, purple.
+  /// The distractors' colours, in the order of ape::distractorColourNames(): blue, green,
+  /// yellow, purple.
   std::vector<Eigen::Vector3f> distractors{
       {0.10f, 0.25f, 0.85f}, {0.10f, 0.70f, 0.20f}, {0.90f, 0.80f, 0.10f}, {0.55f, 0.20f, 0.75f}};
   Eigen::Vector3f obstacle{0.35f, 0.35f, 0.35f};  ///< dark grey
