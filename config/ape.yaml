@@ -21,6 +21,12 @@ camera:                # the camera the models assume when no camera_info says o
 error:                 # the per-cell (per-voxel) error model the belief updates assume
   cell_flip_probability: 0.03   # a cell is reported as another class with this probability
   num_classes: 3                # observable classes: empty, object, other_object
+  same_colour_distractors: false  # other objects may show the target's colour (of another
+                                # shape, a free cell apart): the target is told apart by its
+                                # shape. An unexplained target report beside a hypothesis is
+                                # a flip; those farther away cost one flip a view at most
+                                # (doc/design.md section 2). ape_experiment
+                                # --distractor-colour same|mixed sets it
 
 search:                # the 2D Active Visual Search (Hellwig et al. IV-A)
   observation: grid    # grid (w x h cells classified by colour) | binary ("target seen")

@@ -69,7 +69,9 @@ void readCamera(const YAML::Node& c, const std::string& origin, CameraSpec* came
 }
 
 void readError(const YAML::Node& e, const std::string& origin, ErrorModel* error) {
-  checkKeys(e, {"cell_flip_probability", "num_classes"}, "error", origin);
+  checkKeys(e, {"cell_flip_probability", "num_classes", "same_colour_distractors"}, "error",
+            origin);
+  readField(e, "same_colour_distractors", "error", origin, &error->same_colour_distractors);
   readField(e, "cell_flip_probability", "error", origin, &error->cell_flip_probability);
   readField(e, "num_classes", "error", origin, &error->num_classes);
 }

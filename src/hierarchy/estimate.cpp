@@ -37,6 +37,24 @@ std::array<double, 36> beliefCovariance(const PoseEpisode& pose, const ObjectLib
   return out;
 }
 
+// The points within half a cell of the voxels' cubes (metres, table frame; cells of
+// `cell_size_m`): with objects of the target's colour a free cell apart, none of theirs.
+std::vector<Eigen::Vector3d> pointsNear(const std::vector<Eigen::Vector3d>& points,
+                                        const std::vector<Cell3>& voxels, double cell_size_m) {
+  std::vector<Eigen::Vector3d> out;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d c = p / cell_size_m;  // in cells
+    for (const Cell3& v : voxels) {
+      if (std::abs(c.x() - (v.x + 0.5)) <= 1.0 && std::abs(c.y() - (v.y + 0.5)) <= 1.0 &&
+          std::abs(c.z() - (v.z + 0.5)) <= 1.0) {
+        out.push_back(p);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::optional<PoseEstimate> finalEstimate(const PoseEpisode& pose, const ObjectLibrary& lib,
@@ -50,8 +68,14 @@ std::optional<PoseEstimate> finalEstimate(const PoseEpisode& pose, const ObjectL
   e.voxels = pose.estimatedVoxels(lib);
   e.top_share = summary.top_share;
   e.refined.discrete = e.refined.pose = perception::objectPose(e.discrete, lib, cell_size_m);
+  // Other objects may show the target's colour: the refinement takes the estimate's points.
+  const bool same_colour = pose.model().shared().error.same_colour_distractors;
+  const std::vector<Eigen::Vector3d> near = same_colour
+                                                ? pointsNear(target_points, e.voxels, cell_size_m)
+                                                : std::vector<Eigen::Vector3d>{};
   try {
-    e.refined = perception::refineEstimate(e.discrete, lib, cell_size_m, target_points, icp);
+    e.refined = perception::refineEstimate(e.discrete, lib, cell_size_m,
+                                           same_colour ? near : target_points, icp);
   } catch (const std::exception& ex) {
     e.refinement_error = ex.what();
   }

@@ -25,52 +25,112 @@ PoseWorld& GridHierarchyWorld::pose() {
   return *pose_;
 }
 
+DistractorColour distractorColourFromString(const std::string& s) {
+  if (s == "other") return DistractorColour::kOther;
+  if (s == "same") return DistractorColour::kSame;
+  if (s == "mixed") return DistractorColour::kMixed;
+  throw std::invalid_argument("distractor colour: '" + s + "' is not other, same or mixed");
+}
+
+const char* toString(DistractorColour c) {
+  switch (c) {
+    case DistractorColour::kOther:
+      return "other";
+    case DistractorColour::kSame:
+      return "same";
+    case DistractorColour::kMixed:
+      return "mixed";
+  }
+  return "?";
+}
+
+void GridHierarchyWorld::resumeSearch() {
+  if (!pose_) return;
+  search_.setAgentCell(pose_->agentCell());
+  pose_.reset();
+}
+
 Scene drawEpisodeScene(RandomSceneSpec spec, int distractors, const ObjectLibrary& lib,
-                       uint64_t episode_seed) {
+                       uint64_t episode_seed, DistractorColour colours) {
   Rng pick(Rng::derive(episode_seed, SeedStream::kDistractors));
   const auto names = lib.names();
+  // The letters a distractor of the target's colour may be: not the target's shape.
+  std::vector<std::string> others;
+  for (const std::string& n : names)
+    if (!sameShape(lib.get(n), lib.get(spec.object))) others.push_back(n);
   spec.distractor_objects.clear();
-  for (int d = 0; d < distractors; ++d)
-    spec.distractor_objects.push_back(names[pick.uniformInt(names.size())]);
+  spec.distractor_colours.clear();
+  for (int d = 0; d < distractors; ++d) {
+    const bool same = colours == DistractorColour::kSame ||
+                      (colours == DistractorColour::kMixed && pick.bernoulli(0.5));
+    if (same && others.empty())
+      throw std::invalid_argument("distractor colour: the library has no other shape than '" +
+                                  spec.object + "' for a distractor of the target's colour");
+    const auto& from = same ? others : names;
+    spec.distractor_objects.push_back(from[pick.uniformInt(from.size())]);
+    spec.distractor_colours.push_back(same ? PlacedObject::kTargetColour : "");
+  }
   return randomScene(spec, lib, Rng::derive(episode_seed, SeedStream::kScene));
 }
 
 HierarchyResult runHierarchy(const Configuration& config, const ObjectLibrary& lib,
                              const Scene& scene, HierarchyWorld& world, uint64_t episode_seed,
                              const HierarchyOptions& options) {
+  requireSameGrid(scene.grid, config.shared.grid, "runHierarchy");
   HierarchyResult r;
-  const bool with_pose = options.with_pose;
-  BeliefHandOff handoff;
-  r.search = runSearchEpisode(
-      config.shared, config.search, lib, scene, &world.search(),
-      Rng::derive(episode_seed, SeedStream::kSearchPlanner), options.on_search_step,
-      [&](const SearchEpisode& e) {
-        if (with_pose && pomcp::concluded(e.episode().stopReason())) handoff = makeHandOff(e);
-      },
-      options.cancelled);
-  if (r.search.stop == pomcp::StopReason::kCancelled || !with_pose || !r.search.concluded()) {
-    r.success = judgeEpisode(r.search, nullptr, nullptr, options.success);
-    return r;
-  }
+  SearchWorld& search_world = world.search();
+  const bool oracle = config.search.policy == SearchPolicy::kOracle;
+  SearchEpisode search(config.shared, config.search, lib.get(scene.target.object),
+                       search_world.agentCell(), scene.obstacles,
+                       Rng::derive(episode_seed, SeedStream::kSearchPlanner), true,
+                       oracle ? &scene.target : nullptr);
+  if (options.on_search_step) search.episode().setOnStep(options.on_search_step);
+  const uint64_t pose_seed = Rng::derive(episode_seed, SeedStream::kPosePlanner);
   const std::vector<Eigen::Vector3d>* points = world.targetPoints();
-  r.pose = runPoseEpisode(
-      config.shared, config.pose, lib, scene, &world.pose(), handoff, options.pose_prior,
-      Rng::derive(episode_seed, SeedStream::kPosePlanner), options.on_pose_step,
-      [&](const PoseEpisode& e) {
-        const auto start = std::chrono::steady_clock::now();
-        static const std::vector<Eigen::Vector3d> kNone;
-        r.estimate = finalEstimate(e, lib, config.shared.grid.cell_size_m, points ? *points : kNone,
-                                   config.perception.icp);
-        r.refinement_s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      },
-      options.cancelled);
-  r.pose_ran = true;
+  for (int round = 0;; ++round) {
+    pomcp::runEpisode(search.episode(), search_world, options.cancelled);
+    r.search = searchResultOf(search, scene, lib);
+    if (r.search.stop == pomcp::StopReason::kCancelled || !options.with_pose ||
+        !r.search.concluded()) {
+      r.success = judgeEpisode(r.search, nullptr, nullptr, options.success);
+      r.success.on_distractor = endedOnDistractor(r.search, nullptr, scene, lib);
+      return r;
+    }
+    const BeliefHandOff handoff = makeHandOff(search);
+    std::vector<Cell2> refuted_cells;
+    r.estimate.reset();
+    r.pose = runPoseEpisode(
+        config.shared, config.pose, lib, scene, &world.pose(), handoff, options.pose_prior,
+        round == 0 ? pose_seed : Rng::derive(pose_seed, static_cast<uint64_t>(round)),
+        options.on_pose_step,
+        [&](const PoseEpisode& e) {
+          if (e.episode().stopReason() == pomcp::StopReason::kRefuted) {
+            refuted_cells = e.model().targetColouredCellsAt(e.episode().summary().top_hypothesis);
+            return;
+          }
+          const auto start = std::chrono::steady_clock::now();
+          static const std::vector<Eigen::Vector3d> kNone;
+          r.estimate = finalEstimate(e, lib, config.shared.grid.cell_size_m,
+                                     points ? *points : kNone, config.perception.icp);
+          r.refinement_s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        },
+        options.cancelled);
+    r.pose_ran = true;
+    if (r.pose.stop != pomcp::StopReason::kRefuted || round + 1 > kMaxRefutedRounds) break;
+    // An object of the target's colour and another shape: rule it out, and search on.
+    ++r.refuted;
+    r.refuted_pose_steps += r.pose.steps;
+    if (refuted_cells.empty()) refuted_cells = r.search.estimate;
+    if (search.exclude(refuted_cells) == 0) break;
+    world.resumeSearch();
+  }
   r.refined = points != nullptr && r.estimate.has_value();
   if (r.estimate)
     r.check = checkEstimate(r.estimate->discrete, r.estimate->voxels, r.estimate->refined.pose,
                             scene.target, lib, config.shared.grid.cell_size_m);
   r.success = judgeEpisode(r.search, &r.pose, r.check ? &*r.check : nullptr, options.success);
+  r.success.on_distractor = endedOnDistractor(r.search, &r.pose, scene, lib);
   return r;
 }
 

@@ -91,4 +91,23 @@ EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
   return s;
 }
 
+bool endedOnDistractor(const SearchResult& search, const PoseResult* pose, const Scene& scene,
+                       const ObjectLibrary& lib) {
+  std::vector<Cell2> answer;
+  if (pose) {
+    if (!pose->concluded()) return false;
+    for (const Cell3& v : pose->estimated_voxels) answer.push_back(Cell2{v.x, v.y});
+  } else {
+    if (!search.concluded()) return false;
+    answer = search.estimate;
+  }
+  for (const PlacedObject& d : scene.distractors) {
+    if (!d.targetColoured()) continue;
+    const std::vector<Cell2> cells = d.touchedCells(lib);
+    for (const Cell2& c : answer)
+      if (std::find(cells.begin(), cells.end(), c) != cells.end()) return true;
+  }
+  return false;
+}
+
 }  // namespace ape

@@ -99,13 +99,18 @@ std::vector<double> footprintLogPrior(const BeliefHandOff& handoff, const PoseSp
   // A cell the search saw empty has no object standing in it (its pixels reached the table);
   // a cell it saw as the target may be the footprint or, for a tall object, a cell its top
   // appears in, and a cell seen as something else may hide it: neither tells against a pose.
-  CellMask empty;
-  for (int i = 0; i < handoff.map.size(); ++i)
+  // A pose on a blocked cell (an obstacle, or an object the search ruled out) is impossible.
+  CellMask empty, blocked;
+  for (int i = 0; i < handoff.map.size(); ++i) {
     if (handoff.map[i] == CellValue::kEmpty) empty.set(i);
+    if (handoff.map[i] == CellValue::kBlocked) blocked.set(i);
+  }
   const ErrorLogRatios ratios(error);
   std::vector<double> out(poses.size(), 0.0);
   for (int h = 0; h < poses.size(); ++h)
-    out[h] = ratios.mismatch((poses[h].footprint & empty).count(), 0);
+    out[h] = poses[h].footprint.intersects(blocked)
+                 ? -std::numeric_limits<double>::infinity()
+                 : ratios.mismatch((poses[h].footprint & empty).count(), 0);
   return out;
 }
 

@@ -45,6 +45,9 @@ PoseEpisode::PoseEpisode(const SharedOptions& shared, const PoseOptions& options
   episode_ = std::make_unique<pomcp::Episode<PoseModel>>(model_.get(), planner, options.max_steps,
                                                          plan_actions);
   episode_->setSettleViews(options.settle_views);
+  // Two views in a row that show the target's colour touching the top group: an object of
+  // another shape stands where the search sent the phase.
+  if (shared.error.same_colour_distractors) episode_->setRefuteViews(kRefuteViews);
   if (handoff) {
     model_->setPrior(footprintLogPrior(*handoff, *poses_, shared.error));
     episode_->startFrom(handOffBelief(*handoff, *poses_, model_->agentIndex()));

@@ -26,6 +26,20 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
       h.voxel_list.push_back(grid.index(v));
       h.footprint.set(grid.index(Cell2{v.x, v.y}));
     }
+    for (int i : h.voxel_list) {
+      const Cell3 c = grid.cell3(i);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Cell3 n{c.x + dx, c.y + dy, c.z + dz};
+            if (!grid.contains(n)) continue;
+            const int k = grid.index(n);
+            if (!h.voxels.test(k)) h.halo_list.push_back(k);
+          }
+    }
+    std::sort(h.halo_list.begin(), h.halo_list.end());
+    h.halo_list.erase(std::unique(h.halo_list.begin(), h.halo_list.end()), h.halo_list.end());
+    for (int k : h.halo_list) h.halo.set(k);
     poses_.push_back(std::move(h));
   }
   if (poses_.empty())
@@ -223,7 +237,12 @@ double PoseModel::observationLogLikelihood(const State& s, int action, const Obs
   // An object voxel the hypothesis shows empty, or hides, is a false object voxel.
   const View& v = view(agent, s.hypothesis);
   const VoxelMask predicted = v.object & seen;
-  return log_ratios_.mismatch(andNot(predicted, object).count(), andNot(object, predicted).count());
+  const int missed = andNot(predicted, object).count();
+  VoxelMask unexplained = andNot(object, predicted);
+  // Object voxels over a blocked cell (an obstacle, or an object of the target's colour that
+  // a pose phase refuted: SearchModel::excludeObject) are not the target's.
+  if (log_ratios_.same_colour) unexplained = andNot(unexplained, obstacles_);
+  return log_ratios_.mismatch(missed, unexplained.count());
 }
 
 uint64_t PoseModel::observationKey(const Observation& o) const {
@@ -297,6 +316,58 @@ const VoxelMask& PoseModel::observable(int hypothesis) const {
   return observable_.emplace(hypothesis, seen).first->second;
 }
 
+bool PoseModel::solidTarget(int voxel) const {
+  const int n = evidence_.objectReports(voxel);
+  return n >= 2 && n > evidence_.otherReports(voxel);
+}
+
+VoxelMask PoseModel::targetColouredVoxelsAt(int hypothesis) const {
+  const GridSpec& g = grid();
+  VoxelMask reached;
+  std::vector<int> queue;
+  const PoseHypothesis3D& h = (*poses_)[hypothesis];
+  for (const std::vector<int>* start : {&h.voxel_list, &h.halo_list})
+    for (int v : *start)
+      if (!reached.test(v) && solidTarget(v)) {
+        reached.set(v);
+        queue.push_back(v);
+      }
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const Cell3 c = g.cell3(queue[head]);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell3 n{c.x + dx, c.y + dy, c.z + dz};
+          if (!g.contains(n)) continue;
+          const int k = g.index(n);
+          if (!reached.test(k) && solidTarget(k)) {
+            reached.set(k);
+            queue.push_back(k);
+          }
+        }
+  }
+  return reached;
+}
+
+bool PoseModel::anyHypothesisHolds(const VoxelMask& voxels) const {
+  for (int h = 0; h < poses_->size(); ++h)
+    if (voxels.subsetOf((*poses_)[h].voxels)) return true;
+  return false;
+}
+
+std::vector<Cell2> PoseModel::targetColouredCellsAt(int hypothesis) const {
+  const GridSpec& g = grid();
+  std::vector<Cell2> cells;
+  targetColouredVoxelsAt(hypothesis).forEach([&](int v) {
+    const Cell3 c = g.cell3(v);
+    cells.push_back(Cell2{c.x, c.y});
+  });
+  std::sort(cells.begin(), cells.end(),
+            [&](const Cell2& a, const Cell2& b) { return g.index(a) < g.index(b); });
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  return cells;
+}
+
 pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) const {
   pomcp::BeliefSummary out =
       pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].voxels.hash(); });
@@ -316,10 +387,40 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
       hidden += view(rv.agent, h).object.test(v) && !rv.listed.test(v);
     if (hidden >= 2) need.reset(v);
   });
-  observable_[h] = need | (observable(h) & confirmed);  // the planner asks for these only
+  int touching = 0;
+  VoxelMask unseen_beside;
+  if (shared_.error.same_colour_distractors) {
+    // A voxel touching the hypothesis that views reported as the target more often than as
+    // anything else: part of a larger object of the target's colour, or a flip until a view
+    // outvotes it. Neither stop rule may end here, and the planner is asked to look again.
+    // When the object there is solid (solidTarget()) and no hypothesis holds all of it, it is
+    // not the target.
+    // And the phase must have looked around the object's base: a cell beside its footprint
+    // that no view has decided yet (and that two views that should show it did not hide)
+    // keeps it going, and the planner is asked to see it.
+    bool solid = false;
+    for (int v : (*poses_)[h].halo_list) {
+      const int object = evidence_.objectReports(v), other = evidence_.otherReports(v);
+      if (object + other == 0 && grid().cell3(v).z == 0) {
+        int hidden = 0;
+        for (const RealView& rv : real_views_)
+          hidden += view(rv.agent, h).visible.test(v) && !rv.listed.test(v);
+        if (hidden < 2) unseen_beside.set(v);
+      }
+      if (object <= other) continue;
+      ++touching;
+      need.set(v);
+      solid = solid || solidTarget(v);
+    }
+    if (solid) out.refuted = !anyHypothesisHolds(targetColouredVoxelsAt(h));
+  }
+  // The planner asks for these only.
+  observable_[h] = need | unseen_beside | (observable(h) & confirmed);
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
   out.concentrated = true;
   out.terminal = (need & confirmed).any() && need.subsetOf(confirmed);
+  if (touching > 0 || unseen_beside.any()) out.terminal = false;
+  out.disputed_cells += touching + unseen_beside.count();  // nor may the settle rule
   // For the settle rule: a voxel still waited for that some view reported empty (seen
   // through) is contradicted, and disputed when another view reported it as object, as in
   // the search.

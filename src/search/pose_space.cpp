@@ -31,6 +31,14 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
       if (!h.footprint.test(i)) h.cells.push_back(i);
       h.footprint.set(i);
     }
+    for (int i : h.cells) {
+      const Cell2 c = grid.cell2(i);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell2 n{c.x + dx, c.y + dy};
+          if (grid.contains(n) && !h.footprint.test(grid.index(n))) h.halo.set(grid.index(n));
+        }
+    }
     h.centre =
         grid.index(Cell2{p.anchor.x + (ori.extent.x - 1) / 2, p.anchor.y + (ori.extent.y - 1) / 2});
     poses_.push_back(std::move(h));

@@ -82,6 +82,12 @@ PlacedObject SearchEpisode::estimatedPose() const {
   return top < 0 ? PlacedObject{} : (*poses_)[top].pose;
 }
 
+int SearchEpisode::exclude(const std::vector<Cell2>& cells) {
+  const int left = model_->excludeObject(cells);
+  if (left > 0) episode_->resume();
+  return left;
+}
+
 SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& options,
                               const ObjectLibrary& lib, const Scene& scene, SearchWorld* world,
                               uint64_t seed,
@@ -94,7 +100,13 @@ SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& 
                        scene.obstacles, seed, true, oracle ? &scene.target : nullptr);
   if (on_step) search.episode().setOnStep(on_step);
   pomcp::runEpisode(search.episode(), *world, cancelled);
+  SearchResult result = searchResultOf(search, scene, lib);
+  if (on_end) on_end(search);
+  return result;
+}
 
+SearchResult searchResultOf(const SearchEpisode& search, const Scene& scene,
+                            const ObjectLibrary& lib) {
   SearchResult result;
   static_cast<pomcp::EpisodeOutcome&>(result) = pomcp::outcomeOf(search.episode());
   result.truth = scene.target.footprint(lib);
@@ -108,7 +120,6 @@ SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& 
   for (const Cell2& c : result.truth)
     result.truth_cells_seen += search.model().map().at(c) == CellValue::kObject;
   result.final_top_share = search.episode().summary().top_share;
-  if (on_end) on_end(search);
   return result;
 }
 

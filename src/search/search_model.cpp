@@ -271,7 +271,19 @@ double SearchModel::viewLogRatio(int agent_index, int hypothesis, const CellMask
     const int c = cell_of[i];
     if (c >= 0) explained += object.test(c);
   }
-  return log_ratios_.mismatch(missed, num_object - explained);
+  const int unexplained = num_object - explained;
+  if (!log_ratios_.same_colour || unexplained <= 1)
+    return log_ratios_.mismatch(missed, unexplained);
+  // Other objects may show the target's colour, but none touches it: which of the unexplained
+  // target cells are beside the footprint.
+  CellMask beside = object & (*poses_)[hypothesis].halo;
+  if (beside.any()) {  // those it shows (a tall object's top) are its own
+    for (const auto* list : {&shown.cells, &shown.marginal})
+      for (int16_t i : *list)
+        if (cell_of[i] >= 0) beside.reset(cell_of[i]);
+  }
+  const int n_beside = beside.count();
+  return log_ratios_.mismatchApart(missed, n_beside, unexplained - n_beside);
 }
 
 namespace {
@@ -324,7 +336,7 @@ void SearchModel::commit(int action, const Observation& o) {
   views_.push_back(RealView{agent_, object, empty});
   for (size_t i = 0; i < o.cells.size(); ++i) {
     const int c = o.cells[i];
-    if (blocked_.test(c)) continue;  // obstacles are known
+    if (blocked_.test(c) || excluded_.test(c)) continue;  // obstacles, ruled-out objects
     const CellValue v = o.values[i];
     if (v == CellValue::kCandidate) continue;  // "not decided" leaves the cell as it was
     map_[c] = v;
@@ -393,6 +405,45 @@ bool SearchModel::footprintConfirmed(int hypothesis) const {
   return confirmed.any() && andNot(fp, blocked_).subsetOf(confirmed | hidden);
 }
 
+int SearchModel::excludeObject(const std::vector<Cell2>& cells) {
+  for (const Cell2& c : cells) {
+    if (!grid().contains(c)) continue;
+    const int i = grid().index(c);
+    excluded_.set(i);
+    map_[i] = CellValue::kBlocked;  // known, and no pose of the target stands there
+    known_.set(i);
+  }
+  updateViewDistance();
+  int left = 0;
+  for (int h = 0; h < poses_->size(); ++h) {
+    const PoseHypothesis& p = (*poses_)[h];
+    if (p.footprint.intersects(excluded_) || p.halo.intersects(excluded_))
+      log_likelihood_[h] = -std::numeric_limits<double>::infinity();
+    left += std::isfinite(log_likelihood_[h]);
+  }
+  return left;
+}
+
+int SearchModel::touchingTargetCells(int hypothesis) const {
+  // Per cell, the views that reported it as the target where h does not show itself, and
+  // those that reported it as anything else (empty: other_object may hide the target).
+  const CellMask& halo = (*poses_)[hypothesis].halo;
+  std::vector<int> object(num_cells_, 0), empty(num_cells_, 0);
+  for (const RealView& v : views_) {
+    // Those it shows itself in (a tall object's top) are its own.
+    CellMask apart = andNot(halo, apparentCells(v.agent, hypothesis));
+    if (options_.share_margin > 0.0) apart = andNot(apart, marginalCells(v.agent, hypothesis));
+    (v.object & apart).forEach([&](int c) { ++object[c]; });
+    (v.empty & apart).forEach([&](int c) { ++empty[c]; });
+  }
+  int touching = 0;
+  // Twice, or in the latest view (a flip blocks only until a view outvotes it).
+  const CellMask latest = views_.empty() ? CellMask() : views_.back().object;
+  halo.forEach(
+      [&](int c) { touching += object[c] > empty[c] && (object[c] >= 2 || latest.test(c)); });
+  return touching;
+}
+
 pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) const {
   pomcp::BeliefSummary out =
       pomcp::groupBelief(belief, [&](int h) { return (*poses_)[h].footprint.hash(); });
@@ -420,6 +471,14 @@ pomcp::BeliefSummary SearchModel::summarise(const pomcp::Belief<State>& belief) 
       out.contradicted_cells += empty;
       out.disputed_cells += empty && object;
     });
+    if (shared_.error.same_colour_distractors) {
+      // A cell touching the footprint that views reported as the target (where the hypothesis
+      // does not show itself): part of a larger object of the target's colour, or a flip
+      // until views outvote it. Neither stop rule may end here.
+      const int touching = touchingTargetCells(out.top_hypothesis);
+      if (touching > 0) out.terminal = false;
+      out.disputed_cells += touching;
+    }
   } else {
     out.terminal = last_view_saw_target_ && top.subsetOf(footprint_[agent_]);
   }

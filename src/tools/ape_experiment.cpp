@@ -198,6 +198,12 @@ int main(int argc, char** argv) {
   app.add_option("--distractors", cfg.distractors, "random distractor objects per scene")
       ->capture_default_str()
       ->check(number<int>());
+  std::string distractor_colour = "other";
+  app.add_option("--distractor-colour", distractor_colour,
+                 "other | same | mixed: the random distractors' colours (same: the target's, "
+                 "of another shape; mixed: each at even odds); same and mixed set "
+                 "error.same_colour_distractors")
+      ->capture_default_str();
   app.add_option("--occluders", cfg.occluders,
                  "tall obstacles or upright distractors next to the target, per scene")
       ->capture_default_str()
@@ -272,6 +278,13 @@ int main(int argc, char** argv) {
     // where its depth returns points.
     ape::sim::adoptSensorModel(cfg.sensor, &cfg.config.shared);
     cfg.seed = seed ? *seed : cfg.config.search.planner.seed;
+    try {
+      cfg.distractor_colour = ape::distractorColourFromString(distractor_colour);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--distractor-colour: ") + e.what());
+    }
+    if (cfg.distractor_colour != ape::DistractorColour::kOther)
+      cfg.config.shared.error.same_colour_distractors = true;
     if (pose_prior == "handoff")
       cfg.pose_prior = ape::PosePrior::kHandOff;
     else if (pose_prior == "uniform")
@@ -342,7 +355,17 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "  believed cells: %s\n  true cells:     %s\n",
                      cellsToString(h.search.estimate).c_str(),
                      cellsToString(h.search.truth).c_str());
+        for (const ape::PlacedObject& d : r.scene.distractors)
+          std::fprintf(stderr, "  distractor %s (%s): %s\n", d.object.c_str(),
+                       d.targetColoured() ? "the target's colour" : "another colour",
+                       cellsToString(d.footprint(lib)).c_str());
       }
+      if (h.refuted > 0)
+        std::fprintf(stderr,
+                     "episode %d %s: %d pose phase%s (%d steps) found an object of the target's "
+                     "colour and another shape where the search ended; the search went on\n",
+                     r.index, r.object.c_str(), h.refuted, h.refuted > 1 ? "s" : "",
+                     h.refuted_pose_steps);
       if (h.pose_ran) {
         const auto& e = h.pose.estimate;
         const auto& t = r.scene.target;

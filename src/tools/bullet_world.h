@@ -80,6 +80,7 @@ class BulletPoseWorld : public PoseWorld {
   // points (table frame) for the final estimate's refinement.
   PoseObservation observe() override;
   const std::vector<Eigen::Vector3d>& targetPoints() const { return target_points_; }
+  void clearTargetPoints() { target_points_.clear(); }
 
  private:
   BulletEpisodeSim* episode_;
@@ -95,6 +96,8 @@ class BulletHierarchyWorld : public HierarchyWorld {
   BulletHierarchyWorld(BulletEpisodeSim* episode, const Configuration& config);
   SearchWorld& search() override { return search_; }
   PoseWorld& pose() override { return pose_; }
+  // The arm is where the pose phase left it; the search's world reads it from there.
+  void resumeSearch() override { pose_.clearTargetPoints(); }
   const std::vector<Eigen::Vector3d>* targetPoints() const override {
     return &pose_.targetPoints();
   }

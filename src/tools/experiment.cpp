@@ -37,6 +37,8 @@ void validate(const ExperimentConfig& cfg, const ObjectLibrary& lib) {
   if (cfg.episodes < 1) throw std::invalid_argument("--episodes: must be >= 1");
   if (cfg.distractors < 0) throw std::invalid_argument("--distractors: must be >= 0");
   if (cfg.occluders < 0) throw std::invalid_argument("--occluders: must be >= 0");
+  if (cfg.distractor_colour != DistractorColour::kOther && !cfg.scene_file.empty())
+    throw std::invalid_argument("--distractor-colour: a --scene file names its own colours");
   if (cfg.continuous && !cfg.scene_file.empty())
     throw std::invalid_argument("--continuous: a --scene file places its own objects (cx, cy)");
   if (cfg.continuous && cfg.config.search.policy == SearchPolicy::kOracle)
@@ -147,7 +149,7 @@ std::vector<EpisodeRecord> runExperiment(
         spec.num_occluders = cfg.occluders;
         spec.continuous = cfg.continuous;
         if (cfg.start) spec.agent_start = *cfg.start;
-        r.scene = drawEpisodeScene(spec, cfg.distractors, lib, r.seed);
+        r.scene = drawEpisodeScene(spec, cfg.distractors, lib, r.seed, cfg.distractor_colour);
       }
       const auto start = std::chrono::steady_clock::now();
       // The worlds: the grid world's ground truth with flipped cells, or one simulator shared
@@ -225,6 +227,8 @@ Figures summarise(const std::vector<const EpisodeRecord*>& records) {
     successes += h.success.search;
     pose_successes += h.success.pose;
     end_to_end += h.success.end_to_end;
+    f.on_distractor += h.success.on_distractor;
+    f.refuted += h.refuted;
     steps += h.search.steps;
     f.wall_s += r->wall_s;
     f.times += r->times;
@@ -265,7 +269,8 @@ void writeCsvHeader(std::ostream& out) {
          "pose_steps,pose_terminal,pose_success,pose_estimate_x,pose_estimate_y,"
          "pose_estimate_orientation,pose_mean_planning_ms,pose_error_mm,pose_error_deg,wall_s,"
          "error,search_stop,pose_stop,occluders,end_to_end,confidence,position_sd_mm,policy,"
-         "arm_error_mm,true_cx,true_cy,true_yaw_deg,search_error_mm,search_error_deg\n";
+         "arm_error_mm,true_cx,true_cy,true_yaw_deg,search_error_mm,search_error_deg,"
+         "distractor_colour,refuted,refuted_pose_steps,on_distractor\n";
 }
 
 void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRecord& r) {
@@ -305,7 +310,8 @@ void writeCsvRow(std::ostream& out, const ExperimentConfig& cfg, const EpisodeRe
   else
     out << ",,";
   out << ',' << 1e3 * h.search.top_error.translation_m << ','
-      << h.search.top_error.rotation_rad * 180.0 / M_PI << '\n';
+      << h.search.top_error.rotation_rad * 180.0 / M_PI << ',' << toString(cfg.distractor_colour)
+      << ',' << h.refuted << ',' << h.refuted_pose_steps << ',' << h.success.on_distractor << '\n';
 }
 
 std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRecord>& records,
@@ -316,6 +322,8 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
     j["success_rate"] = f.success_rate;
     j["mean_steps"] = f.mean_steps;
     j["mean_search_steps"] = f.mean_steps;
+    j["ended_on_distractor"] = f.on_distractor;
+    j["refuted_pose_phases"] = f.refuted;
     if (cfg.withPose()) {
       j["pose_success_rate"] = f.pose_success_rate;
       j["end_to_end_rate"] = f.end_to_end_rate;
@@ -378,6 +386,8 @@ std::string summaryJson(const ExperimentConfig& cfg, const std::vector<EpisodeRe
   j["camera_tilt_deg"] = cfg.config.shared.camera.tilt_deg;
   j["camera_yaw_deg"] = cfg.config.shared.camera.yaw_deg;
   j["phase"] = cfg.phase;
+  j["distractor_colour"] = toString(cfg.distractor_colour);
+  j["same_colour_distractors"] = cfg.config.shared.error.same_colour_distractors;
   j["observation"] = toString(cfg.config.search.observation);
   j["policy"] = toString(cfg.config.search.policy);
   if (cfg.withPose())

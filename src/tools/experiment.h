@@ -26,6 +26,10 @@ struct ExperimentConfig {
   std::vector<std::string> objects;  // in turn; empty = every object of the library
   std::string scene_file;            // instead of random scenes
   int distractors = 0;
+  // Random scenes: the distractors' colours (--distractor-colour). Same or mixed also tells
+  // the search that objects of the target's colour may stand on the table
+  // (error.same_colour_distractors).
+  DistractorColour distractor_colour = DistractorColour::kOther;
   int occluders = 0;           // tall objects next to the target (RandomSceneSpec)
   bool continuous = false;     // random scenes: objects off the grid (RandomSceneSpec)
   std::optional<Cell2> start;  // random scenes: the camera's first cell (default (0, 0))
@@ -87,6 +91,8 @@ struct Figures {
   double mean_steps = 0.0;         // search steps
   double pose_success_rate = 0.0;  // the pose phase's, over every episode
   double end_to_end_rate = 0.0;
+  int on_distractor = 0;         // episodes that ended on a same-coloured distractor
+  int refuted = 0;               // pose phases refuted by one (the search went on)
   double mean_pose_steps = 0.0;  // over the episodes whose pose phase ran
   double mean_pose_planning_ms = 0.0;
   int pose_refined = 0;  // episodes with a refined pose error (bullet world)

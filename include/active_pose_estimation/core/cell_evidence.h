@@ -51,6 +51,9 @@ class CellEvidence {
     }
     return ratios.mismatch(other_inside, total_object_ - object_inside);
   }
+  // How often `cell` was reported as the target, and as anything else.
+  int objectReports(int cell) const { return n_object_[cell]; }
+  int otherReports(int cell) const { return n_other_[cell]; }
 
  private:
   int confirmations_ = 1;

@@ -38,9 +38,20 @@ struct PoseObservation {
 // The per-cell error model of observations: a cell (voxel) is reported as one of the other
 // observable classes (empty, object, other_object), uniformly, with this probability; the
 // binary bit is flipped with the same probability.
+//
+// same_colour_distractors: objects other than the target may show its colour (of another
+// shape: an identical twin would be a second target), each with a free cell between it and
+// any other object of that colour. In a search view a target cell the hypothesis does not
+// explain is then a flip only beside its footprint (touching it, a corner counts: a
+// face-connected object of another shape, an L inside a U); those farther away cost the view
+// one flip at most (another object may show them). Neither phase's stop rules end on a
+// hypothesis that a target report touches (search/search_model.h, pose/pose_model.h).
+// false: the target is the only object of its colour (the paper's), and every unexplained
+// target report is a flip.
 struct ErrorModel {
   double cell_flip_probability = 0.03;
   int num_classes = 3;
+  bool same_colour_distractors = false;
   void validate() const;  // throws std::invalid_argument naming the field
   // What a world reports for a cell whose true value is `truth`: with the flip probability
   // one of the other two observable classes (empty, object, other_object), uniformly;
@@ -54,8 +65,10 @@ struct ErrorLogRatios {
   double miss = 0.0;          // log(P(report non-object | object) / P(report object | object))
   double false_object = 0.0;  // log(P(report object | non-object) / P(... non-object | ...))
   double binary = 0.0;        // log(P(bit wrong) / P(bit right))
+  bool same_colour = false;   // ErrorModel::same_colour_distractors
 
-  explicit ErrorLogRatios(const ErrorModel& e = ErrorModel{}) {
+  explicit ErrorLogRatios(const ErrorModel& e = ErrorModel{})
+      : same_colour(e.same_colour_distractors) {
     const double p = e.cell_flip_probability;
     if (p == 0.0) {
       miss = false_object = binary = -std::numeric_limits<double>::infinity();
@@ -72,6 +85,11 @@ struct ErrorLogRatios {
     if (missed) lr += missed * miss;
     if (false_objects) lr += false_objects * false_object;
     return lr;
+  }
+  // The same for one view whose unexplained object reports lie `beside` the hypothesis or
+  // `farther` from it, under ErrorModel::same_colour_distractors.
+  double mismatchApart(int missed, int beside, int farther) const {
+    return mismatch(missed, beside + (same_colour && farther > 1 ? 1 : farther));
   }
 };
 

@@ -45,7 +45,10 @@ struct PoseEstimate {
 };
 
 // The final estimate of a pose episode from the target's points (table frame) its views
-// saw; nullopt when the belief holds no hypothesis yet (before the first view).
+// saw; nullopt when the belief holds no hypothesis yet (before the first view). With
+// ErrorModel::same_colour_distractors only the points within half a cell of the discrete
+// estimate's cubes are refined on (another object of the target's colour stands a free cell
+// apart).
 std::optional<PoseEstimate> finalEstimate(const PoseEpisode& pose, const ObjectLibrary& lib,
                                           double cell_size_m,
                                           const std::vector<Eigen::Vector3d>& target_points,

@@ -32,8 +32,12 @@ class HierarchyWorld {
  public:
   virtual ~HierarchyWorld() = default;
   virtual SearchWorld& search() = 0;
-  // Asked once, after a terminal search.
+  // Asked after each concluded search round.
   virtual PoseWorld& pose() = 0;
+  // After a refuted pose phase (an object of the target's colour and another shape): the
+  // search goes on from where the pose phase left the camera, and the next pose phase
+  // starts afresh (its points forgotten).
+  virtual void resumeSearch() = 0;
   // The target's points (table frame) that the pose phase's views saw, for the refinement;
   // nullptr when the world sees no points (the grid world: the estimate stays discrete).
   virtual const std::vector<Eigen::Vector3d>* targetPoints() const { return nullptr; }
@@ -48,6 +52,7 @@ class GridHierarchyWorld : public HierarchyWorld {
                      ObservationKind kind, uint64_t episode_seed);
   SearchWorld& search() override { return search_; }
   PoseWorld& pose() override;
+  void resumeSearch() override;
 
  private:
   const Scene& scene_;
@@ -58,11 +63,18 @@ class GridHierarchyWorld : public HierarchyWorld {
   std::unique_ptr<PoseGridWorld> pose_;
 };
 
-// A random episode's scene: `spec` (its distractor_objects ignored) with `distractors`
-// letters drawn from `lib` on the kDistractors stream, the poses on the kScene stream of
-// `episode_seed`.
+// The colours of a random episode's distractors: other colours than the target's (the
+// paper's), all the target's, or each one at even odds.
+enum class DistractorColour { kOther, kSame, kMixed };
+DistractorColour distractorColourFromString(const std::string& s);  // other | same | mixed
+const char* toString(DistractorColour c);
+
+// A random episode's scene: `spec` (its distractor_objects and colours ignored) with
+// `distractors` letters drawn from `lib` on the kDistractors stream, the poses on the kScene
+// stream of `episode_seed`. A distractor of the target's colour is of another shape than the
+// target (and placed apart from every object of that colour).
 Scene drawEpisodeScene(RandomSceneSpec spec, int distractors, const ObjectLibrary& lib,
-                       uint64_t episode_seed);
+                       uint64_t episode_seed, DistractorColour colours = DistractorColour::kOther);
 
 struct HierarchyOptions {
   bool with_pose = true;  // false: the search alone
@@ -80,6 +92,11 @@ struct HierarchyResult {
   std::optional<PoseEstimate> estimate;  // after the pose phase, when its belief had one
   std::optional<EstimateCheck> check;    // the estimate against the scene's target
   bool refined = false;                  // the world saw points to refine the estimate on
+  // Pose phases that found an object of the target's colour and another shape where the
+  // search had ended, and the steps they took; after each the search went on
+  // (ErrorModel::same_colour_distractors). `pose` is the last phase's.
+  int refuted = 0;
+  int refuted_pose_steps = 0;
   EpisodeSuccess success;
   double refinement_s = 0.0;  // the final estimate's time (ICP)
   // A phase was cancelled: the episode was cut short and is no result.
@@ -92,10 +109,14 @@ struct HierarchyResult {
 // One episode of the scene's target: the search in world.search() (planner seed: the
 // kSearchPlanner stream of `episode_seed`); after a terminal search, the hand-off and the
 // pose phase in world.pose() (kPosePlanner); then the final estimate and the judgement.
+// A pose phase refuted by an object of the target's colour and another shape (pomcp::
+// StopReason::kRefuted) rules that object out of the search, which resumes with what is left
+// of its budget; at most kMaxRefutedRounds times.
 // The scene lies on config.shared.grid (else std::invalid_argument). `config` and `lib` must
 // outlive nothing beyond the call.
 HierarchyResult runHierarchy(const Configuration& config, const ObjectLibrary& lib,
                              const Scene& scene, HierarchyWorld& world, uint64_t episode_seed,
                              const HierarchyOptions& options = {});
+constexpr int kMaxRefutedRounds = 4;
 
 }  // namespace ape

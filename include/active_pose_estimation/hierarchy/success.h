@@ -79,9 +79,16 @@ struct EpisodeSuccess {
   bool search = false;
   bool pose = false;
   bool end_to_end = false;
+  // The episode's answer lies on an object of the target's colour and another shape: the
+  // last phase that ran concluded with an estimate that covers a cell of one (a scene's
+  // targetColoured() distractor).
+  bool on_distractor = false;
 };
 // `pose` and `check` are null when the pose phase did not run.
 EpisodeSuccess judgeEpisode(const SearchResult& search, const PoseResult* pose,
                             const EstimateCheck* check, const SuccessRule& rule);
+// EpisodeSuccess::on_distractor for a scene.
+bool endedOnDistractor(const SearchResult& search, const PoseResult* pose, const Scene& scene,
+                       const ObjectLibrary& lib);
 
 }  // namespace ape

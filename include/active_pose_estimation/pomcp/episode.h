@@ -10,7 +10,8 @@
 //     if (!world.move(d.action, &error)) e.stop(StopReason::kMoveFailed, error);
 //
 // Stop rules, in this order, after each update: the model's terminal rule (its summarise());
-// the settle rule, when set (setSettleViews); the step budget; a stop() by the caller (a
+// the settle rule, when set (setSettleViews); the refute rule, when set (setRefuteViews);
+// the step budget; a stop() by the caller (a
 // refused move, a cancel). A view taken from another cell than the last action leads to
 // (the camera moved by someone else, or a simulator that restarted) relocates the real
 // context there before the update, so the belief stays right; so does every view in passive
@@ -43,6 +44,7 @@ enum class StopReason {
   kMoveFailed,  // the world refused or could not carry out a move
   kCancelled,   // the caller ended it (e.g. an action's cancel)
   kError,       // something else ended it; see Episode::stopMessage()
+  kRefuted,     // what the phase was given is not the target (Episode::setRefuteViews)
 };
 const char* toString(StopReason r);
 // The phase ended by one of its own stop rules (terminal or settled), so its belief is its
@@ -109,6 +111,27 @@ class Episode {
   }
   int settleViews() const { return settle_views_; }
 
+  // The refute rule: the phase ends (kRefuted, not concluded) once `views` views in a row
+  // found that the object the top group lies on cannot be the target (BeliefSummary::refuted:
+  // an object of its colour and another shape, where the phase was sent). 0 (the default):
+  // off.
+  void setRefuteViews(int views) {
+    if (views < 0) throw std::invalid_argument("episode: refute views must be >= 0");
+    refute_views_ = views;
+  }
+
+  // Continues an episode that its stop rules ended (not a cancel): the stop is cleared, the
+  // settle and refute counts restart, the step count and the budget go on, and the belief is
+  // drawn afresh from the model's prior (after the caller changed its context, e.g. excluded
+  // hypotheses). The next observe() takes a view from wherever the camera now is.
+  void resume() {
+    reason_ = StopReason::kNone;
+    message_.clear();
+    pending_action_ = -1;
+    unchanged_views_ = refuted_views_ = 0;
+    planner_.initialiseBelief();
+  }
+
   // Called with each step's record as it is made (e.g. to print progress).
   void setOnStep(std::function<void(const StepRecord&)> on_step) { on_step_ = std::move(on_step); }
 
@@ -148,6 +171,8 @@ class Episode {
     if (on_step_) on_step_(r);
     if (r.belief.terminal) return finish(StopReason::kTerminal);
     if (settles(r)) return finish(StopReason::kSettled);
+    refuted_views_ = r.belief.refuted ? refuted_views_ + 1 : 0;
+    if (refute_views_ > 0 && refuted_views_ >= refute_views_) return finish(StopReason::kRefuted);
     if (r.step >= max_steps_) return finish(StopReason::kBudget);
     if (!plan_actions_) return Decision{false, -1};
     int next = -1;
@@ -237,6 +262,8 @@ class Episode {
   int pending_simulations_ = 0;
   int settle_views_ = 0;
   int unchanged_views_ = 0;
+  int refute_views_ = 0;
+  int refuted_views_ = 0;
   StopReason reason_ = StopReason::kNone;
   std::string message_;
 };
@@ -312,6 +339,8 @@ inline const char* toString(StopReason r) {
       return "cancelled";
     case StopReason::kError:
       return "error";
+    case StopReason::kRefuted:
+      return "refuted";
   }
   return "?";
 }

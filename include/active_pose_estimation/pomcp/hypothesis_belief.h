@@ -86,6 +86,10 @@ struct BeliefSummary {
   int disputed_cells = 0;      // how many of them some view also reported as object
   bool contradicted() const { return contradicted_cells > 0; }
   int known = 0;  // cells (voxels) the real views have decided so far
+  // With ErrorModel::same_colour_distractors: the object of the target's colour that the top
+  // group lies on cannot be the target, since no hypothesis holds all of it (an object of
+  // another shape; Episode::setRefuteViews).
+  bool refuted = false;
 };
 
 // Groups the belief by key_of(hypothesis index) -> uint64_t (terminal left false). States

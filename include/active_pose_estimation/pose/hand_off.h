@@ -50,7 +50,8 @@ pomcp::Belief<PoseState> handOffBelief(const BeliefHandOff& handoff, const PoseS
                                        int agent_index);
 
 // A prior log-likelihood for each 3D pose from the search's map: its footprint's cells that
-// the search saw empty count against it; for re-invigoration in the pose phase.
+// the search saw empty count against it, and a cell it holds as blocked rules it out; for
+// re-invigoration in the pose phase.
 std::vector<double> footprintLogPrior(const BeliefHandOff& handoff, const PoseSpace3D& poses,
                                       const ErrorModel& error);
 

@@ -41,6 +41,10 @@ class PoseGridWorld : public PoseWorld {
 
 class PoseEpisode {
  public:
+  // With ErrorModel::same_colour_distractors, the views in a row after which a top group
+  // touched by the target's colour ends the phase as refuted (pomcp::Episode::setRefuteViews).
+  static constexpr int kRefuteViews = 2;
+
   // The pose estimation of `target` (options.placement's poses, none on an obstacle) from
   // `start`, planner seeded by `seed`. With a hand-off the belief starts from the search's
   // (and its map is level 0 of the 3D map); without one (nullptr) from the poses consistent

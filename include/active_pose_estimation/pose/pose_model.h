@@ -35,6 +35,11 @@ struct PoseHypothesis3D {
   VoxelMask voxels;
   CellMask footprint;
   std::vector<int> voxel_list;
+  // The grid's voxels that touch its voxels (a corner counts), not its own (the list
+  // ascending): where another object of the target's colour cannot be
+  // (ErrorModel::same_colour_distractors).
+  VoxelMask halo;
+  std::vector<int> halo_list;
 };
 
 class PoseSpace3D {
@@ -143,6 +148,17 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
 
   // ---- what the rollout policies look at (and moves(): the base)
   const VoxelMask& confirmed() const { return evidence_.confirmed(); }
+  // Whether the real views reported `voxel` as the target twice at least, and more often
+  // than as anything else.
+  bool solidTarget(int voxel) const;
+  // The object of the target's colour at hypothesis h: the solidTarget() voxels connected to
+  // h's voxels (a corner counts), and its table cells (sorted). With ErrorModel::
+  // same_colour_distractors, what a refuted phase (pomcp::StopReason::kRefuted) found there;
+  // empty when no such voxel is on or beside h.
+  VoxelMask targetColouredVoxelsAt(int hypothesis) const;
+  std::vector<Cell2> targetColouredCellsAt(int hypothesis) const;
+  // Whether some hypothesis's voxels hold all of `voxels`.
+  bool anyHypothesisHolds(const VoxelMask& voxels) const;
 
  private:
   const SharedOptions& shared_;

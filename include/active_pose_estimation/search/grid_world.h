@@ -31,6 +31,8 @@ class GridWorld : public pomcp::EpisodeWorld<SearchObservation> {
             uint64_t) = delete;  // the world keeps a reference
 
   Cell2 agentCell() const override { return agent_; }
+  // The camera was moved by someone else (the pose phase, before the search goes on).
+  void setAgentCell(Cell2 cell) { agent_ = cell; }
   bool move(int action, std::string* error) override;
   SearchObservation observe() override;
   // The noiseless observation from `agent` (the camera over it).

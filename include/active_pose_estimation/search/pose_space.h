@@ -16,6 +16,7 @@ struct PoseHypothesis {
   CellMask footprint;      // 2D cells under the object
   std::vector<int> cells;  // the same cells as linear indices (at most 32: a 5 x 5 glyph)
   int centre = 0;          // linear index of the cell nearest the footprint's centre
+  CellMask halo;           // the grid cells that touch the footprint (a corner counts), not in it
 };
 
 class PoseSpace {

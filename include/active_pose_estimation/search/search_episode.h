@@ -43,6 +43,11 @@ class SearchEpisode {
   const SearchModel& model() const { return *model_; }
   const PoseSpace& poses() const { return *poses_; }
 
+  // Rules out an object of the target's colour and another shape at `cells`
+  // (SearchModel::excludeObject) and resumes the ended episode from a fresh belief
+  // (pomcp::Episode::resume). Returns the hypotheses left; with none it does not resume.
+  int exclude(const std::vector<Cell2>& cells);
+
   // The footprint holding the most belief (sorted cells) and a pose that casts it; empty
   // before the first view.
   std::vector<Cell2> estimatedCells() const;
@@ -76,6 +81,11 @@ SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& 
                               const std::function<void(const pomcp::StepRecord&)>& on_step = {},
                               const std::function<void(const SearchEpisode&)>& on_end = {},
                               const std::function<bool()>& cancelled = {});
+
+// What a search episode (ended) says about the scene's target: its outcome, estimate and
+// truth, as runSearchEpisode() returns it.
+SearchResult searchResultOf(const SearchEpisode& search, const Scene& scene,
+                            const ObjectLibrary& lib);
 
 // The cells of a mask as sorted cells.
 std::vector<Cell2> maskCells(const CellMask& m, const GridSpec& grid);

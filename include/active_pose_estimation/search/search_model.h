@@ -59,6 +59,15 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   // it lies in the latest view, which saw the target.
   pomcp::BeliefSummary summarise(const pomcp::Belief<State>& belief) const;
 
+  // Rules out every hypothesis whose footprint covers or touches one of `cells`: an object of
+  // the target's colour and another shape stands there (the pose phase found it; ErrorModel::
+  // same_colour_distractors). The belief must then be drawn afresh (pomcp::Episode::resume).
+  // The map holds the cells as blocked from then on (the hand-off tells the pose phase so).
+  // Cells off the grid are ignored. Returns how many hypotheses are left.
+  int excludeObject(const std::vector<Cell2>& cells);
+  // The cells excludeObject() was given so far.
+  const CellMask& excludedCells() const { return excluded_; }
+
   // ---- the real context
   const Grid2D& map() const { return map_; }
   const CellMask& footprint(int agent_index) const { return footprint_[agent_index]; }
@@ -81,6 +90,12 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   CellMask marginalCells(int agent_index, int hypothesis) const;
   // Whether the real views confirm hypothesis h's footprint (the terminal rule's second half).
   bool footprintConfirmed(int hypothesis) const;
+  // The cells touching h's footprint (PoseHypothesis::halo) that real views reported as the
+  // target where h does not show itself, more often than empty and twice or in the latest
+  // view: with
+  // ErrorModel::same_colour_distractors, another object of the target's colour stands there,
+  // so h is part of it, not the target.
+  int touchingTargetCells(int hypothesis) const;
   // The cells the real views have confirmed as object (terminal_confirmations in a row).
   const CellMask& confirmedCells() const { return evidence_.confirmed(); }
   const ViewRaster& raster() const { return *raster_; }
@@ -153,6 +168,7 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   };
   std::vector<RealView> views_;  // grid observations, in order
   CellMask blocked_;
+  CellMask excluded_;                  // excludeObject()'s cells
   bool last_view_saw_target_ = false;  // binary
   std::vector<int> view_distance_;
 };
