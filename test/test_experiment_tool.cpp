@@ -410,6 +410,10 @@ TEST(ExperimentTool, BadOptionsAreRefusedByNameBeforeAnyEpisode) {
       {{"--start", "20,0"}, "--start: (20, 0) is off the 20 x 20 grid"},
       {{"--start", "-1,4"}, "--start: (-1, 4) is off the 20 x 20 grid"},
       {{"--scene", upright_t, "--start", "2,2"}, "--start: a --scene file names its own"},
+      {{"--distractor-colour", "red"},
+       "--distractor-colour: distractor colour: 'red' is not other, same or mixed"},
+      {{"--scene", upright_t, "--distractor-colour", "same"},
+       "--distractor-colour: a --scene file names its own colours"},
   };
   for (const auto& [options, message] : cases) {
     // The small run's settings, unless the case gives its own.

@@ -366,6 +366,75 @@ TEST(Hierarchy, AScenesGridMustBeTheConfigurations) {
   EXPECT_THROW(c.run(1), std::invalid_argument);
 }
 
+// An upright J far from the start, and near it an upright Q of the J's colour whose footprint
+// (two cells in a row) is an upright J's too: by its footprint the search cannot tell them
+// apart, the pose phase can.
+struct SameColourChain : Chain {
+  SameColourChain() {
+    scene.target = PlacedObject{"J", 4, Cell2{14, 15}};
+    PlacedObject q{"Q", 4, Cell2{3, 2}};
+    q.colour = PlacedObject::kTargetColour;
+    scene.distractors = {q};
+    scene.validate(lib);
+    config.shared.error.same_colour_distractors = true;
+  }
+};
+
+TEST(Hierarchy, APosePhaseRefutesAnObjectOfTheTargetsColourAndTheSearchGoesOn) {
+  SameColourChain c;
+  int refuted_somewhere = 0;
+  for (uint64_t seed : {3u, 5u, 7u}) {
+    const HierarchyResult r = c.run(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    refuted_somewhere += r.refuted > 0;
+    EXPECT_FALSE(r.success.on_distractor);
+    EXPECT_TRUE(r.success.end_to_end) << "search " << pomcp::toString(r.search.stop)
+                                      << ", pose " << pomcp::toString(r.pose.stop);
+    if (r.refuted > 0) {
+      EXPECT_GT(r.refuted_pose_steps, 0);
+      EXPECT_EQ(r.pose.stop, pomcp::StopReason::kTerminal) << "the last pose phase is the J's";
+    }
+  }
+  EXPECT_GT(refuted_somewhere, 0) << "the Q lies in the search's way: some run should meet it";
+  // Without the assumption the same scenes end on the Q in some run: the search takes its
+  // footprint for the J's, and the pose phase believes it.
+  c.config.shared.error.same_colour_distractors = false;
+  int on_q = 0;
+  for (uint64_t seed : {3u, 5u, 7u}) on_q += c.run(seed).success.on_distractor;
+  EXPECT_GT(on_q, 0);
+}
+
+TEST(Hierarchy, SameColouredDistractorsAreOfAnotherShapeAndOtherwiseAsBefore) {
+  const ObjectLibrary lib = letters();
+  RandomSceneSpec spec;
+  spec.object = "J";
+  spec.placement = PlacementSet::kAny;
+  int mixed_same = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const Scene other = drawEpisodeScene(spec, 3, lib, seed);
+    const Scene same = drawEpisodeScene(spec, 3, lib, seed, DistractorColour::kSame);
+    const Scene mixed = drawEpisodeScene(spec, 3, lib, seed, DistractorColour::kMixed);
+    for (const PlacedObject& d : other.distractors) EXPECT_FALSE(d.targetColoured());
+    for (const PlacedObject& d : same.distractors) {
+      EXPECT_TRUE(d.targetColoured());
+      EXPECT_NE(d.object, "J");
+    }
+    for (const PlacedObject& d : mixed.distractors) mixed_same += d.targetColoured();
+    // The target's pose is drawn on its own stream: the colours change the distractors only.
+    EXPECT_EQ(same.target.anchor, other.target.anchor);
+    EXPECT_EQ(same.target.orientation, other.target.orientation);
+  }
+  EXPECT_GT(mixed_same, 10);
+  EXPECT_LT(mixed_same, 50);
+  EXPECT_EQ(distractorColourFromString("mixed"), DistractorColour::kMixed);
+  EXPECT_STREQ(toString(DistractorColour::kSame), "same");
+  EXPECT_THROW(distractorColourFromString("red"), std::invalid_argument);
+  // A library of one shape has nothing to draw a same-coloured distractor from.
+  const ObjectLibrary one = ObjectLibrary::loadString("objects: [{name: J, glyph: ['#']}]\n");
+  spec.object = "J";
+  EXPECT_THROW(drawEpisodeScene(spec, 1, one, 1, DistractorColour::kSame), std::invalid_argument);
+}
+
 TEST(FinalEstimate, IsRefinedOntoTheObservedPointsAndScoredByTheirFit) {
   Chain c;
   // Rebuild the final pose episode's situation: the estimate from points that lie on the

@@ -448,11 +448,52 @@ TEST(EpisodeToy, TheSettleRuleEndsAfterViewsThatChangedNothing) {
   EXPECT_THROW(e.setSettleViews(-1), std::invalid_argument);
 }
 
+pomcp::BeliefSummary refutedSummary(bool refuted) {
+  pomcp::BeliefSummary s = summaryOf(7, false, 10);
+  s.refuted = refuted;
+  return s;
+}
+
+TEST(EpisodeToy, TheRefuteRuleEndsAfterViewsInARowThatRefuteTheTopGroup) {
+  // Refuted at views 1 and 3, then from view 5 on: the run of two ends it at view 6.
+  ScriptedTiger tiger;
+  tiger.script = {refutedSummary(false), refutedSummary(true), refutedSummary(false),
+                  refutedSummary(true),  refutedSummary(false), refutedSummary(true)};
+  pomcp::Episode<ScriptedTiger> e(&tiger, options(20), 50);
+  e.setRefuteViews(2);
+  e.startFromPrior();
+  pomcp::Decision d = e.observe(TigerObservation{kHeardLeft}, Cell2{0, 0});
+  while (!d.done) d = e.observe(TigerObservation{kHeardLeft}, Cell2{0, 0});
+  EXPECT_EQ(e.stopReason(), pomcp::StopReason::kRefuted);
+  EXPECT_EQ(e.steps(), 6);
+  EXPECT_FALSE(pomcp::concluded(e.stopReason()));
+  EXPECT_STREQ(pomcp::toString(pomcp::StopReason::kRefuted), "refuted");
+
+  // Resumed, it goes on from a fresh belief: the stop is cleared, the steps count on, the run
+  // starts again (two more refuted views), and the budget is the episode's.
+  e.resume();
+  EXPECT_FALSE(e.done());
+  EXPECT_EQ(e.pendingAction(), -1);
+  d = e.observe(TigerObservation{kHeardLeft}, Cell2{0, 0});
+  EXPECT_FALSE(d.done) << "one refuted view after the resume is not a run of two";
+  while (!d.done) d = e.observe(TigerObservation{kHeardLeft}, Cell2{0, 0});
+  EXPECT_EQ(e.stopReason(), pomcp::StopReason::kRefuted);
+  EXPECT_EQ(e.steps(), 8);
+
+  // Off (the default), the same script runs to the budget.
+  ScriptedTiger off;
+  off.script = tiger.script;
+  pomcp::StopReason why;
+  EXPECT_EQ(runScripted(&off, 0, 9, &why), 9);
+  EXPECT_EQ(why, pomcp::StopReason::kBudget);
+  EXPECT_THROW(e.setRefuteViews(-1), std::invalid_argument);
+}
+
 TEST(EpisodeToy, OnlyTheTerminalAndSettleRulesConcludeAPhase) {
   using pomcp::StopReason;
   for (StopReason r : {StopReason::kNone, StopReason::kTerminal, StopReason::kSettled,
                        StopReason::kBudget, StopReason::kMoveFailed, StopReason::kCancelled,
-                       StopReason::kError}) {
+                       StopReason::kError, StopReason::kRefuted}) {
     const bool expected = r == StopReason::kTerminal || r == StopReason::kSettled;
     EXPECT_EQ(pomcp::concluded(r), expected) << pomcp::toString(r);
     EXPECT_EQ(pomcp::concluded(std::string(pomcp::toString(r))), expected) << pomcp::toString(r);

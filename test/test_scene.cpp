@@ -197,5 +197,93 @@ TEST(OffGrid, RandomContinuousScenesLieWithinTheGridAndNeverTouch) {
   EXPECT_LT(upright, 35);
 }
 
+// Same-coloured distractors: colour names, the target's colour, the rules that keep them a
+// distinct object of another shape.
+TEST(SameColour, ADistractorNamesItsColourAndShowsAsTheTargetsClass) {
+  const Scene s = loadSceneString(
+      "target: {object: L, placement: flat, x: 3, y: 4, yaw_deg: 0}\n"
+      "distractors:\n"
+      "  - {object: T, placement: flat, x: 10, y: 10, yaw_deg: 0, colour: target}\n"
+      "  - {object: T, placement: flat, x: 14, y: 2, yaw_deg: 0, colour: green}\n",
+      lib());
+  ASSERT_EQ(s.distractors.size(), 2u);
+  EXPECT_TRUE(s.distractors[0].targetColoured());
+  EXPECT_FALSE(s.distractors[1].targetColoured());
+  EXPECT_EQ(s.distractors[1].colour, "green");
+  // As a camera's colours show them: the target's 4 cubes and the same-coloured T's 5 are the
+  // target's class, the green T's the other objects'.
+  const Grid3D g3 = s.groundTruth3D(lib());
+  EXPECT_EQ(g3.count(CellValue::kObject), 4 + 5);
+  EXPECT_EQ(g3.count(CellValue::kOtherObject), 5);
+  EXPECT_EQ(g3.at(Cell3{11, 11, 0}), CellValue::kObject);
+  EXPECT_EQ(g3.at(Cell3{15, 3, 0}), CellValue::kOtherObject);
+}
+
+TEST(SameColour, ScenesRefuseATwinATouchAndAnUnknownColourNamingTheField) {
+  const ObjectLibrary twins = ObjectLibrary::loadString(
+      "objects:\n"
+      "  - {name: L, glyph: ['#.', '#.', '##']}\n"
+      "  - {name: J, glyph: ['.#', '.#', '##']}\n"   // the L's mirror: another shape
+      "  - {name: L2, glyph: ['###', '#..']}\n");   // the L turned: the same shape
+  auto error = [&](const std::string& d) {
+    try {
+      loadSceneString("target: {object: L, placement: flat, x: 3, y: 4, yaw_deg: 0}\n"
+                      "distractors: [" + d + "]\n",
+                      twins);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("{object: J, placement: flat, x: 10, y: 10, yaw_deg: 0, colour: target}"), "");
+  EXPECT_NE(error("{object: L2, placement: flat, x: 10, y: 10, yaw_deg: 0, colour: target}")
+                .find("distractors[0].colour: a distractor of the target's colour needs another "
+                      "shape"),
+            std::string::npos);
+  // The L holds (3, 4), (4, 4), (3, 5), (3, 6). A J at x 6 leaves column 5 free; one at x 5
+  // touches the L's (4, 4) with its (5, 4); one at (4, 7) meets the L's (3, 6) at a corner.
+  EXPECT_EQ(error("{object: J, placement: flat, x: 6, y: 4, yaw_deg: 0, colour: target}"), "");
+  for (const char* at : {"x: 5, y: 4", "x: 4, y: 7"})
+    EXPECT_NE(error(std::string("{object: J, placement: flat, ") + at +
+                    ", yaw_deg: 0, colour: target}")
+                  .find("distractors[0]: touches another object of the target's colour"),
+              std::string::npos)
+        << at;
+  // Of another colour, touching is fine (cubes of two colours are two objects).
+  EXPECT_EQ(error("{object: J, placement: flat, x: 4, y: 7, yaw_deg: 0}"), "");
+  EXPECT_NE(error("{object: J, placement: flat, x: 10, y: 10, yaw_deg: 0, colour: pink}")
+                .find("distractors[0].colour: unknown colour 'pink'"),
+            std::string::npos);
+  EXPECT_NE(error("{object: J, placement: flat, x: 10, y: 10, yaw_deg: 0, colour: 7}")
+                .find("unknown colour"),
+            std::string::npos);
+  EXPECT_NE(errorOf("target: {object: L, x: 3, y: 4, yaw_deg: 0, colour: target}\n")
+                .find("target.colour"),
+            std::string::npos);
+}
+
+TEST(SameColour, RandomDistractorsOfTheTargetsColourAreDrawnApart) {
+  const ObjectLibrary l = lib();
+  RandomSceneSpec spec;
+  spec.object = "L";
+  spec.placement = PlacementSet::kAny;
+  spec.distractor_objects = {"T", "T", "T"};
+  spec.distractor_colours = {PlacedObject::kTargetColour, PlacedObject::kTargetColour, ""};
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    const Scene a = randomScene(spec, l, seed);
+    ASSERT_EQ(a.distractors.size(), 3u);
+    EXPECT_TRUE(a.distractors[0].targetColoured());
+    EXPECT_TRUE(a.distractors[1].targetColoured());
+    EXPECT_FALSE(a.distractors[2].targetColoured());
+    EXPECT_TRUE(cellsApart(a.target.touchedCells(l), a.distractors[0].touchedCells(l)));
+    EXPECT_TRUE(cellsApart(a.target.touchedCells(l), a.distractors[1].touchedCells(l)));
+    EXPECT_TRUE(cellsApart(a.distractors[0].touchedCells(l), a.distractors[1].touchedCells(l)));
+  }
+  spec.continuous = true;  // off the grid too
+  for (uint64_t seed = 0; seed < 10; ++seed) EXPECT_NO_THROW(randomScene(spec, l, seed));
+  spec.distractor_colours = {PlacedObject::kTargetColour};  // one colour for three
+  EXPECT_THROW(randomScene(spec, l, 1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ape

@@ -310,6 +310,48 @@ TEST(SearchModel, TheSummaryTellsTheSettleRuleWhatTheViewsDecidedAndContradicted
   EXPECT_FALSE(s.model->summarise(sure).contradicted());
 }
 
+// With objects of the target's colour about (error.same_colour_distractors), an I lying along
+// the long side of a same-coloured L is part of the L: the L's foot beside it refutes it.
+TEST(SearchModel, WithSameColouredObjectsTheCellsBesideAHypothesisRefuteIt) {
+  Scene scene;
+  scene.target = PlacedObject{"I", 0, Cell2{15, 15}};
+  PlacedObject l{"L", 0, Cell2{1, 2}};  // (1,2) (2,2) (1,3) (1,4)
+  l.colour = PlacedObject::kTargetColour;
+  scene.distractors = {l};
+  for (bool same : {false, true}) {
+    SCOPED_TRACE(same ? "same-coloured objects" : "the paper's model");
+    World2D s(0.03, {}, "I");
+    s.shared.error.same_colour_distractors = same;
+    s.model = std::make_unique<SearchModel>(s.shared, s.options, &s.poses, Cell2{0, 0});
+    const GridSpec& g = s.shared.grid;
+    const int inside = s.find(Cell2{1, 2}, 0), elsewhere = s.find(Cell2{10, 10}, 0);
+    ASSERT_GE(inside, 0);
+    ASSERT_GE(elsewhere, 0);
+    s.model->setAgentCell(Cell2{1, 3});  // a view of the whole L
+    const SearchObservation view = s.truthObservation(scene, g.index(Cell2{1, 3}));
+    for (int k = 0; k < s.options.terminal_confirmations; ++k) s.model->commit(-1, view);
+    const std::vector<double>& ll = s.model->hypothesisLogLikelihoods();
+    pomcp::Belief<SearchState> sure;
+    sure.particles.push_back(SearchState{inside, s.model->agentIndex(), {}});
+    sure.weights.push_back(1.0);
+    const pomcp::BeliefSummary b = s.model->summarise(sure);
+    EXPECT_EQ(s.model->touchingTargetCells(inside), 1) << "the foot (2, 2), either way";
+    EXPECT_EQ(s.model->touchingTargetCells(elsewhere), 0);
+    if (same) {
+      // The L's four cells cost the I elsewhere one flip a view, the foot beside the I inside
+      // as much: no gain for the part of a larger object, and no end there.
+      EXPECT_LE(ll[inside], ll[elsewhere] + 1e-9);
+      EXPECT_FALSE(b.terminal);
+      EXPECT_GT(b.disputed_cells, 0) << "nor may the settle rule end there";
+    } else {
+      // The paper's model: three of the four target cells explained beat none, and the I
+      // inside the L is found.
+      EXPECT_GT(ll[inside], ll[elsewhere]);
+      EXPECT_TRUE(b.terminal);
+    }
+  }
+}
+
 // A cell whose predicted share lies on the threshold (search.share_margin): what a view
 // reports there is no evidence either way, confirms nothing and contradicts nothing. Found on
 // a tilted camera, where such cells occur (an upright letter, views around it).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -118,6 +119,14 @@ std::vector<EpisodeRecord> runExperiment(
     // The scene's table is the run's: the models, perception and the worlds share its grid.
     config.shared.grid = fixed.grid;
     config.validate();
+    const bool same_colour = std::any_of(fixed.distractors.begin(), fixed.distractors.end(),
+                                         [](const PlacedObject& d) { return d.targetColoured(); });
+    if (same_colour && !config.shared.error.same_colour_distractors)
+      std::fprintf(stderr,
+                   "note: %s holds distractors of the target's colour, but "
+                   "error.same_colour_distractors is off: the models take every cell of that "
+                   "colour for the target (set it in --config)\n",
+                   cfg.scene_file.c_str());
   }
   HierarchyOptions options;
   options.with_pose = cfg.withPose();
