@@ -27,16 +27,19 @@
 namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
-void onSignal(int) { g_interrupted = 1; }
+void onSignal(int) {
+  g_interrupted = 1;
+}
 
 using Client = actionlib::SimpleActionClient<active_pose_estimation::FindObjectAction>;
 
 void printProgress(const active_pose_estimation::EpisodeProgress& p, double t) {
-  std::printf("[%7.2f s] %-6s %s step %3d/%d cell (%2d, %2d)  top share %.3f (%u distinct)  "
-              "entropy %5.2f bit  planning %7.2f ms%s%s\n",
-              t, p.phase.c_str(), p.active ? "" : "(passive)", p.step, p.max_steps, p.cell_x,
-              p.cell_y, p.top_share, p.distinct, p.entropy_bits, p.planning_ms,
-              p.stop.empty() ? "" : "  -> ", p.stop.c_str());
+  std::printf(
+      "[%7.2f s] %-6s %s step %3d/%d cell (%2d, %2d)  top share %.3f (%u distinct)  "
+      "entropy %5.2f bit  planning %7.2f ms%s%s\n",
+      t, p.phase.c_str(), p.active ? "" : "(passive)", p.step, p.max_steps, p.cell_x, p.cell_y,
+      p.top_share, p.distinct, p.entropy_bits, p.planning_ms, p.stop.empty() ? "" : "  -> ",
+      p.stop.c_str());
   std::fflush(stdout);
 }
 
@@ -47,14 +50,15 @@ const char* stopInWords(const std::string& stop) {
   if (stop == "move_failed") return "a move that failed";
   if (stop == "cancelled") return "a cancel";
   if (stop == "error") return "an error";
+  if (stop == "refuted") return "an object of the target's colour and another shape";
   return "-";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "find_object_client", ros::init_options::AnonymousName |
-                                                  ros::init_options::NoSigintHandler);
+  ros::init(argc, argv, "find_object_client",
+            ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
   CLI::App app{"Sends one find_object goal and prints its feedback and result"};
   active_pose_estimation::FindObjectGoal goal;
   std::string action = "find_object", config_file, objects_file;
@@ -96,8 +100,8 @@ int main(int argc, char** argv) {
   try {
     library = ape::ObjectLibrary::loadFile(
         ape_nodes::resolveConfigPath("objects", objects_file, "config/objects.yaml"));
-    cell_size_m = ape::loadConfigurationFile(ape_nodes::resolveConfigPath(
-                                                 "config", config_file, "config/ape.yaml"))
+    cell_size_m = ape::loadConfigurationFile(
+                      ape_nodes::resolveConfigPath("config", config_file, "config/ape.yaml"))
                       .shared.grid.cell_size_m;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "find_object_client: %s\n", e.what());
@@ -124,7 +128,8 @@ int main(int argc, char** argv) {
     ros::WallDuration(0.1).sleep();
     if (g_interrupted || !ros::ok()) return 130;
     if ((ros::WallTime::now() - start).toSec() > server_wait_s) {
-      std::printf("find_object_client: no %s server within %.0f s\n", action.c_str(), server_wait_s);
+      std::printf("find_object_client: no %s server within %.0f s\n", action.c_str(),
+                  server_wait_s);
       return 2;
     }
   }
@@ -172,11 +177,12 @@ int main(int argc, char** argv) {
   int code = result->success ? 0 : 1;
   if (!result->cells.voxel_x.empty()) {
     const auto& p = result->pose.pose;
-    std::printf("  estimate: %s anchor (%d, %d) orientation %d, at (%.4f, %.4f, %.4f) m in %s, "
-                "confidence %.3f\n",
-                result->cells.object.c_str(), result->cells.anchor_x, result->cells.anchor_y,
-                result->cells.orientation, p.position.x, p.position.y, p.position.z,
-                result->pose.header.frame_id.c_str(), result->confidence);
+    std::printf(
+        "  estimate: %s anchor (%d, %d) orientation %d, at (%.4f, %.4f, %.4f) m in %s, "
+        "confidence %.3f\n",
+        result->cells.object.c_str(), result->cells.anchor_x, result->cells.anchor_y,
+        result->cells.orientation, p.position.x, p.position.y, p.position.z,
+        result->pose.header.frame_id.c_str(), result->confidence);
     // The truth, when a simulator publishes one (a real robot has none).
     const ros::WallTime wait_end = ros::WallTime::now() + ros::WallDuration(truth_wait_s);
     active_pose_estimation::GroundTruth::ConstPtr t;

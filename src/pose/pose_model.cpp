@@ -26,6 +26,7 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
       h.voxel_list.push_back(grid.index(v));
       h.footprint.set(grid.index(Cell2{v.x, v.y}));
     }
+    std::vector<int> halo;
     for (int i : h.voxel_list) {
       const Cell3 c = grid.cell3(i);
       for (int dz = -1; dz <= 1; ++dz)
@@ -34,12 +35,12 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
             const Cell3 n{c.x + dx, c.y + dy, c.z + dz};
             if (!grid.contains(n)) continue;
             const int k = grid.index(n);
-            if (!h.voxels.test(k)) h.halo_list.push_back(k);
+            if (!h.voxels.test(k)) halo.push_back(k);
           }
     }
-    std::sort(h.halo_list.begin(), h.halo_list.end());
-    h.halo_list.erase(std::unique(h.halo_list.begin(), h.halo_list.end()), h.halo_list.end());
-    for (int k : h.halo_list) h.halo.set(k);
+    std::sort(halo.begin(), halo.end());
+    halo.erase(std::unique(halo.begin(), halo.end()), halo.end());
+    halo_.push_back(std::move(halo));
     poses_.push_back(std::move(h));
   }
   if (poses_.empty())
@@ -326,7 +327,7 @@ VoxelMask PoseModel::targetColouredVoxelsAt(int hypothesis) const {
   VoxelMask reached;
   std::vector<int> queue;
   const PoseHypothesis3D& h = (*poses_)[hypothesis];
-  for (const std::vector<int>* start : {&h.voxel_list, &h.halo_list})
+  for (const std::vector<int>* start : {&h.voxel_list, &poses_->halo(hypothesis)})
     for (int v : *start)
       if (!reached.test(v) && solidTarget(v)) {
         reached.set(v);
@@ -388,7 +389,8 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
     if (hidden >= 2) need.reset(v);
   });
   int touching = 0;
-  VoxelMask unseen_beside;
+  VoxelMask unseen_beside;  // same_colour_distractors only
+  int n_unseen_beside = 0;
   if (shared_.error.same_colour_distractors) {
     // A voxel touching the hypothesis that views reported as the target more often than as
     // anything else: part of a larger object of the target's colour, or a flip until a view
@@ -399,13 +401,16 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
     // that no view has decided yet (and that two views that should show it did not hide)
     // keeps it going, and the planner is asked to see it.
     bool solid = false;
-    for (int v : (*poses_)[h].halo_list) {
+    for (int v : poses_->halo(h)) {
       const int object = evidence_.objectReports(v), other = evidence_.otherReports(v);
       if (object + other == 0 && grid().cell3(v).z == 0) {
         int hidden = 0;
         for (const RealView& rv : real_views_)
           hidden += view(rv.agent, h).visible.test(v) && !rv.listed.test(v);
-        if (hidden < 2) unseen_beside.set(v);
+        if (hidden < 2) {
+          unseen_beside.set(v);
+          ++n_unseen_beside;
+        }
       }
       if (object <= other) continue;
       ++touching;
@@ -415,12 +420,13 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
     if (solid) out.refuted = !anyHypothesisHolds(targetColouredVoxelsAt(h));
   }
   // The planner asks for these only.
-  observable_[h] = need | unseen_beside | (observable(h) & confirmed);
+  observable_[h] = need | (observable(h) & confirmed);
+  if (n_unseen_beside > 0) observable_[h] |= unseen_beside;
   if (out.top_share + 1e-12 < options_.terminal_belief_share) return out;
   out.concentrated = true;
   out.terminal = (need & confirmed).any() && need.subsetOf(confirmed);
-  if (touching > 0 || unseen_beside.any()) out.terminal = false;
-  out.disputed_cells += touching + unseen_beside.count();  // nor may the settle rule
+  if (touching > 0 || n_unseen_beside > 0) out.terminal = false;
+  out.disputed_cells += touching + n_unseen_beside;  // nor may the settle rule
   // For the settle rule: a voxel still waited for that some view reported empty (seen
   // through) is contradicted, and disputed when another view reported it as object, as in
   // the search.

@@ -31,14 +31,16 @@ PoseSpace::PoseSpace(const Shape& shape, PlacementSet placement, const GridSpec&
       if (!h.footprint.test(i)) h.cells.push_back(i);
       h.footprint.set(i);
     }
+    CellMask halo;
     for (int i : h.cells) {
       const Cell2 c = grid.cell2(i);
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const Cell2 n{c.x + dx, c.y + dy};
-          if (grid.contains(n) && !h.footprint.test(grid.index(n))) h.halo.set(grid.index(n));
+          if (grid.contains(n) && !h.footprint.test(grid.index(n))) halo.set(grid.index(n));
         }
     }
+    halo_.push_back(halo);
     h.centre =
         grid.index(Cell2{p.anchor.x + (ori.extent.x - 1) / 2, p.anchor.y + (ori.extent.y - 1) / 2});
     poses_.push_back(std::move(h));

@@ -276,7 +276,7 @@ double SearchModel::viewLogRatio(int agent_index, int hypothesis, const CellMask
     return log_ratios_.mismatch(missed, unexplained);
   // Other objects may show the target's colour, but none touches it: which of the unexplained
   // target cells are beside the footprint.
-  CellMask beside = object & (*poses_)[hypothesis].halo;
+  CellMask beside = object & poses_->halo(hypothesis);
   if (beside.any()) {  // those it shows (a tall object's top) are its own
     for (const auto* list : {&shown.cells, &shown.marginal})
       for (int16_t i : *list)
@@ -417,7 +417,7 @@ int SearchModel::excludeObject(const std::vector<Cell2>& cells) {
   int left = 0;
   for (int h = 0; h < poses_->size(); ++h) {
     const PoseHypothesis& p = (*poses_)[h];
-    if (p.footprint.intersects(excluded_) || p.halo.intersects(excluded_))
+    if (p.footprint.intersects(excluded_) || poses_->halo(h).intersects(excluded_))
       log_likelihood_[h] = -std::numeric_limits<double>::infinity();
     left += std::isfinite(log_likelihood_[h]);
   }
@@ -427,7 +427,7 @@ int SearchModel::excludeObject(const std::vector<Cell2>& cells) {
 int SearchModel::touchingTargetCells(int hypothesis) const {
   // Per cell, the views that reported it as the target where h does not show itself, and
   // those that reported it as anything else (empty: other_object may hide the target).
-  const CellMask& halo = (*poses_)[hypothesis].halo;
+  const CellMask& halo = poses_->halo(hypothesis);
   std::vector<int> object(num_cells_, 0), empty(num_cells_, 0);
   for (const RealView& v : views_) {
     // Those it shows itself in (a tall object's top) are its own.

@@ -172,7 +172,10 @@ class Episode {
     if (r.belief.terminal) return finish(StopReason::kTerminal);
     if (settles(r)) return finish(StopReason::kSettled);
     refuted_views_ = r.belief.refuted ? refuted_views_ + 1 : 0;
-    if (refute_views_ > 0 && refuted_views_ >= refute_views_) return finish(StopReason::kRefuted);
+    if (refute_views_ > 0 && refuted_views_ >= refute_views_) {
+      message_ = "the object there is of the target's colour, but of no hypothesis's shape";
+      return finish(StopReason::kRefuted);
+    }
     if (r.step >= max_steps_) return finish(StopReason::kBudget);
     if (!plan_actions_) return Decision{false, -1};
     int next = -1;

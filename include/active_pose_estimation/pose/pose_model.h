@@ -35,11 +35,6 @@ struct PoseHypothesis3D {
   VoxelMask voxels;
   CellMask footprint;
   std::vector<int> voxel_list;
-  // The grid's voxels that touch its voxels (a corner counts), not its own (the list
-  // ascending): where another object of the target's colour cannot be
-  // (ErrorModel::same_colour_distractors).
-  VoxelMask halo;
-  std::vector<int> halo_list;
 };
 
 class PoseSpace3D {
@@ -51,12 +46,17 @@ class PoseSpace3D {
               const std::vector<Cell2>& blocked_cells);
   int size() const { return static_cast<int>(poses_.size()); }
   const PoseHypothesis3D& operator[](int i) const { return poses_[i]; }
+  // The grid's voxels that touch pose i's (a corner counts), not its own, ascending: where
+  // another object of the target's colour cannot be (ErrorModel::same_colour_distractors).
+  // Kept apart from PoseHypothesis3D, which every belief update reads for each pose.
+  const std::vector<int>& halo(int i) const { return halo_[i]; }
   // The index of a pose (or of the pose with the same voxels, for a symmetric letter's
   // duplicate orientation), or -1.
   int find(const PlacedObject& p) const;
 
  private:
   std::vector<PoseHypothesis3D> poses_;
+  std::vector<std::vector<int>> halo_;
   int canonical_[Shape::kNumOrientations] = {0, 1, 2, 3, 4, 5, 6, 7};
 };
 

@@ -16,7 +16,6 @@ struct PoseHypothesis {
   CellMask footprint;      // 2D cells under the object
   std::vector<int> cells;  // the same cells as linear indices (at most 32: a 5 x 5 glyph)
   int centre = 0;          // linear index of the cell nearest the footprint's centre
-  CellMask halo;           // the grid cells that touch the footprint (a corner counts), not in it
 };
 
 class PoseSpace {
@@ -29,6 +28,10 @@ class PoseSpace {
   int size() const { return static_cast<int>(poses_.size()); }
   const PoseHypothesis& operator[](int i) const { return poses_[i]; }
   const std::vector<PoseHypothesis>& poses() const { return poses_; }
+  // The grid cells that touch hypothesis i's footprint (a corner counts), not in it: where
+  // another object of the target's colour cannot be (ErrorModel::same_colour_distractors).
+  // Kept apart from PoseHypothesis, which every belief update reads for each hypothesis.
+  const CellMask& halo(int i) const { return halo_[i]; }
   // The cubes of the shape's orientation o, relative to the anchor (Orientation::cells).
   const std::vector<Cell3>& orientationCells(int o) const { return orientation_cells_[o]; }
   // Its footprint cells relative to the anchor, in the order of PoseHypothesis::cells.
@@ -38,6 +41,7 @@ class PoseSpace {
 
  private:
   std::vector<PoseHypothesis> poses_;
+  std::vector<CellMask> halo_;
   std::vector<std::vector<Cell3>> orientation_cells_;
   std::vector<std::vector<Cell2>> orientation_footprint_;
   int max_extent_ = 1;
