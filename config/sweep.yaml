@@ -113,3 +113,15 @@ groups:
     observation: grid
     continuous: true
     episodes: 50
+
+  # (h) Objects of the target's colour (doc/results.md (xii)): two random distractors per
+  #     scene of the target's colour and another shape, under error.same_colour_distractors
+  #     (which --distractor-colour sets); group (c) at two distractors, with the same seeds,
+  #     is the run with other colours beside it.
+  - name: distractors_same_colour
+    phase: search+pose
+    placement: any
+    observation: grid
+    distractors: 2
+    distractor_colour: same
+    episodes: 50

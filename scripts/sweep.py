@@ -59,7 +59,8 @@ TIMING_SUMMARY_KEYS = ("mean_planning_ms", "p95_planning_ms", "mean_pose_plannin
                        "time_s")
 KNOWN = {"objects", "phase", "observation", "placement", "distractors", "n_sim",
          "particles", "episodes", "seed", "shards", "search_config", "pose_prior", "policy",
-         "start", "continuous"}
+         "start", "continuous", "distractor_colour"}
+DISTRACTOR_COLOURS = ("other", "same", "mixed")
 
 
 def load_config(path):
@@ -98,6 +99,9 @@ def expand(cfg, only=None):
                 sys.exit("sweep.py: group %s: pose_prior %r (handoff, uniform)" % (name, prior))
             if policy not in POLICIES:
                 sys.exit("sweep.py: group %s: policy %r (%s)" % (name, policy, ", ".join(POLICIES)))
+            if p.get("distractor_colour", "other") not in DISTRACTOR_COLOURS:
+                sys.exit("sweep.py: group %s: distractor_colour %r (%s)" % (
+                    name, p["distractor_colour"], ", ".join(DISTRACTOR_COLOURS)))
             s = dict(p, observation=obs, distractors=int(dis), n_sim=int(n), particles=int(k),
                      pose_prior=prior, policy=policy, group=name)
             s["objects"] = as_list(p.get("objects") or [])
@@ -145,6 +149,8 @@ def command(a, s, shard, nshards):
         cmd += ["--start", str(s["start"])]
     if s.get("continuous"):
         cmd += ["--continuous"]
+    if s.get("distractor_colour", "other") != "other":
+        cmd += ["--distractor-colour", s["distractor_colour"]]
     for o in s["objects"]:
         cmd += ["--object", str(o)]
     return cmd

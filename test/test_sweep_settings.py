@@ -2,7 +2,8 @@
 """Unit test of scripts/sweep.py's settings: the shipped sweep expands, the planner's settings
 keep the names they had before policies existed, each policy of a group is its own setting
 with its own name and --policy, a group's start is every command's --start and its
-continuous --continuous, and an unknown policy stops the sweep with a message.
+continuous --continuous, distractor_colour --distractor-colour, and an unknown policy or
+distractor colour stops the sweep with a message.
 
 Run: test_sweep_settings.py [--junit FILE]  (registered by ape_add_pyunit).
 """
@@ -45,7 +46,8 @@ class SweepSettingsTest(unittest.TestCase):
                             "placement": "flat", "distractors": 0, "n_sim": 20, "particles": 20,
                             "episodes": 1, "seed": 3, "shards": 1},
                "groups": [{"name": "p", "policy": ["pomcp", "greedy"], "start": "4,5"},
-                          {"name": "q"}, {"name": "c", "continuous": True}]}
+                          {"name": "q"}, {"name": "c", "continuous": True},
+                          {"name": "s", "distractor_colour": "same"}]}
         by_name = {(s["group"], s["name"]): sweep.command(args(), s, 0, 1)
                    for s in sweep.expand(cfg)}
         greedy = by_name[("p", "search_grid_n20_k20_d0_greedy")]
@@ -59,6 +61,18 @@ class SweepSettingsTest(unittest.TestCase):
         self.assertNotIn("--start", plain)
         self.assertNotIn("--continuous", plain)
         self.assertIn("--continuous", by_name[("c", "search_grid_n20_k20_d0")])
+        self.assertNotIn("--distractor-colour", plain)
+        same = by_name[("s", "search_grid_n20_k20_d0")]
+        self.assertEqual(same[same.index("--distractor-colour") + 1], "same")
+
+    def test_an_unknown_distractor_colour_stops_the_sweep_by_name(self):
+        cfg = {"defaults": {"phase": "search", "observation": "grid", "placement": "flat",
+                            "distractors": 2, "n_sim": 20, "particles": 20, "episodes": 1,
+                            "seed": 3},
+               "groups": [{"name": "bad", "distractor_colour": "red"}]}
+        with self.assertRaises(SystemExit) as e:
+            sweep.expand(cfg)
+        self.assertIn("group bad: distractor_colour 'red'", str(e.exception.code))
 
     def test_an_unknown_policy_stops_the_sweep_by_name(self):
         cfg = {"defaults": {"phase": "search", "observation": "grid", "placement": "flat",
