@@ -9,6 +9,21 @@
 
 namespace ape {
 
+namespace {
+// Calls f(k) with the linear index of every voxel of `grid` that touches voxel v (a face, an
+// edge or a corner), v itself too.
+template <class F>
+void forEachTouching(const GridSpec& grid, int v, F&& f) {
+  const Cell3 c = grid.cell3(v);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell3 n{c.x + dx, c.y + dy, c.z + dz};
+        if (grid.contains(n)) f(grid.index(n));
+      }
+}
+}  // namespace
+
 PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridSpec& grid,
                          const std::vector<Cell2>& blocked_cells) {
   if (grid.numVoxels() > VoxelMask::kCapacity)
@@ -27,17 +42,10 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
       h.footprint.set(grid.index(Cell2{v.x, v.y}));
     }
     std::vector<int> halo;
-    for (int i : h.voxel_list) {
-      const Cell3 c = grid.cell3(i);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Cell3 n{c.x + dx, c.y + dy, c.z + dz};
-            if (!grid.contains(n)) continue;
-            const int k = grid.index(n);
-            if (!h.voxels.test(k)) halo.push_back(k);
-          }
-    }
+    for (int i : h.voxel_list)
+      forEachTouching(grid, i, [&](int k) {
+        if (!h.voxels.test(k)) halo.push_back(k);
+      });
     std::sort(halo.begin(), halo.end());
     halo.erase(std::unique(halo.begin(), halo.end()), halo.end());
     halo_.push_back(std::move(halo));
@@ -323,7 +331,6 @@ bool PoseModel::solidTarget(int voxel) const {
 }
 
 VoxelMask PoseModel::targetColouredVoxelsAt(int hypothesis) const {
-  const GridSpec& g = grid();
   VoxelMask reached;
   std::vector<int> queue;
   const PoseHypothesis3D& h = (*poses_)[hypothesis];
@@ -333,20 +340,13 @@ VoxelMask PoseModel::targetColouredVoxelsAt(int hypothesis) const {
         reached.set(v);
         queue.push_back(v);
       }
-  for (size_t head = 0; head < queue.size(); ++head) {
-    const Cell3 c = g.cell3(queue[head]);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Cell3 n{c.x + dx, c.y + dy, c.z + dz};
-          if (!g.contains(n)) continue;
-          const int k = g.index(n);
-          if (!reached.test(k) && solidTarget(k)) {
-            reached.set(k);
-            queue.push_back(k);
-          }
-        }
-  }
+  for (size_t head = 0; head < queue.size(); ++head)
+    forEachTouching(grid(), queue[head], [&](int k) {
+      if (!reached.test(k) && solidTarget(k)) {
+        reached.set(k);
+        queue.push_back(k);
+      }
+    });
   return reached;
 }
 
