@@ -41,6 +41,14 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
       h.voxel_list.push_back(grid.index(v));
       h.footprint.set(grid.index(Cell2{v.x, v.y}));
     }
+    poses_.push_back(std::move(h));
+  }
+  if (poses_.empty())
+    throw std::invalid_argument("pose space: object '" + shape.name() + "' fits nowhere");
+  // The halos after the poses, so that the poses' voxel lists, which every belief update
+  // reads, lie together in memory (interleaved with the halos, that update took 7 % longer).
+  halo_.reserve(poses_.size());
+  for (const PoseHypothesis3D& h : poses_) {
     std::vector<int> halo;
     for (int i : h.voxel_list)
       forEachTouching(grid, i, [&](int k) {
@@ -49,10 +57,7 @@ PoseSpace3D::PoseSpace3D(const Shape& shape, PlacementSet placement, const GridS
     std::sort(halo.begin(), halo.end());
     halo.erase(std::unique(halo.begin(), halo.end()), halo.end());
     halo_.push_back(std::move(halo));
-    poses_.push_back(std::move(h));
   }
-  if (poses_.empty())
-    throw std::invalid_argument("pose space: object '" + shape.name() + "' fits nowhere");
 }
 
 int PoseSpace3D::find(const PlacedObject& p) const {
@@ -246,12 +251,13 @@ double PoseModel::observationLogLikelihood(const State& s, int action, const Obs
   // An object voxel the hypothesis shows empty, or hides, is a false object voxel.
   const View& v = view(agent, s.hypothesis);
   const VoxelMask predicted = v.object & seen;
-  const int missed = andNot(predicted, object).count();
-  VoxelMask unexplained = andNot(object, predicted);
+  if (!log_ratios_.same_colour)
+    return log_ratios_.mismatch(andNot(predicted, object).count(),
+                                andNot(object, predicted).count());
   // Object voxels over a blocked cell (an obstacle, or an object of the target's colour that
   // a pose phase refuted: SearchModel::excludeObject) are not the target's.
-  if (log_ratios_.same_colour) unexplained = andNot(unexplained, obstacles_);
-  return log_ratios_.mismatch(missed, unexplained.count());
+  return log_ratios_.mismatch(andNot(predicted, object).count(),
+                              andNot(andNot(object, predicted), obstacles_).count());
 }
 
 uint64_t PoseModel::observationKey(const Observation& o) const {
