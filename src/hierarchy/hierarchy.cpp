@@ -76,15 +76,12 @@ Scene drawEpisodeScene(RandomSceneSpec spec, int distractors, const ObjectLibrar
 HierarchyResult runHierarchy(const Configuration& config, const ObjectLibrary& lib,
                              const Scene& scene, HierarchyWorld& world, uint64_t episode_seed,
                              const HierarchyOptions& options) {
-  requireSameGrid(scene.grid, config.shared.grid, "runHierarchy");
   HierarchyResult r;
   SearchWorld& search_world = world.search();
-  const bool oracle = config.search.policy == SearchPolicy::kOracle;
-  SearchEpisode search(config.shared, config.search, lib.get(scene.target.object),
-                       search_world.agentCell(), scene.obstacles,
-                       Rng::derive(episode_seed, SeedStream::kSearchPlanner), true,
-                       oracle ? &scene.target : nullptr);
-  if (options.on_search_step) search.episode().setOnStep(options.on_search_step);
+  const std::unique_ptr<SearchEpisode> searching =
+      sceneSearch(config.shared, config.search, lib, scene, search_world.agentCell(),
+                  Rng::derive(episode_seed, SeedStream::kSearchPlanner), options.on_search_step);
+  SearchEpisode& search = *searching;
   const uint64_t pose_seed = Rng::derive(episode_seed, SeedStream::kPosePlanner);
   const std::vector<Eigen::Vector3d>* points = world.targetPoints();
   for (int round = 0;; ++round) {

@@ -94,15 +94,25 @@ SearchResult runSearchEpisode(const SharedOptions& shared, const SearchOptions& 
                               const std::function<void(const pomcp::StepRecord&)>& on_step,
                               const std::function<void(const SearchEpisode&)>& on_end,
                               const std::function<bool()>& cancelled) {
-  requireSameGrid(scene.grid, shared.grid, "runSearchEpisode");
-  const bool oracle = options.policy == SearchPolicy::kOracle;
-  SearchEpisode search(shared, options, lib.get(scene.target.object), world->agentCell(),
-                       scene.obstacles, seed, true, oracle ? &scene.target : nullptr);
-  if (on_step) search.episode().setOnStep(on_step);
-  pomcp::runEpisode(search.episode(), *world, cancelled);
-  SearchResult result = searchResultOf(search, scene, lib);
-  if (on_end) on_end(search);
+  const std::unique_ptr<SearchEpisode> search =
+      sceneSearch(shared, options, lib, scene, world->agentCell(), seed, on_step);
+  pomcp::runEpisode(search->episode(), *world, cancelled);
+  SearchResult result = searchResultOf(*search, scene, lib);
+  if (on_end) on_end(*search);
   return result;
+}
+
+std::unique_ptr<SearchEpisode> sceneSearch(
+    const SharedOptions& shared, const SearchOptions& options, const ObjectLibrary& lib,
+    const Scene& scene, Cell2 start, uint64_t seed,
+    const std::function<void(const pomcp::StepRecord&)>& on_step) {
+  requireSameGrid(scene.grid, shared.grid, "the scene's search");
+  const bool oracle = options.policy == SearchPolicy::kOracle;
+  auto search = std::make_unique<SearchEpisode>(shared, options, lib.get(scene.target.object),
+                                                start, scene.obstacles, seed, true,
+                                                oracle ? &scene.target : nullptr);
+  if (on_step) search->episode().setOnStep(on_step);
+  return search;
 }
 
 SearchResult searchResultOf(const SearchEpisode& search, const Scene& scene,

@@ -70,6 +70,15 @@ struct SearchResult : pomcp::EpisodeOutcome {
   double final_top_share = 0.0;  // the belief share of the believed footprint at the end
 };
 
+// The search for the scene's target from `start` (the scene lies on shared.grid, else
+// std::invalid_argument), planner seeded by `seed`, with `on_step` when given; the oracle
+// policy is given the truth. runSearchEpisode and runHierarchy start theirs here. Throws as
+// SearchEpisode's constructor.
+std::unique_ptr<SearchEpisode> sceneSearch(
+    const SharedOptions& shared, const SearchOptions& options, const ObjectLibrary& lib,
+    const Scene& scene, Cell2 start, uint64_t seed,
+    const std::function<void(const pomcp::StepRecord&)>& on_step = {});
+
 // Runs an episode of the scene's target in `world` (which starts where the scene says; the
 // scene lies on shared.grid, else std::invalid_argument). `seed` seeds the planner. `on_step`
 // sees every step; `on_end` the finished episode (e.g. to hand the belief over); `cancelled`
