@@ -357,8 +357,14 @@ VoxelMask PoseModel::targetColouredVoxelsAt(int hypothesis) const {
 }
 
 bool PoseModel::anyHypothesisHolds(const VoxelMask& voxels) const {
-  for (int h = 0; h < poses_->size(); ++h)
-    if (voxels.subsetOf((*poses_)[h].voxels)) return true;
+  // The voxels the views saw as no target twice and never as the target: no pose has them.
+  VoxelMask never;
+  for (int v = 0; v < grid().numVoxels(); ++v)
+    if (evidence_.objectReports(v) == 0 && evidence_.otherReports(v) >= 2) never.set(v);
+  for (int h = 0; h < poses_->size(); ++h) {
+    const VoxelMask& mine = (*poses_)[h].voxels;
+    if (voxels.subsetOf(mine) && !mine.intersects(never)) return true;
+  }
   return false;
 }
 
@@ -401,12 +407,11 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
     // A voxel touching the hypothesis that views reported as the target more often than as
     // anything else: part of a larger object of the target's colour, or a flip until a view
     // outvotes it. Neither stop rule may end here, and the planner is asked to look again.
-    // When the object there is solid (solidTarget()) and no hypothesis holds all of it, it is
-    // not the target.
+    // When no hypothesis holds all of the solid object there (solidTarget()) without a voxel
+    // that the views saw empty, it is not the target.
     // And the phase must have looked around the object's base: a cell beside its footprint
     // that no view has decided yet (and that two views that should show it did not hide)
     // keeps it going, and the planner is asked to see it.
-    bool solid = false;
     for (int v : poses_->halo(h)) {
       const int object = evidence_.objectReports(v), other = evidence_.otherReports(v);
       if (object + other == 0 && grid().cell3(v).z == 0) {
@@ -421,9 +426,11 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
       if (object <= other) continue;
       ++touching;
       need.set(v);
-      solid = solid || solidTarget(v);
     }
-    if (solid) out.refuted = !anyHypothesisHolds(targetColouredVoxelsAt(h));
+    // The object there: larger than the hypothesis, or inside it where the rest of it is
+    // seen empty (an I along a U's side).
+    const VoxelMask object = targetColouredVoxelsAt(h);
+    if (object.any()) out.refuted = !anyHypothesisHolds(object);
   }
   // The planner asks for these only.
   observable_[h] = need | (observable(h) & confirmed);

@@ -157,7 +157,8 @@ class PoseModel : public pomcp::GridHypothesisModel<PoseModel, PoseState> {
   // empty when no such voxel is on or beside h.
   VoxelMask targetColouredVoxelsAt(int hypothesis) const;
   std::vector<Cell2> targetColouredCellsAt(int hypothesis) const;
-  // Whether some hypothesis's voxels hold all of `voxels`.
+  // Whether some hypothesis's voxels hold all of `voxels`, and none that the real views saw
+  // as no target twice and never as the target.
   bool anyHypothesisHolds(const VoxelMask& voxels) const;
 
  private:
