@@ -407,11 +407,8 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
     // A voxel touching the hypothesis that views reported as the target more often than as
     // anything else: part of a larger object of the target's colour, or a flip until a view
     // outvotes it. Neither stop rule may end here, and the planner is asked to look again.
-    // When no hypothesis holds all of the solid object there (solidTarget()) without a voxel
-    // that the views saw empty, it is not the target.
-    // And the phase must have looked around the object's base: a cell beside its footprint
-    // that no view has decided yet (and that two views that should show it did not hide)
-    // keeps it going, and the planner is asked to see it.
+    // Nor before the phase has looked around the object's base: a cell beside its footprint
+    // that no view has decided yet (and that two views that should show it did not hide).
     for (int v : poses_->halo(h)) {
       const int object = evidence_.objectReports(v), other = evidence_.otherReports(v);
       if (object + other == 0 && grid().cell3(v).z == 0) {
@@ -427,8 +424,9 @@ pomcp::BeliefSummary PoseModel::summarise(const pomcp::Belief<State>& belief) co
       ++touching;
       need.set(v);
     }
-    // The object there: larger than the hypothesis, or inside it where the rest of it is
-    // seen empty (an I along a U's side).
+    // The solid object there (solidTarget()) is not the target when no hypothesis holds all
+    // of it without a voxel the views saw empty: it is larger than any pose, or lies inside
+    // one whose other cubes are missing (a flat I under a flat U).
     const VoxelMask object = targetColouredVoxelsAt(h);
     if (object.any()) out.refuted = !anyHypothesisHolds(object);
   }
