@@ -221,7 +221,9 @@ bool randomOffGridPlacement(const Shape& shape, PlacementSet placement, const Gr
     bool free = true;
     for (const Cell2& c : p.touchedCells(lib)) free = free && !occupied[grid.index(c)];
     if (!free || (accept && !accept(p))) continue;
+    const std::string colour = out->colour;  // the draw gives the pose only
     *out = p;
+    out->colour = colour;
     return true;
   }
   return false;

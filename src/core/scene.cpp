@@ -170,7 +170,9 @@ bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec&
                                  [&](const PlacedObject& p) { return !accept(p); }),
                   options.end());
   if (options.empty()) return false;
+  const std::string colour = out->colour;  // the draw gives the pose only
   *out = options[rng.uniformInt(static_cast<uint32_t>(options.size()))];
+  out->colour = colour;
   return true;
 }
 
@@ -320,13 +322,11 @@ Scene loadSceneString(const std::string& yaml, const ObjectLibrary& lib,
     PlacedObject p = readPlaced(n, lib, field, origin, &random, &continuous, &placement);
     const Shape& shape = lib.get(p.object);
     const auto apart = apartFrom(p, target_coloured, lib);
-    const std::string colour = p.colour;  // a draw gives a new object
     if (random &&
         !(continuous ? randomOffGridPlacement(shape, placement, s.grid, occupied, rng, lib, &p,
                                               2000, apart)
                      : randomPlacement(shape, placement, s.grid, occupied, rng, &p, apart)))
       throw ConfigError(origin, field, "no free pose on the grid for '" + p.object + "'");
-    p.colour = colour;
     if (p.targetColoured()) target_coloured.push_back(p.touchedCells(lib));
     if (!random) {
       bool inside = !p.off_grid || p.withinGrid(lib, s.grid);
@@ -430,10 +430,8 @@ Scene randomScene(const RandomSceneSpec& spec, const ObjectLibrary& lib, uint64_
     const std::string& name = spec.distractor_objects[i];
     PlacedObject d;
     d.colour = spec.distractor_colours.empty() ? "" : spec.distractor_colours[i];
-    const std::string colour = d.colour;  // a draw gives a new object
     if (!draw(lib.get(name), PlacementSet::kAny, &d, apartFrom(d, target_coloured, lib)))
       throw std::runtime_error("random scene: no free pose for distractor '" + name + "'");
-    d.colour = colour;
     markOccupied(d, lib, s.grid, &occupied);
     if (d.targetColoured()) target_coloured.push_back(d.touchedCells(lib));
     s.distractors.push_back(d);

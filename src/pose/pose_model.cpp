@@ -251,7 +251,7 @@ double PoseModel::observationLogLikelihood(const State& s, int action, const Obs
   // An object voxel the hypothesis shows empty, or hides, is a false object voxel.
   const View& v = view(agent, s.hypothesis);
   const VoxelMask predicted = v.object & seen;
-  if (!log_ratios_.same_colour)
+  if (!shared_.error.same_colour_distractors)
     return log_ratios_.mismatch(andNot(predicted, object).count(),
                                 andNot(object, predicted).count());
   // Object voxels over a blocked cell (an obstacle, or an object of the target's colour that

@@ -272,7 +272,7 @@ double SearchModel::viewLogRatio(int agent_index, int hypothesis, const CellMask
     if (c >= 0) explained += object.test(c);
   }
   const int unexplained = num_object - explained;
-  if (!log_ratios_.same_colour || unexplained <= 1)
+  if (!shared_.error.same_colour_distractors || unexplained <= 1)
     return log_ratios_.mismatch(missed, unexplained);
   // Other objects may show the target's colour, but none touches it: which of the unexplained
   // target cells are beside the footprint.

@@ -2,6 +2,7 @@
 // types perception produces, the worlds report and the models predict (Hellwig et al. §IV).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -65,10 +66,8 @@ struct ErrorLogRatios {
   double miss = 0.0;          // log(P(report non-object | object) / P(report object | object))
   double false_object = 0.0;  // log(P(report object | non-object) / P(... non-object | ...))
   double binary = 0.0;        // log(P(bit wrong) / P(bit right))
-  bool same_colour = false;   // ErrorModel::same_colour_distractors
 
-  explicit ErrorLogRatios(const ErrorModel& e = ErrorModel{})
-      : same_colour(e.same_colour_distractors) {
+  explicit ErrorLogRatios(const ErrorModel& e = ErrorModel{}) {
     const double p = e.cell_flip_probability;
     if (p == 0.0) {
       miss = false_object = binary = -std::numeric_limits<double>::infinity();
@@ -86,10 +85,11 @@ struct ErrorLogRatios {
     if (false_objects) lr += false_objects * false_object;
     return lr;
   }
-  // The same for one view whose unexplained object reports lie `beside` the hypothesis or
-  // `farther` from it, under ErrorModel::same_colour_distractors.
+  // The same for one view under ErrorModel::same_colour_distractors, its unexplained object
+  // reports lying `beside` the hypothesis (each a flip) or `farther` from it (one flip at
+  // most: another object may show them).
   double mismatchApart(int missed, int beside, int farther) const {
-    return mismatch(missed, beside + (same_colour && farther > 1 ? 1 : farther));
+    return mismatch(missed, beside + std::min(farther, 1));
   }
 };
 

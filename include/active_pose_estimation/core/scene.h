@@ -174,7 +174,8 @@ std::vector<PlacedObject> enumeratePlacements(const Shape& shape, PlacementSet p
                                               const std::vector<Cell2>& occupied_cells);
 
 // Draws a random non-overlapping pose for `object` given the occupied cells (and, when
-// `accept` is given, one it accepts), uniformly over enumeratePlacements; false if none.
+// `accept` is given, one it accepts), uniformly over enumeratePlacements; false if none. The
+// draw sets *out's pose; its colour stays (so in randomOffGridPlacement).
 bool randomPlacement(const Shape& shape, PlacementSet placement, const GridSpec& grid,
                      const std::vector<bool>& occupied, Rng& rng, PlacedObject* out,
                      const std::function<bool(const PlacedObject&)>& accept = {});

@@ -41,8 +41,9 @@ class PoseGridWorld : public PoseWorld {
 
 class PoseEpisode {
  public:
-  // With ErrorModel::same_colour_distractors, the views in a row after which a top group
-  // touched by the target's colour ends the phase as refuted (pomcp::Episode::setRefuteViews).
+  // With ErrorModel::same_colour_distractors, the views in a row after which a top group on
+  // an object that no pose of the target holds ends the phase as refuted
+  // (BeliefSummary::refuted, pomcp::Episode::setRefuteViews).
   static constexpr int kRefuteViews = 2;
 
   // The pose estimation of `target` (options.placement's poses, none on an obstacle) from

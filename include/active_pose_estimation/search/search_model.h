@@ -65,8 +65,6 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   // The map holds the cells as blocked from then on (the hand-off tells the pose phase so).
   // Cells off the grid are ignored. Returns how many hypotheses are left.
   int excludeObject(const std::vector<Cell2>& cells);
-  // The cells excludeObject() was given so far.
-  const CellMask& excludedCells() const { return excluded_; }
 
   // ---- the real context
   const Grid2D& map() const { return map_; }
@@ -90,11 +88,10 @@ class SearchModel : public pomcp::GridHypothesisModel<SearchModel, SearchState> 
   CellMask marginalCells(int agent_index, int hypothesis) const;
   // Whether the real views confirm hypothesis h's footprint (the terminal rule's second half).
   bool footprintConfirmed(int hypothesis) const;
-  // The cells touching h's footprint (PoseHypothesis::halo) that real views reported as the
+  // The cells touching h's footprint (PoseSpace::halo) that real views reported as the
   // target where h does not show itself, more often than empty and twice or in the latest
-  // view: with
-  // ErrorModel::same_colour_distractors, another object of the target's colour stands there,
-  // so h is part of it, not the target.
+  // view: with ErrorModel::same_colour_distractors, another object of the target's colour
+  // stands there, so h is part of it, not the target.
   int touchingTargetCells(int hypothesis) const;
   // The cells the real views have confirmed as object (terminal_confirmations in a row).
   const CellMask& confirmedCells() const { return evidence_.confirmed(); }
